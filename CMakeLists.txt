@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(maglev VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Identify and control magnetic-levitation rigs from lab data")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MAGLEV_BUILD_TESTS "Build the gtest suites" ${PROJECT_IS_TOP_LEVEL})
+option(MAGLEV_BUILD_BENCH "Build the benchmarks in bench/" ${PROJECT_IS_TOP_LEVEL})
+
+# All six named dependencies come from Debian 12 packages with CMake configs.
+find_package(Ceres 2.1 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+
+# Warnings for the project's own targets only.
+add_library(maglev_warnings INTERFACE)
+target_compile_options(maglev_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion)
+
+add_subdirectory(src)
+# The libraries built on maglev::core; each joins the build once it has sources.
+foreach(lib identify design reports)
+  file(GLOB lib_sources ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*.cc)
+  if(lib_sources)
+    add_subdirectory(${lib})
+  endif()
+endforeach()
+add_subdirectory(src/cli)
+
+if(MAGLEV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MAGLEV_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# Benchmarks: each folder pairs a maglev timing with its peer baseline (see bench/README.md).

@@ -1,0 +1,6 @@
+# maglev::identify — Ceres problems: curve fits and ODE-in-the-loop trace fits, uncertainty.
+# Ceres autodiff lives only in this library's translation units.
+add_library(maglev_identify STATIC)
+add_library(maglev::identify ALIAS maglev_identify)
+target_include_directories(maglev_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(maglev_identify PUBLIC maglev::core PRIVATE maglev_warnings Ceres::ceres)

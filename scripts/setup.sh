@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages maglev needs, only those that are missing. Idempotent.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libceres-dev libnlopt-cxx-dev libeigen3-dev libboost-dev libsundials-dev libcli11-dev
+  libtomlplusplus-dev nlohmann-json3-dev libgtest-dev
+  python3 python3-numpy python3-scipy   # peer baselines in bench/
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "maglev setup: installing ${missing[*]}" >&2
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

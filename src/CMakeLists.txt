@@ -1,0 +1,19 @@
+# maglev::core — models, M(z) and L(x), special functions, SUNDIALS simulation,
+# equilibrium and linear analysis, file formats. Each concept folder adds its sources.
+add_library(maglev_core STATIC)
+add_library(maglev::core ALIAS maglev_core)
+target_include_directories(maglev_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(maglev_core PUBLIC MAGLEV_VERSION="${PROJECT_VERSION}")
+target_link_libraries(maglev_core
+  PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json
+  PRIVATE maglev_warnings tomlplusplus::tomlplusplus
+          SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+          Ceres::ceres)
+
+add_subdirectory(common)
+add_subdirectory(io)
+add_subdirectory(sim)
+add_subdirectory(special)
+add_subdirectory(inductance)
+add_subdirectory(ring)
+add_subdirectory(tuned_lc)

@@ -1,0 +1,14 @@
+// Subcommand registration. Each Register* adds one subcommand with its options and a
+// callback that runs it; errors are thrown as maglev::InputError / maglev::SolverError.
+#pragma once
+
+namespace CLI {
+class App;
+}
+
+namespace maglev::cli {
+
+void RegisterSimulate(CLI::App& app);
+void RegisterEquilibrium(CLI::App& app);
+
+}  // namespace maglev::cli

@@ -1,0 +1,45 @@
+// maglev: identify magnetic-levitation rigs from lab data and design their controllers.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "common/errors.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "maglev " MAGLEV_VERSION
+      " — identify magnetic-levitation rigs from lab data and design their controllers.\n"
+      "Rigs: Thomson's jumping ring (system = \"thomson_ring\") and the tuned-LC suspension\n"
+      "(system = \"tuned_lc\"). All quantities are SI. Exit status: 0 success; 1 the job ran\n"
+      "but failed (solver, fit, design or regression); 2 bad usage or bad input.",
+      "maglev"};
+  app.set_version_flag("--version", "maglev " MAGLEV_VERSION);
+  app.require_subcommand(1);
+  app.fallthrough(false);
+
+  maglev::cli::RegisterSimulate(app);
+  maglev::cli::RegisterEquilibrium(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const maglev::InputError& e) {
+    std::cerr << "maglev: error: " << e.what() << "\n";
+    return 2;
+  } catch (const maglev::SolverError& e) {
+    std::cerr << "maglev: failed: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "maglev: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,1 @@
+target_sources(maglev_core PRIVATE progress.cc)

@@ -1,0 +1,24 @@
+// Two error channels (see docs/architecture.md): assertions for programmer bugs, and these
+// exceptions for everything a user can cause. The CLI maps them to exit statuses.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace maglev {
+
+// Bad user input: a file, line, key or option is wrong. The message names which and why.
+// The command line exits with status 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The job ran but did not succeed: a solver failed, a fit did not converge, no stabilising
+// design exists, a regression was found. The message gives the reason. Exit status 1.
+class SolverError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace maglev

@@ -1,0 +1,65 @@
+// Strict reading of a TOML section: every key is either read or reported as unknown, and
+// every error names the file, the line, the dotted key and what is wrong.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+
+namespace toml {
+inline namespace v3 {
+class table;
+}
+}  // namespace toml
+
+namespace maglev {
+
+class TomlSection {
+ public:
+  // Parses `path`; a syntax error becomes an InputError with file, line and column.
+  static TomlSection ParseFile(const std::string& path);
+
+  // Required keys. Missing, wrong type or (for Positive) a value <= 0 is an InputError.
+  double Number(std::string_view key);
+  double Positive(std::string_view key);
+  int64_t Integer(std::string_view key);
+  std::string String(std::string_view key);
+
+  std::optional<double> OptionalNumber(std::string_view key);
+  std::optional<double> OptionalPositive(std::string_view key);
+  std::optional<int64_t> OptionalInteger(std::string_view key);
+  std::optional<std::string> OptionalString(std::string_view key);
+
+  bool Has(std::string_view key) const;
+  // A required sub-table, or an optional one.
+  TomlSection Section(std::string_view key);
+  std::optional<TomlSection> OptionalSection(std::string_view key);
+
+  // Throws an InputError for the first key that was never read (an unknown key).
+  // Call after reading everything a section may hold.
+  void Finish() const;
+
+  // "file:line: key 'circuit.R1': <what>" for a key of this section.
+  [[nodiscard]] std::string Where(std::string_view key) const;
+  [[noreturn]] void Fail(std::string_view key, std::string_view what) const;
+
+  const std::string& file() const { return *file_; }
+  // A path relative to the directory of this file (absolute paths are kept).
+  std::string ResolvePath(const std::string& relative) const;
+
+ private:
+  TomlSection(std::shared_ptr<const void> document, const toml::table* table,
+              std::shared_ptr<const std::string> file, std::string prefix);
+  std::string Dotted(std::string_view key) const;
+
+  std::shared_ptr<const void> document_;  // keeps the parsed document alive
+  const toml::table* table_;
+  std::shared_ptr<const std::string> file_;
+  std::string prefix_;  // "" for the root, "circuit." for [circuit]
+  mutable std::set<std::string, std::less<>> read_;
+};
+
+}  // namespace maglev

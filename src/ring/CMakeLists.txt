@@ -1,0 +1,2 @@
+target_sources(maglev_core PRIVATE
+  mutual_inductance.cc ring_model.cc ring_jacobian.cc ring_simulation.cc ring_equilibrium.cc)

@@ -1,0 +1,207 @@
+#include "ring/ring_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "common/errors.h"
+#include "io/csv.h"
+#include "io/toml_reader.h"
+
+namespace maglev {
+
+double Waveform::Evaluate(double time) const {
+  auto it = std::upper_bound(t.begin(), t.end(), time);
+  if (it == t.begin()) return v.front();
+  if (it == t.end()) return v.back();
+  const size_t i = static_cast<size_t>(it - t.begin());
+  const double s = (time - t[i - 1]) / (t[i] - t[i - 1]);
+  return v[i - 1] + s * (v[i] - v[i - 1]);
+}
+
+double Supply::Voltage(double t) const {
+  if (measured) return measured->Evaluate(t);
+  return std::sqrt(2.0) * V_rms * std::cos(omega() * t + phase);
+}
+
+namespace {
+
+std::shared_ptr<const MzCurve> LoadTableCurve(const std::string& path) {
+  CsvTable table = ReadCsv(path);
+  const size_t zc = table.Require("z"), mc = table.Require("M");
+  table.RequireStrictlyIncreasing(zc);
+  if (table.rows() < 2) throw InputError(path + ": an M(z) table needs at least 2 rows");
+  for (size_t r = 0; r < table.rows(); ++r) {
+    if (!table.present[mc][r] || !(table.columns[mc][r] > 0.0))
+      throw InputError(path + ":" + std::to_string(table.lines[r]) +
+                       ": column 'M' must be given and > 0");
+  }
+  return std::make_shared<const MzCurve>(MzCurve::Monotone(table.columns[zc], table.columns[mc]));
+}
+
+MzModel ReadMutualInductance(TomlSection& s, RingParameters<double>& p) {
+  MzModel mz;
+  const std::string kind = s.String("model");
+  if (kind == "exponential") {
+    mz.kind = MzKind::kExponential;
+    p[kMz0] = s.Positive("alpha1");
+    p[kMz1] = s.Number("alpha2");
+    if (p[kMz1] < 0.0) s.Fail("alpha2", "must be >= 0");
+    p[kMz2] = s.Positive("beta1");
+    p[kMz3] = s.Positive("beta2");
+  } else if (kind == "semi_empirical") {
+    mz.kind = MzKind::kSemiEmpirical;
+    p[kMz0] = s.Positive("gamma");
+    p[kMz1] = s.Positive("delta");
+  } else if (kind == "table") {
+    mz.kind = MzKind::kTable;
+    const std::string file = s.ResolvePath(s.String("curve"));
+    try {
+      mz.curve = LoadTableCurve(file);
+    } catch (const InputError& e) {
+      s.Fail("curve", e.what());
+    }
+    mz.source = file;
+  } else {
+    s.Fail("model", "must be exponential, semi_empirical or table (got \"" + kind + "\")");
+  }
+  return mz;
+}
+
+}  // namespace
+
+RingModel LoadRingModel(const std::string& path) {
+  TomlSection root = TomlSection::ParseFile(path);
+  const std::string system = root.String("system");
+  if (system != "thomson_ring")
+    root.Fail("system", "expected \"thomson_ring\" for this command (got \"" + system + "\")");
+  RingModel model;
+  model.file = path;
+  RingParameters<double>& p = model.parameters;
+  {
+    TomlSection c = root.Section("circuit");
+    p[kR1] = c.Positive("R1");
+    p[kL1] = c.Positive("l1");
+    p[kR2] = c.Positive("R2");
+    p[kL2] = c.Positive("l2");
+    c.Finish();
+  }
+  {
+    TomlSection m = root.Section("mechanics");
+    p[kMass] = m.Positive("m");
+    p[kBeta] = m.Number("beta");
+    if (p[kBeta] < 0.0) m.Fail("beta", "must be >= 0");
+    p[kGravity] = m.OptionalPositive("g").value_or(9.81);
+    m.Finish();
+  }
+  {
+    TomlSection s = root.Section("supply");
+    model.supply.V_rms = s.Number("V_rms");
+    if (model.supply.V_rms < 0.0) s.Fail("V_rms", "must be >= 0");
+    model.supply.f = s.Positive("f");
+    model.supply.phase = s.OptionalNumber("phase").value_or(0.0);
+    s.Finish();
+  }
+  {
+    TomlSection s = root.Section("mutual_inductance");
+    model.mutual_inductance = ReadMutualInductance(s, p);
+    s.Finish();
+  }
+  root.Finish();
+  if (const std::string why = CheckRingModel(model); !why.empty())
+    throw InputError(path + ": " + why);
+  return model;
+}
+
+std::shared_ptr<const Waveform> LoadSupplyWaveform(const std::string& trace_path) {
+  const CsvTable table = ReadCsv(trace_path);
+  const size_t tc = table.Require("t"), vc = table.Require("v");
+  table.RequireStrictlyIncreasing(tc);
+  auto w = std::make_shared<Waveform>();
+  w->source = trace_path;
+  for (size_t r = 0; r < table.rows(); ++r) {
+    if (!table.present[vc][r]) continue;
+    w->t.push_back(table.columns[tc][r]);
+    w->v.push_back(table.columns[vc][r]);
+  }
+  if (w->t.size() < 2) throw InputError(trace_path + ": column 'v' needs at least 2 samples");
+  return w;
+}
+
+std::string CheckRingModel(const RingModel& model) {
+  const RingParameters<double>& p = model.parameters;
+  std::ostringstream os;
+  for (auto [slot, name] : {std::pair{kR1, "R1"}, {kL1, "l1"}, {kR2, "R2"}, {kL2, "l2"},
+                            {kMass, "m"}, {kGravity, "g"}}) {
+    if (!(p[slot] > 0.0)) return std::string("key '") + name + "' must be > 0";
+  }
+  if (!(p[kBeta] >= 0.0)) return "key 'mechanics.beta' must be >= 0";
+  const MzModel& mz = model.mutual_inductance;
+  if (mz.kind == MzKind::kExponential) {
+    if (!(p[kMz0] > 0.0) || !(p[kMz1] >= 0.0) || !(p[kMz2] > 0.0) || !(p[kMz3] > 0.0))
+      return "M(z) parameters alpha1, beta1, beta2 must be > 0 and alpha2 >= 0";
+  } else if (mz.kind == MzKind::kSemiEmpirical) {
+    if (!(p[kMz0] > 0.0) || !(p[kMz1] > 0.0)) return "M(z) parameters gamma, delta must be > 0";
+  }
+  // M(z) is largest at the lowest height it is defined at (the ring resting on the coil).
+  const double z_low = std::max(0.0, mz.z_min());
+  const double m_max = mz.curve ? mz.curve->MaxM() : EvaluateMz(mz, p, model.omega(), z_low).M;
+  if (!(p[kL1] * p[kL2] > m_max * m_max)) {
+    os << "non-physical inductances: l1*l2 = " << p[kL1] * p[kL2]
+       << " H^2 must exceed max M(z)^2 = " << m_max * m_max
+       << " H^2 (the inductance matrix must be positive definite)";
+    return os.str();
+  }
+  return "";
+}
+
+std::vector<ParameterInfo> RingParameterInfo(MzKind kind) {
+  std::vector<ParameterInfo> info = {
+      {kR1, "R1", "Ohm"}, {kL1, "l1", "H"},      {kR2, "R2", "Ohm"},
+      {kL2, "l2", "H"},   {kMass, "m", "kg"},    {kBeta, "beta", "N s/m"},
+  };
+  if (kind == MzKind::kExponential) {
+    info.push_back({kMz0, "alpha1", "H"});
+    info.push_back({kMz1, "alpha2", "H"});
+    info.push_back({kMz2, "beta1", "1/m"});
+    info.push_back({kMz3, "beta2", "1/m"});
+  } else if (kind == MzKind::kSemiEmpirical) {
+    info.push_back({kMz0, "gamma", "V/m"});
+    info.push_back({kMz1, "delta", "V"});
+  }
+  return info;
+}
+
+std::string FormatRingModel(const RingModel& model, const std::vector<std::string>& header) {
+  const RingParameters<double>& p = model.parameters;
+  std::ostringstream os;
+  os.precision(17);
+  for (const auto& line : header) os << "# " << line << "\n";
+  os << "system = \"thomson_ring\"\n\n";
+  os << "[circuit]\nR1 = " << p[kR1] << "  # coil resistance, Ohm\nl1 = " << p[kL1]
+     << "  # coil inductance, H\nR2 = " << p[kR2] << "  # ring resistance, Ohm\nl2 = " << p[kL2]
+     << "  # ring inductance, H\n\n";
+  os << "[mechanics]\nm = " << p[kMass] << "  # ring mass, kg\nbeta = " << p[kBeta]
+     << "  # friction, N s/m\ng = " << p[kGravity] << "  # m/s^2\n\n";
+  os << "[supply]\nV_rms = " << model.supply.V_rms << "  # V\nf = " << model.supply.f
+     << "  # Hz\n";
+  if (model.supply.phase != 0.0) os << "phase = " << model.supply.phase << "  # rad\n";
+  os << "\n[mutual_inductance]\nmodel = \"" << MzKindName(model.mutual_inductance.kind) << "\"\n";
+  switch (model.mutual_inductance.kind) {
+    case MzKind::kExponential:
+      os << "alpha1 = " << p[kMz0] << "  # H\nalpha2 = " << p[kMz1] << "  # H\nbeta1 = "
+         << p[kMz2] << "  # 1/m\nbeta2 = " << p[kMz3] << "  # 1/m\n";
+      break;
+    case MzKind::kSemiEmpirical:
+      os << "gamma = " << p[kMz0] << "  # V/m\ndelta = " << p[kMz1] << "  # V\n";
+      break;
+    case MzKind::kTable:
+    case MzKind::kGeometry:
+      os << (model.mutual_inductance.kind == MzKind::kTable ? "curve" : "geometry") << " = \""
+         << model.mutual_inductance.source << "\"\n";
+      break;
+  }
+  return os.str();
+}
+
+}  // namespace maglev

@@ -1,0 +1,204 @@
+#include "ring/ring_simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "common/errors.h"
+#include "common/progress.h"
+#include "ring/ring_dynamics.h"
+
+namespace maglev {
+namespace {
+
+// Event functions; all are detected falling through zero.
+enum RingEvent : int {
+  kTouchdown = 0,  // flying: z → 0 (landing); resting: m g − F → 0 (lift-off)
+  kApex = 1,       // flying: ż → 0 from above (a local maximum of z)
+  kRangeEnd = 2,   // flying: z_max − z → 0 (the ring leaves the range of M(z))
+  kNumEvents = 3
+};
+
+enum RingQuadrature : int { kQz = 0, kQSupply, kQCoil, kQRing, kQFriction, kNumQuadratures };
+
+}  // namespace
+
+double RingMagneticEnergy(const MzModel& mz, const RingParameters<double>& p, double omega,
+                          const double* x) {
+  const double m = EvaluateMz(mz, p, omega, x[kZ]).M;
+  return 0.5 * p[kL1] * x[kI1] * x[kI1] + 0.5 * p[kL2] * x[kI2] * x[kI2] + m * x[kI1] * x[kI2];
+}
+
+std::string RingSimulationOptions::Validate() const {
+  if (!(duration > 0.0)) return "duration must be > 0";
+  if (!(rate > 0.0)) return "rate must be > 0";
+  if (!(z0 >= 0.0)) return "initial height must be >= 0";
+  if (mean_cycles < 1) return "mean_cycles must be >= 1";
+  return ode.Validate(kRingStates);
+}
+
+std::string RingSimulationResult::Summary() const {
+  std::ostringstream os;
+  os.precision(6);
+  os << "simulated " << t_end << " s\n";
+  if (liftoff_time)
+    os << "lift-off at t = " << *liftoff_time << " s (" << liftoffs << " lift-offs, " << landings
+       << " landings)\n";
+  else
+    os << "no lift-off: the lifting force never exceeded the weight\n";
+  os << "peak height " << peak_height << " m\n";
+  os << "mean height over the last " << mean_window << " s: " << mean_height << " m\n";
+  os << "energy: supply " << energy.supply << " J, imbalance " << energy.Imbalance() << " J\n";
+  os << "solver: " << statistics.Brief() << "\n";
+  return os.str();
+}
+
+RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOptions& options,
+                                  Progress* progress) {
+  if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
+  const RingParameters<double>& p = model.parameters;
+  const MzModel& mz = model.mutual_inductance;
+  const double omega = model.omega();
+  const double duration = options.duration;
+  if (model.supply.measured && duration > model.supply.measured->t.back() + 1e-12) {
+    std::ostringstream os;
+    os << "duration " << duration << " s exceeds the measured supply waveform of "
+       << model.supply.measured->source << " (ends at " << model.supply.measured->t.back()
+       << " s)";
+    throw InputError(os.str());
+  }
+  if (options.z0 < mz.z_min() || options.z0 > mz.z_max())
+    throw InputError("initial height lies outside the range of the M(z) curve");
+
+  RingContact contact = options.z0 > 0.0 ? RingContact::kFlying : RingContact::kResting;
+  const double z_max = mz.z_max();
+
+  OdeIntegrator::Problem problem;
+  problem.num_states = kRingStates;
+  problem.rhs = [&](double t, const double* x, double* xdot) {
+    RingRhs<double>(mz, p, omega, contact, model.supply.Voltage(t), x, xdot);
+  };
+  problem.jacobian = [&](double t, const double* x, double* jac) {
+    RingStateJacobian(mz, p, omega, contact, model.supply.Voltage(t), x, jac);
+  };
+  problem.num_roots = kNumEvents;
+  problem.root_directions = {-1, -1, -1};
+  problem.roots = [&](double, const double* x, double* g) {
+    if (contact == RingContact::kFlying) {
+      g[kTouchdown] = x[kZ];
+      g[kApex] = x[kZdot];
+      g[kRangeEnd] = std::isfinite(z_max) ? z_max - x[kZ] : 1.0;
+    } else {
+      g[kTouchdown] = p[kMass] * p[kGravity] - RingLiftingForce<double>(mz, p, omega, x);
+      g[kApex] = 1.0;
+      g[kRangeEnd] = 1.0;
+    }
+  };
+  problem.num_quadratures = kNumQuadratures;
+  problem.quadrature = [&](double t, const double* x, double* q) {
+    const bool flying = contact == RingContact::kFlying;
+    q[kQz] = x[kZ];
+    q[kQSupply] = model.supply.Voltage(t) * x[kI1];
+    q[kQCoil] = p[kR1] * x[kI1] * x[kI1];
+    q[kQRing] = p[kR2] * x[kI2] * x[kI2];
+    q[kQFriction] = flying ? p[kBeta] * x[kZdot] * x[kZdot] : 0.0;
+  };
+  OdeIntegrator integrator(std::move(problem), options.ode);
+
+  RingSimulationResult result;
+  double x[kRingStates] = {0.0, 0.0, options.z0, 0.0};
+  double q[kNumQuadratures] = {};
+  double t = 0.0;
+  const double w0 = RingMagneticEnergy(mz, p, omega, x);
+  const double pe0 = p[kMass] * p[kGravity] * x[kZ];
+  integrator.Reset(0.0, x, q);
+
+  // Events: lift-off, landing, apex, leaving the modelled range.
+  auto handle_event = [&](const std::vector<int>& fired_now, double t_event) {
+    if (contact == RingContact::kFlying) {
+      if (fired_now[kRangeEnd] != 0) {
+        std::ostringstream os;
+        os << "the ring left the modelled range of M(z) (z <= " << z_max << " m, from "
+           << mz.source << ") at t = " << t_event << " s";
+        throw SolverError(os.str());
+      }
+      if (fired_now[kApex] != 0) result.peak_height = std::max(result.peak_height, x[kZ]);
+      if (fired_now[kTouchdown] != 0) {
+        // Inelastic landing on the coil top: the kinetic energy is lost in the impact.
+        result.energy.impact += 0.5 * p[kMass] * x[kZdot] * x[kZdot];
+        x[kZ] = 0.0;
+        x[kZdot] = 0.0;
+        ++result.landings;
+        const double lift = RingLiftingForce<double>(mz, p, omega, x);
+        if (lift <= p[kMass] * p[kGravity]) contact = RingContact::kResting;
+        integrator.Reset(t_event, x, q);
+      }
+    } else if (fired_now[kTouchdown] != 0) {
+      contact = RingContact::kFlying;
+      x[kZdot] = 0.0;
+      ++result.liftoffs;
+      if (!result.liftoff_time) result.liftoff_time = t_event;
+      integrator.Reset(t_event, x, q);
+    }
+  };
+
+  // Output schedule: samples at k/rate up to the duration, and the start of the window over
+  // which the mean height is taken (where the quadrature of z is read).
+  const double window = std::min(duration, options.mean_cycles / model.supply.f);
+  const double t_window = duration - window;
+  struct Stop {
+    double time;
+    bool sample;
+  };
+  std::vector<Stop> stops;
+  const long last_sample = static_cast<long>(std::floor(duration * options.rate + 1e-9));
+  for (long k = 1; k <= last_sample; ++k) stops.push_back({static_cast<double>(k) / options.rate, true});
+  if (stops.empty() || stops.back().time < duration * (1.0 - 1e-12))
+    stops.push_back({duration, false});
+  stops.push_back({t_window, false});
+  std::stable_sort(stops.begin(), stops.end(),
+                   [](const Stop& a, const Stop& b) { return a.time < b.time; });
+  double q_window = 0.0;
+
+  RingTrace& trace = result.trace;
+  auto record = [&](double time) {
+    trace.t.push_back(time);
+    trace.v.push_back(model.supply.Voltage(time));
+    trace.i1.push_back(x[kI1]);
+    trace.i2.push_back(x[kI2]);
+    trace.z.push_back(x[kZ]);
+    trace.zdot.push_back(x[kZdot]);
+  };
+  record(0.0);
+  result.peak_height = x[kZ];
+
+  std::vector<int> fired;
+  for (const Stop& stop : stops) {
+    while (stop.time > t && !integrator.AdvanceTo(stop.time, &t, x, q, &fired))
+      handle_event(fired, t);
+    if (stop.time == t_window) q_window = q[kQz];
+    if (stop.sample) record(stop.time);
+    if (progress) progress->Update(t / duration, "t = " + std::to_string(t) + " s");
+  }
+  if (progress) progress->Finish();
+
+  result.t_end = t;
+  result.peak_height = std::max(result.peak_height, x[kZ]);
+  for (double z : trace.z) result.peak_height = std::max(result.peak_height, z);
+  result.mean_window = window;
+  result.mean_height = (q[kQz] - q_window) / window;
+  RingEnergy& e = result.energy;
+  e.supply = q[kQSupply];
+  e.coil_loss = q[kQCoil];
+  e.ring_loss = q[kQRing];
+  e.friction = q[kQFriction];
+  e.kinetic = contact == RingContact::kFlying ? 0.5 * p[kMass] * x[kZdot] * x[kZdot] : 0.0;
+  e.potential = p[kMass] * p[kGravity] * x[kZ] - pe0;
+  e.magnetic_change = RingMagneticEnergy(mz, p, omega, x) - w0;
+  result.statistics = integrator.Statistics();
+  result.success = true;
+  result.message = "reached t = " + std::to_string(t) + " s";
+  return result;
+}
+
+}  // namespace maglev

@@ -1,0 +1,66 @@
+// Time-domain simulation of the jumping ring with SUNDIALS CVODES: switch-on transients,
+// lift-off and landing as events, energy bookkeeping.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ring/ring_model.h"
+#include "sim/ode_integrator.h"
+
+namespace maglev {
+
+class Progress;
+
+struct RingSimulationOptions {
+  double duration = 2.5;  // s
+  double rate = 5000.0;   // output samples per second
+  // Defaults: Adams (see docs/ring_simulation.md); rtol 1e-8, atol 1e-10 on every state.
+  OdeOptions ode;
+  // Initial height, m; 0 = resting on the coil top. Currents start at 0.
+  double z0 = 0.0;
+  // Cycles of the supply at the end of the run over which the mean height is taken.
+  int mean_cycles = 6;
+  std::string Validate() const;  // reason, or "" if usable
+};
+
+struct RingTrace {
+  std::vector<double> t, v, i1, i2, z, zdot;  // s, V, A, A, m, m/s
+};
+
+// Energy bookkeeping over the run, J. Supply = all others (eq 5–7 power balance):
+//   ∫V i1 = ∫R1 i1² + ∫R2 i2² + ∫β ż² + impacts + ΔE_kin + ΔE_pot + ΔW_mag
+struct RingEnergy {
+  double supply = 0, coil_loss = 0, ring_loss = 0, friction = 0, impact = 0;
+  double kinetic = 0, potential = 0, magnetic_change = 0;
+  double Imbalance() const {
+    return supply - (coil_loss + ring_loss + friction + impact + kinetic + potential +
+                     magnetic_change);
+  }
+};
+
+struct RingSimulationResult {
+  bool success = false;
+  std::string message = "SimulateRing was not called.";
+  RingTrace trace;
+  double t_end = 0.0;                  // s
+  std::optional<double> liftoff_time;  // first lift-off, s
+  int liftoffs = 0, landings = 0;
+  double peak_height = 0.0;            // m, maximum of z(t) (located by events, not samples)
+  double mean_height = 0.0;            // m, mean of z over the last `mean_cycles` cycles
+  double mean_window = 0.0;            // s, the window actually used
+  RingEnergy energy;
+  OdeStatistics statistics;
+  std::string Summary() const;         // multi-line human-readable summary
+};
+
+// Simulates from rest. Throws SolverError (with the time reached) when CVODES fails or the
+// ring leaves the range where M(z) is defined; InputError for unusable options.
+RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOptions& options,
+                                  Progress* progress = nullptr);
+
+double RingMagneticEnergy(const MzModel& mz, const RingParameters<double>& p, double omega,
+                          const double* x);
+
+}  // namespace maglev

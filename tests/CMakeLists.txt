@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# maglev_add_test(NAME src... [LIBS lib...]): one gtest executable per folder of suites.
+function(maglev_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE maglev::core ${ARG_LIBS} maglev_warnings GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_compile_definitions(${name} PRIVATE
+    MAGLEV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MAGLEV_CLI="$<TARGET_FILE:maglev>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(common)
+add_subdirectory(ring)
+add_subdirectory(cli)

@@ -1,0 +1,2 @@
+maglev_add_test(test_cli cli_test.cc)
+add_dependencies(test_cli maglev)
