@@ -1,1 +1,3 @@
 # Benchmarks: each folder pairs a maglev timing with its peer baseline (see bench/README.md).
+add_subdirectory(design)
+add_subdirectory(simulate)

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
@@ -11,6 +12,7 @@
 #include "io/model_system.h"
 #include "ring/ring_equilibrium.h"
 #include "ring/ring_model.h"
+#include "tuned_lc/static_state.h"
 
 namespace maglev::cli {
 namespace {
@@ -39,9 +41,18 @@ void PrintRingEquilibrium(const RingEquilibrium& eq, std::ostream& os) {
 }
 
 void RunEquilibrium(const EquilibriumOptions& o) {
-  const std::string system = ReadModelSystem(o.model);
-  if (system != "thomson_ring")
-    throw InputError(o.model + ": equilibrium for system \"" + system + "\" is not available yet");
+  if (ReadModelSystem(o.model) == "tuned_lc") {
+    if (!o.V_rms.empty() || !o.waveform.empty())
+      throw InputError("--V-rms and --waveform apply to thomson_ring models only");
+    if (o.json.empty() || o.json == "-") {
+      PrintTunedLcEquilibrium(o.model, o.json == "-", std::cout);
+    } else {
+      std::ostringstream os;
+      PrintTunedLcEquilibrium(o.model, true, os);
+      WriteFileAtomically(o.json, os.str());
+    }
+    return;
+  }
   RingModel model = LoadRingModel(o.model);
   std::vector<double> voltages = o.V_rms;
   if (voltages.empty()) voltages.push_back(model.supply.V_rms);
@@ -70,10 +81,11 @@ void RegisterEquilibrium(CLI::App& app) {
   auto o = std::make_shared<EquilibriumOptions>();
   CLI::App* cmd = app.add_subcommand(
       "equilibrium",
-      "Equilibrium height of a jumping ring for one or more supply voltages: the paper's\n"
+      "thomson_ring: equilibrium height for one or more supply voltages: the paper's\n"
       "first-order perturbation result (eq 44) and the exact periodic steady state of the\n"
       "coupled circuit at a fixed height; RMS currents (eqs 55-56 and exact) and the mean\n"
-      "force (eq 54). Heights in m, currents in A, forces in N.");
+      "force (eq 54). Heights in m, currents in A, forces in N.\n"
+      "tuned_lc: the static state of eqs 7-11: A_e, B_e (A), rho (Ohm), F_e (N).");
   cmd->add_option("--model", o->model, "Model file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--V-rms", o->V_rms, "Supply RMS voltage(s), V (default: the model file's)")
       ->check(CLI::Range(0.0, 1e5))->expected(1, -1);

@@ -10,5 +10,7 @@ namespace maglev::cli {
 
 void RegisterSimulate(CLI::App& app);
 void RegisterEquilibrium(CLI::App& app);
+void RegisterRoots(CLI::App& app);
+void RegisterDesign(CLI::App& app);
 
 }  // namespace maglev::cli

@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
 
   maglev::cli::RegisterSimulate(app);
   maglev::cli::RegisterEquilibrium(app);
+  maglev::cli::RegisterRoots(app);
+  maglev::cli::RegisterDesign(app);
 
   try {
     app.parse(argc, argv);

@@ -7,17 +7,10 @@
 #include "common/errors.h"
 #include "common/progress.h"
 #include "ring/ring_dynamics.h"
+#include "ring/ring_events.h"
 
 namespace maglev {
 namespace {
-
-// Event functions; all are detected falling through zero.
-enum RingEvent : int {
-  kTouchdown = 0,  // flying: z → 0 (landing); resting: m g − F → 0 (lift-off)
-  kApex = 1,       // flying: ż → 0 from above (a local maximum of z)
-  kRangeEnd = 2,   // flying: z_max − z → 0 (the ring leaves the range of M(z))
-  kNumEvents = 3
-};
 
 enum RingQuadrature : int { kQz = 0, kQSupply, kQCoil, kQRing, kQFriction, kNumQuadratures };
 
@@ -81,18 +74,10 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
   problem.jacobian = [&](double t, const double* x, double* jac) {
     RingStateJacobian(mz, p, omega, contact, model.supply.Voltage(t), x, jac);
   };
-  problem.num_roots = kNumEvents;
+  problem.num_roots = kNumRingEvents;
   problem.root_directions = {-1, -1, -1};
   problem.roots = [&](double, const double* x, double* g) {
-    if (contact == RingContact::kFlying) {
-      g[kTouchdown] = x[kZ];
-      g[kApex] = x[kZdot];
-      g[kRangeEnd] = std::isfinite(z_max) ? z_max - x[kZ] : 1.0;
-    } else {
-      g[kTouchdown] = p[kMass] * p[kGravity] - RingLiftingForce<double>(mz, p, omega, x);
-      g[kApex] = 1.0;
-      g[kRangeEnd] = 1.0;
-    }
+    RingEventFunctions<double>(mz, p, omega, contact, x, g);
   };
   problem.num_quadratures = kNumQuadratures;
   problem.quadrature = [&](double t, const double* x, double* q) {
@@ -126,16 +111,12 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
       if (fired_now[kTouchdown] != 0) {
         // Inelastic landing on the coil top: the kinetic energy is lost in the impact.
         result.energy.impact += 0.5 * p[kMass] * x[kZdot] * x[kZdot];
-        x[kZ] = 0.0;
-        x[kZdot] = 0.0;
+        contact = RingLand(mz, p, omega, x);
         ++result.landings;
-        const double lift = RingLiftingForce<double>(mz, p, omega, x);
-        if (lift <= p[kMass] * p[kGravity]) contact = RingContact::kResting;
         integrator.Reset(t_event, x, q);
       }
     } else if (fired_now[kTouchdown] != 0) {
-      contact = RingContact::kFlying;
-      x[kZdot] = 0.0;
+      contact = RingLiftOff(x);
       ++result.liftoffs;
       if (!result.liftoff_time) result.liftoff_time = t_event;
       integrator.Reset(t_event, x, q);

@@ -1,1 +1,4 @@
-# Sources of this folder are added to maglev_core with target_sources(maglev_core PRIVATE ...).
+# Tuned-LC suspension (Jin & Higuchi 1996): model file, static state, closed-loop polynomial,
+# envelope state-space model, nonlinear simulation. Sources join maglev_core.
+target_sources(maglev_core PRIVATE
+  model_file.cc static_state.cc polynomial.cc characteristic.cc envelope_model.cc simulation.cc)

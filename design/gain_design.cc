@@ -1,0 +1,196 @@
+#include "design/gain_design.h"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+namespace maglev::design {
+
+std::string GainDesignOptions::Validate() const {
+  const TunedLcDesignBounds& b = bounds;
+  if (!(b.Kp_min >= 0.0 && b.Kp_max >= b.Kp_min)) return "need 0 <= Kp_min <= Kp_max";
+  if (!(b.T_min > 0.0 && b.T_max >= b.T_min)) return "need 0 < T_min <= T_max";
+  if (!(b.n_min >= 1 && b.n_max >= b.n_min)) return "need 1 <= n_min <= n_max";
+  if (!(b.min_damping >= 0.0 && b.min_damping < 1.0)) return "min damping must be in [0, 1)";
+  if (b.max_gain && !(*b.max_gain > 0.0)) return "max gain must be > 0";
+  if (signs.empty()) return "no sign to search";
+  for (int s : signs)
+    if (s != -1 && s != 1) return "sign must be -1 or 1";
+  if (global_evaluations < 10 || local_evaluations < 0 || restarts < 0)
+    return "evaluation budgets must be >= 10 (global) and >= 0 (local, restarts)";
+  return "";
+}
+
+namespace {
+
+struct Score {
+  double abscissa = -HUGE_VAL;
+  double damping = 1.0;
+};
+
+Score Evaluate(const std::vector<TunedLcParameters>& sets, const TunedLcGains& gains) {
+  Score score;
+  for (const TunedLcParameters& p : sets) {
+    const TunedLcModes modes = AnalyseModes(p, gains);
+    score.abscissa = std::max(score.abscissa, modes.spectral_abscissa);
+    score.damping = std::min(score.damping, modes.min_slow_damping);
+  }
+  return score;
+}
+
+double Penalised(const Score& s, double min_damping) {
+  return s.abscissa + 1e3 * std::max(0.0, min_damping - s.damping);
+}
+
+// The search box for one n: u in [0,1]^2 maps to K_p (linear) and T (logarithmic).
+struct Box {
+  double Kp_lo, Kp_hi, logT_lo, logT_hi;
+  TunedLcGains Gains(const double* u, int n, int sign) const {
+    TunedLcGains g;
+    g.Kp = Kp_lo + u[0] * (Kp_hi - Kp_lo);
+    g.T = std::pow(10.0, logT_lo + u[1] * (logT_hi - logT_lo));
+    g.n = n;
+    g.sign = sign;
+    return g;
+  }
+};
+
+struct Search {
+  const std::vector<TunedLcParameters>* sets;
+  double min_damping;
+  Box box;
+  int n;
+  int sign;
+  long evaluations = 0;
+  double best_value = HUGE_VAL;
+  std::vector<double> best_u = {0.5, 0.5};
+};
+
+double NloptObjective(const std::vector<double>& u, std::vector<double>& /*grad*/, void* data) {
+  auto* s = static_cast<Search*>(data);
+  ++s->evaluations;
+  const double v = Penalised(Evaluate(*s->sets, s->box.Gains(u.data(), s->n, s->sign)), s->min_damping);
+  if (v < s->best_value) {
+    s->best_value = v;
+    s->best_u = u;
+  }
+  return v;
+}
+
+// One NLopt run from `start`; NLopt's own exceptions for a roundoff-limited or forced stop
+// still leave the best point recorded in `search`.
+void RunNlopt(nlopt::algorithm algorithm, int max_evaluations, double xtol, Search& search,
+              std::vector<double> start) {
+  if (max_evaluations <= 0) return;
+  nlopt::opt opt(algorithm, 2);
+  opt.set_lower_bounds({0.0, 0.0});
+  opt.set_upper_bounds({1.0, 1.0});
+  opt.set_min_objective(NloptObjective, &search);
+  opt.set_maxeval(max_evaluations);
+  if (xtol > 0.0) opt.set_xtol_abs(xtol);
+  if (algorithm == nlopt::LN_SBPLX) opt.set_initial_step(0.05);
+  double value = 0.0;
+  try {
+    opt.optimize(start, value);
+  } catch (const nlopt::roundoff_limited&) {
+  } catch (const nlopt::forced_stop&) {
+  }
+}
+
+SignDesign DesignSign(const std::vector<TunedLcParameters>& sets, const GainDesignOptions& o,
+                      int sign, std::mt19937_64& rng) {
+  const TunedLcDesignBounds& b = o.bounds;
+  SignDesign out;
+  out.sign = sign;
+  struct Candidate {
+    int n;
+    Search search;
+  };
+  std::vector<Candidate> candidates;
+  for (int n = b.n_min; n <= b.n_max; ++n) {
+    // The gain ceiling bounds the controller's high-frequency gain K_p + n.
+    const double Kp_hi = b.max_gain ? std::min(b.Kp_max, *b.max_gain - n) : b.Kp_max;
+    if (Kp_hi < b.Kp_min) continue;
+    Search s{&sets, b.min_damping, {b.Kp_min, Kp_hi, std::log10(b.T_min), std::log10(b.T_max)},
+             n, sign};
+    RunNlopt(nlopt::GN_DIRECT_L, o.global_evaluations, 0.0, s, {0.5, 0.5});
+    out.evaluations += s.evaluations;
+    candidates.push_back({n, s});
+  }
+  if (candidates.empty()) return out;
+  // Local polish of the three best n by the global phase.
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& x, const Candidate& y) { return x.search.best_value < y.search.best_value; });
+  if (candidates.size() > 3) candidates.resize(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (Candidate& c : candidates) {
+    const long before = c.search.evaluations;
+    RunNlopt(nlopt::LN_SBPLX, o.local_evaluations, o.local_xtol, c.search, c.search.best_u);
+    for (int r = 0; r < o.restarts; ++r)
+      RunNlopt(nlopt::LN_SBPLX, o.local_evaluations, o.local_xtol, c.search, {unit(rng), unit(rng)});
+    out.evaluations += c.search.evaluations - before;
+  }
+  const Candidate& best = *std::min_element(
+      candidates.begin(), candidates.end(),
+      [](const Candidate& x, const Candidate& y) { return x.search.best_value < y.search.best_value; });
+  out.gains = best.search.box.Gains(best.search.best_u.data(), best.n, sign);
+  const Score score = Evaluate(sets, out.gains);
+  out.spectral_abscissa = score.abscissa;
+  out.min_slow_damping = score.damping;
+  out.feasible = score.abscissa < 0.0 && score.damping >= b.min_damping;
+  out.modes = AnalyseModes(sets.front(), out.gains);
+  return out;
+}
+
+}  // namespace
+
+double DesignObjective(const std::vector<TunedLcParameters>& sets, const TunedLcGains& gains,
+                       double min_damping) {
+  return Penalised(Evaluate(sets, gains), min_damping);
+}
+
+GainDesignResult DesignGains(const std::vector<TunedLcParameters>& sets,
+                             const GainDesignOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  GainDesignResult result;
+  result.parameter_sets = sets.size();
+  nlopt::srand(options.seed);
+  std::mt19937_64 rng(options.seed);
+  for (int sign : options.signs) result.by_sign.push_back(DesignSign(sets, options, sign, rng));
+  for (size_t k = 1; k < result.by_sign.size(); ++k) {
+    const SignDesign& c = result.by_sign[k];
+    const SignDesign& b = result.by_sign[result.best];
+    if ((c.feasible && !b.feasible) ||
+        (c.feasible == b.feasible && c.spectral_abscissa < b.spectral_abscissa))
+      result.best = k;
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+nlohmann::json ToJson(const GainDesignResult& r) {
+  auto sign_json = [](const SignDesign& d) {
+    nlohmann::json j = ToJson(d.modes, d.gains);  // roots at the nominal parameters
+    j["nominal_spectral_abscissa"] = j["spectral_abscissa"];
+    j["spectral_abscissa"] = d.spectral_abscissa;  // worst over the parameter sets
+    j["worst_min_slow_damping"] = d.min_slow_damping;
+    j["feasible"] = d.feasible;
+    j["Kp"] = d.gains.Kp;
+    j["T"] = d.gains.T;
+    j["n"] = d.gains.n;
+    j["sign"] = d.sign;
+    j["evaluations"] = d.evaluations;
+    return j;
+  };
+  nlohmann::json j = sign_json(r.by_sign[r.best]);
+  j["by_sign"] = nlohmann::json::array();
+  for (const SignDesign& d : r.by_sign) j["by_sign"].push_back(sign_json(d));
+  j["parameter_sets"] = r.parameter_sets;
+  j["seconds"] = r.seconds;
+  return j;
+}
+
+}  // namespace maglev::design

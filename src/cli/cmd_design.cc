@@ -1,0 +1,136 @@
+// maglev design: NLopt search of the tuned-LC current-feedback gains (K_p, T, n).
+#include <CLI/CLI.hpp>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+
+#include "cli/commands.h"
+#include "common/errors.h"
+#include "design/gain_design.h"
+#include "design/verify.h"
+#include "io/atomic_file.h"
+#include "tuned_lc/model.h"
+
+namespace maglev::cli {
+namespace {
+
+struct DesignCliOptions {
+  std::string model;
+  std::string Kp, T, n;  // "LO:HI"
+  std::optional<double> min_damping, max_gain;
+  std::string sign;  // "-1", "1" or "both"; default the model file's
+  uint64_t seed = 1;
+  bool verify = false;
+  std::string json;
+};
+
+std::pair<double, double> ParseRange(const std::string& option, const std::string& text) {
+  const size_t colon = text.find(':');
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    size_t used = 0;
+    const double lo = std::stod(text.substr(0, colon), &used);
+    if (used != colon) throw std::invalid_argument("trailing");
+    const std::string hi_text = text.substr(colon + 1);
+    const double hi = std::stod(hi_text, &used);
+    if (used != hi_text.size()) throw std::invalid_argument("trailing");
+    if (!(lo <= hi)) throw InputError(option + ": need LO <= HI (got '" + text + "')");
+    return {lo, hi};
+  } catch (const std::logic_error&) {
+    throw InputError(option + ": expected LO:HI, got '" + text + "'");
+  }
+}
+
+void RunDesign(const DesignCliOptions& o) {
+  const TunedLcModel model = LoadTunedLcModel(o.model);
+  design::GainDesignOptions opt;
+  opt.bounds = model.design;
+  opt.seed = o.seed;
+  if (!o.Kp.empty()) std::tie(opt.bounds.Kp_min, opt.bounds.Kp_max) = ParseRange("--Kp", o.Kp);
+  if (!o.T.empty()) std::tie(opt.bounds.T_min, opt.bounds.T_max) = ParseRange("--T", o.T);
+  if (!o.n.empty()) {
+    const auto [lo, hi] = ParseRange("--n", o.n);
+    if (lo != std::floor(lo) || hi != std::floor(hi))
+      throw InputError("--n: bounds must be integers (got '" + o.n + "')");
+    opt.bounds.n_min = static_cast<int>(lo);
+    opt.bounds.n_max = static_cast<int>(hi);
+  }
+  if (o.min_damping) opt.bounds.min_damping = *o.min_damping;
+  if (o.max_gain) opt.bounds.max_gain = *o.max_gain;
+  if (o.sign.empty()) opt.signs = {model.gains.sign};
+  else if (o.sign == "both") opt.signs = {-1, 1};
+  else opt.signs = {std::stoi(o.sign)};
+  if (const std::string why = opt.Validate(); !why.empty()) throw InputError("design: " + why);
+
+  std::vector<TunedLcParameters> sets = {model.nominal};
+  for (const auto& s : model.robust_sets) sets.push_back(s.parameters);
+  const design::GainDesignResult result = design::DesignGains(sets, opt);
+
+  nlohmann::json j = design::ToJson(result);
+  j["model"] = o.model;
+  j["command"] = "design";
+  j["seed"] = o.seed;
+  j["nominal_gains"] = ToJson(AnalyseModes(model.nominal, model.gains), model.gains);
+  j["nominal_gains"]["Kp"] = model.gains.Kp;
+  j["nominal_gains"]["T"] = model.gains.T;
+  j["nominal_gains"]["n"] = model.gains.n;
+  j["nominal_gains"]["sign"] = model.gains.sign;
+  const design::SignDesign& best = result.by_sign[result.best];
+  std::optional<design::Verification> verification;
+  if (o.verify && result.feasible()) {
+    verification = design::VerifyGains(model.nominal, best.gains, TunedLcSimOptions{});
+    j["verify"] = design::ToJson(*verification);
+  }
+  WriteFileAtomically(o.json, j.dump(2) + "\n");
+
+  std::cout << std::setprecision(6);
+  for (const design::SignDesign& d : result.by_sign) {
+    std::cout << "sign " << std::showpos << d.sign << std::noshowpos << ": "
+              << (d.feasible ? "stabilising" : "NOT stabilising") << ", Kp = " << d.gains.Kp
+              << " V/A^2, T = " << d.gains.T << " s, n = " << d.gains.n
+              << ", spectral abscissa " << d.spectral_abscissa << " 1/s"
+              << (result.parameter_sets > 1 ? " (worst of " + std::to_string(result.parameter_sets) + " sets)" : "")
+              << "\n";
+  }
+  if (verification) {
+    std::cout << "verify: dominant pair predicted Re s = " << verification->predicted_rate
+              << " 1/s, measured " << verification->measured.rate << " 1/s in the nonlinear run\n";
+  }
+  std::cout << "design time " << result.seconds << " s; results in " << o.json << "\n";
+  if (!result.feasible()) {
+    const std::string what = best.spectral_abscissa < 0.0
+                                 ? "no gains within the bounds meet the minimum damping ratio " +
+                                       std::to_string(opt.bounds.min_damping) + " (worst slow-pair damping " +
+                                       std::to_string(best.min_slow_damping) + ")"
+                                 : "no gains within the bounds stabilise the model";
+    throw SolverError(what + "; best spectral abscissa " +
+                      std::to_string(best.spectral_abscissa) + " 1/s (sign " +
+                      std::to_string(best.sign) + ")");
+  }
+  if (verification && !verification->decays)
+    throw SolverError("the nonlinear run with the designed gains does not decay");
+}
+
+}  // namespace
+
+void RegisterDesign(CLI::App& app) {
+  auto o = std::make_shared<DesignCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "design", "Search tuned-LC feedback gains (K_p, T, n) that minimise the spectral abscissa");
+  cmd->add_option("--model", o->model, "tuned_lc model file (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--Kp", o->Kp, "K_p bounds LO:HI [V/A^2] (default [design] or 0:20)");
+  cmd->add_option("--T", o->T, "T bounds LO:HI [s] (default 1e-4:1)");
+  cmd->add_option("--n", o->n, "n bounds LO:HI, integers (default 2:20)");
+  cmd->add_option("--min-damping", o->min_damping, "minimum damping ratio of every slow pair")
+      ->check(CLI::Range(0.0, 0.999));
+  cmd->add_option("--max-gain", o->max_gain, "ceiling on K_p + n, the high-frequency gain [V/A^2]")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--sign", o->sign, "sign convention E = E_e + sign E_c: -1, 1 or both")
+      ->check(CLI::IsMember({"-1", "1", "both"}));
+  cmd->add_option("--seed", o->seed, "seed of the search (reproducible)");
+  cmd->add_flag("--verify", o->verify, "run the nonlinear simulation with the designed gains");
+  cmd->add_option("--json", o->json, "output JSON file (written atomically)")->required();
+  cmd->callback([o] { RunDesign(*o); });
+}
+
+}  // namespace maglev::cli

@@ -1,0 +1,194 @@
+// Reading and checking tuned-LC model files (format in docs/tuned_lc.md and design.md).
+#include <cmath>
+#include <sstream>
+
+#include "common/errors.h"
+#include "io/toml_reader.h"
+#include "tuned_lc/model.h"
+
+namespace maglev {
+
+TunedLcInductance TunedLcInductance::FromLocal(double L_e, double K_x, double K_2x, double x_e) {
+  TunedLcInductance l;
+  const double xk = -2.0 * K_x / K_2x;  // x_e + k2
+  l.k2 = xk - x_e;
+  l.k1 = -K_x * xk * xk;  // = -4 K_x^3 / K_2x^2
+  l.L_inf = L_e + K_x * xk;  // = L_e - 2 K_x^2 / K_2x
+  return l;
+}
+
+std::string TunedLcParameters::Check() const {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(C)) return "C: capacitance must be > 0";
+  if (!positive(R)) return "R: resistance must be > 0";
+  if (!positive(E)) return "E: supply amplitude must be > 0";
+  if (!positive(f)) return "f: frequency must be > 0";
+  if (!positive(x_e)) return "x_e: equilibrium gap must be > 0";
+  if (!positive(inductance.k1)) return "k1: must be > 0 (L must fall as the gap opens; K_x < 0)";
+  if (!positive(inductance.k2))
+    return "k2: must be > 0 (from L_e, K_x, K_2x: need -2 K_x / K_2x > x_e)";
+  if (!(inductance.L_inf >= 0.0))
+    return "L_inf: must be >= 0 (from L_e, K_x, K_2x: need L_e >= 2 K_x^2 / K_2x)";
+  if (!positive(m)) return "m: mass must be > 0";
+  if (restoring == TunedLcRestoring::kSpring && !positive(K_s)) return "K_s: must be > 0";
+  if (restoring == TunedLcRestoring::kGravity && !positive(g)) return "g: must be > 0";
+  return "";
+}
+
+namespace {
+
+// Fails at `key` of `section` with the reason from Check() ("key: reason").
+void FailCheck(const TomlSection& section, const std::string& problem) {
+  const size_t colon = problem.find(':');
+  section.Fail(problem.substr(0, colon), problem.substr(colon + 2));
+}
+
+// [inductance]: either L_inf, k1, k2 (with x_e) or L_e, K_x, K_2x at x_e.
+void ReadInductance(TomlSection& s, TunedLcParameters& p) {
+  p.x_e = s.Positive("x_e");
+  const bool global = s.Has("L_inf") || s.Has("k1") || s.Has("k2");
+  const bool local = s.Has("L_e") || s.Has("K_x") || s.Has("K_2x");
+  if (global && local) s.Fail(s.Has("L_e") ? "L_e" : "K_x",
+                              "give either L_inf, k1, k2 or L_e, K_x, K_2x, not both");
+  if (global) {
+    p.inductance.L_inf = s.Number("L_inf");
+    p.inductance.k1 = s.Positive("k1");
+    p.inductance.k2 = s.Positive("k2");
+    if (p.inductance.L_inf < 0.0) s.Fail("L_inf", "must be >= 0");
+    return;
+  }
+  const double L_e = s.Positive("L_e");
+  const double K_x = s.Number("K_x");
+  const double K_2x = s.Number("K_2x");
+  if (!(K_x < 0.0)) s.Fail("K_x", "must be < 0 (inductance falls as the gap opens)");
+  if (!(K_2x > 0.0)) s.Fail("K_2x", "must be > 0 for L(x) = L_inf + k1/(x + k2)");
+  p.inductance = TunedLcInductance::FromLocal(L_e, K_x, K_2x, p.x_e);
+  if (!(p.inductance.k2 > 0.0)) {
+    std::ostringstream os;
+    os << "implies k2 = -2 K_x/K_2x - x_e = " << p.inductance.k2 << " m; must be > 0";
+    s.Fail("K_2x", os.str());
+  }
+  if (p.inductance.L_inf < 0.0) {
+    std::ostringstream os;
+    os << "implies L_inf = L_e - 2 K_x^2/K_2x = " << p.inductance.L_inf << " H; must be >= 0";
+    s.Fail("K_2x", os.str());
+  }
+}
+
+// Gravity: the supply amplitude follows from F_e = m g (eqs 10-11), so E must not be given.
+double GravitySupply(const TunedLcParameters& p) {
+  const double w = 2.0 * M_PI * p.f;
+  const double rho = 1.0 / (p.C * w) - p.inductance.L(p.x_e) * w;
+  return std::sqrt(4.0 * p.m * p.g * (rho * rho + p.R * p.R) / -p.inductance.dL(p.x_e));
+}
+
+// Overrides of a robust set: any of the scalar parameter keys.
+TunedLcParameters ReadOverrides(TomlSection& s, const TunedLcParameters& nominal) {
+  TunedLcParameters p = nominal;
+  if (auto v = s.OptionalPositive("C")) p.C = *v;
+  if (auto v = s.OptionalPositive("R")) p.R = *v;
+  if (auto v = s.OptionalPositive("E")) p.E = *v;
+  if (auto v = s.OptionalPositive("f")) p.f = *v;
+  if (auto v = s.OptionalPositive("m")) p.m = *v;
+  if (auto v = s.OptionalPositive("K_s")) p.K_s = *v;
+  if (auto v = s.OptionalPositive("x_e")) p.x_e = *v;
+  // The inductance curve: scale factors keep the shape family (L_e, K_x, K_2x at the new x_e
+  // would need all three); multiply L(x) - L_inf by `k1_scale` and L_inf by `L_inf_scale`.
+  if (auto v = s.OptionalPositive("k1_scale")) p.inductance.k1 *= *v;
+  if (auto v = s.OptionalPositive("L_inf_scale")) p.inductance.L_inf *= *v;
+  if (p.restoring == TunedLcRestoring::kGravity) {
+    if (s.Has("E")) s.Fail("E", "is set by F_e = m g under gravity (eqs 10-11); remove it");
+    p.E = GravitySupply(p);
+  }
+  s.Finish();
+  if (const std::string problem = p.Check(); !problem.empty()) FailCheck(s, problem);
+  return p;
+}
+
+}  // namespace
+
+TunedLcModel LoadTunedLcModel(const std::string& path) {
+  TomlSection root = TomlSection::ParseFile(path);
+  const std::string system = root.String("system");
+  if (system != "tuned_lc")
+    root.Fail("system", "is \"" + system + "\"; this command needs a \"tuned_lc\" model");
+  TunedLcModel model;
+  model.file = path;
+  TunedLcParameters& p = model.nominal;
+
+  TomlSection mech = root.Section("mechanics");
+  p.m = mech.Positive("m");
+  const std::string restoring = mech.String("restoring");
+  if (restoring == "spring") {
+    p.restoring = TunedLcRestoring::kSpring;
+    p.K_s = mech.Positive("K_s");
+  } else if (restoring == "gravity") {
+    p.restoring = TunedLcRestoring::kGravity;
+    if (auto g = mech.OptionalPositive("g")) p.g = *g;
+  } else {
+    mech.Fail("restoring", "must be \"spring\" or \"gravity\" (got \"" + restoring + "\")");
+  }
+  mech.Finish();
+
+  TomlSection ind = root.Section("inductance");
+  ReadInductance(ind, p);
+  ind.Finish();
+
+  TomlSection circuit = root.Section("circuit");
+  p.C = circuit.Positive("C");
+  p.R = circuit.Positive("R");
+  p.f = circuit.Positive("f");
+  if (p.restoring == TunedLcRestoring::kSpring) {
+    p.E = circuit.Positive("E");
+  } else {
+    if (circuit.Has("E"))
+      circuit.Fail("E", "is set by F_e = m g under gravity (eqs 10-11); remove it");
+    p.E = GravitySupply(p);
+  }
+  circuit.Finish();
+  if (const std::string problem = p.Check(); !problem.empty()) FailCheck(circuit, problem);
+
+  TomlSection ctrl = root.Section("controller");
+  model.gains.Kp = ctrl.Number("Kp");
+  if (model.gains.Kp < 0.0) ctrl.Fail("Kp", "must be >= 0 (eq 14: K_p is a positive constant)");
+  model.gains.T = ctrl.Positive("T");
+  const int64_t n = ctrl.Integer("n");
+  if (n < 1 || n > 1000) ctrl.Fail("n", "must be an integer in [1, 1000] (the paper: n >= 2)");
+  model.gains.n = static_cast<int>(n);
+  const int64_t sign = ctrl.Integer("sign");
+  if (sign != -1 && sign != 1) ctrl.Fail("sign", "must be -1 or 1 (E = E_e + sign * E_c)");
+  model.gains.sign = static_cast<int>(sign);
+  ctrl.Finish();
+
+  if (auto d = root.OptionalSection("design")) {
+    TunedLcDesignBounds& b = model.design;
+    if (auto v = d->OptionalNumber("Kp_min")) b.Kp_min = *v;
+    if (auto v = d->OptionalNumber("Kp_max")) b.Kp_max = *v;
+    if (auto v = d->OptionalPositive("T_min")) b.T_min = *v;
+    if (auto v = d->OptionalPositive("T_max")) b.T_max = *v;
+    if (auto v = d->OptionalInteger("n_min")) b.n_min = static_cast<int>(*v);
+    if (auto v = d->OptionalInteger("n_max")) b.n_max = static_cast<int>(*v);
+    if (auto v = d->OptionalNumber("min_damping")) b.min_damping = *v;
+    b.max_gain = d->OptionalPositive("max_gain");
+    if (b.Kp_min < 0.0 || b.Kp_max < b.Kp_min) d->Fail("Kp_max", "need 0 <= Kp_min <= Kp_max");
+    if (b.T_max < b.T_min) d->Fail("T_max", "need T_min <= T_max");
+    if (b.n_min < 1 || b.n_max < b.n_min) d->Fail("n_max", "need 1 <= n_min <= n_max");
+    if (b.min_damping < 0.0 || b.min_damping >= 1.0)
+      d->Fail("min_damping", "must be in [0, 1)");
+    d->Finish();
+  }
+
+  if (auto robust = root.OptionalSection("robust")) {
+    TomlSection sets = robust->Section("sets");
+    for (int k = 1; sets.Has(std::to_string(k)); ++k) {
+      TomlSection set = sets.Section(std::to_string(k));
+      model.robust_sets.push_back({"robust.sets." + std::to_string(k), ReadOverrides(set, p)});
+    }
+    sets.Finish();  // a gap in the numbering (1, 2, 4) leaves "4" unread: reported here
+    robust->Finish();
+  }
+  root.Finish();
+  return model;
+}
+
+}  // namespace maglev

@@ -1,0 +1,161 @@
+#include "tuned_lc/simulation.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <complex>
+
+#include "common/errors.h"
+#include "sim/ode_integrator.h"
+#include "tuned_lc/polynomial.h"
+#include "tuned_lc/static_state.h"
+
+namespace maglev {
+
+std::string TunedLcSimOptions::Validate() const {
+  if (!(duration > 0.0)) return "duration must be > 0";
+  if (!std::isfinite(initial_gap_offset)) return "initial gap offset must be finite";
+  if (samples_per_period < 1) return "samples per period must be >= 1";
+  if (!(rtol > 0.0 && rtol < 1e-3)) return "rtol must be in (0, 1e-3)";
+  return "";
+}
+
+TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<TunedLcGains>& gains,
+                             const TunedLcSimOptions& opt) {
+  if (const std::string why = opt.Validate(); !why.empty())
+    throw InputError("tuned-LC simulation: " + why);
+  const TunedLcStatic st = ComputeTunedLcStatic(p);
+  const double w = st.omega;
+  const double H_e = st.A_e * st.A_e + st.B_e * st.B_e;
+  const bool spring = p.restoring == TunedLcRestoring::kSpring;
+  const size_t n = gains ? 5 : 4;
+
+  auto demodulate = [&](const double* y, double i) { return i * i + w * y[0] * w * y[0] - H_e; };
+  auto supply = [&](const double* y, double i) {
+    double E = p.E;
+    if (gains) {
+      const double H = demodulate(y, i);
+      E += gains->sign * ((gains->Kp + gains->n) * H + (1.0 - gains->n) * y[4]);
+    }
+    return E;
+  };
+  OdeIntegrator::Problem problem;
+  problem.num_states = n;
+  problem.rhs = [&](double t, const double* y, double* yd) {
+    const double x = y[2];
+    const double i = y[1] / p.inductance.L(x);
+    // Eq 1: d(L i)/dt = E sin(wt) - R i - q/C.
+    yd[0] = i;
+    yd[1] = supply(y, i) * std::sin(w * t) - p.R * i - y[0] / p.C;
+    yd[2] = y[3];
+    // Force along +x (opening the gap) is (1/2) i^2 dL/dx < 0: attraction.
+    const double magnetic = 0.5 * i * i * p.inductance.dL(x);
+    yd[3] = spring ? (p.K_s * (st.x_0 - x) + magnetic) / p.m : p.g + magnetic / p.m;
+    if (gains) yd[4] = (demodulate(y, i) - y[4]) / gains->T;
+  };
+  OdeOptions options;
+  options.method = OdeMethod::kAdams;
+  options.rtol = opt.rtol;
+  // Absolute tolerances near 1e-10 of each state's scale.
+  options.atol = {1e-10 * st.A_e / w, 1e-10 * st.L_e * st.A_e, 1e-10 * p.x_e, 1e-10 * p.x_e * w};
+  if (gains) options.atol.push_back(1e-10 * H_e);
+  options.max_step = 1.0 / (20.0 * p.f);
+  OdeIntegrator integrator(std::move(problem), options);
+
+  std::vector<double> y(n, 0.0);
+  y[2] = p.x_e + opt.initial_gap_offset;
+  y[0] = -st.A_e / w;                     // omega q = B sin - A cos at t = 0
+  y[1] = p.inductance.L(y[2]) * st.B_e;   // i(0) = B_e
+  integrator.Reset(0.0, y.data());
+
+  TunedLcTrace trace;
+  const double dt = 1.0 / (p.f * opt.samples_per_period);
+  const long samples = static_cast<long>(std::floor(opt.duration / dt + 1e-9));
+  auto record = [&](double t) {
+    const double i = y[1] / p.inductance.L(y[2]);
+    trace.t.push_back(t);
+    trace.x.push_back(y[2]);
+    trace.i.push_back(i);
+    trace.e.push_back(supply(y.data(), i) * std::sin(w * t));
+    trace.H.push_back(demodulate(y.data(), i));
+  };
+  record(0.0);
+  double t = 0.0;
+  for (long k = 1; k <= samples; ++k) {
+    integrator.AdvanceTo(static_cast<double>(k) * dt, &t, y.data());
+    if (!(y[2] > 0.0)) {
+      throw SolverError("tuned-LC simulation: the body reached the magnet (gap <= 0) at t = " +
+                        std::to_string(t) + " s");
+    }
+    record(t);
+  }
+  return trace;
+}
+
+MeasuredOscillation MeasureOscillation(const TunedLcTrace& trace, double x_e, double skip,
+                                       int pairs) {
+  std::vector<double> y;
+  double dt = 0.0;
+  for (size_t k = 0; k < trace.t.size(); ++k) {
+    if (trace.t[k] < skip) continue;
+    if (y.size() == 1) dt = trace.t[k] - trace.t[k - 1];
+    y.push_back(trace.x[k] - x_e);
+  }
+  const int order = 2 * pairs;
+  MeasuredOscillation out;
+  if (y.size() < static_cast<size_t>(4 * order + 4))
+    throw SolverError("too few samples to measure the oscillation");
+  double scale = 0.0;  // rescale to O(1) for the least-squares fits
+  for (double v : y) scale = std::max(scale, std::abs(v));
+  if (!(scale > 0.0)) return out;
+  for (double& v : y) v /= scale;
+  const long rows = static_cast<long>(y.size()) - order;
+  Eigen::MatrixXd M(rows, order + 1);
+  Eigen::VectorXd rhs(rows);
+  for (long k = 0; k < rows; ++k) {
+    for (int j = 1; j <= order; ++j) M(k, j - 1) = y[k + order - j];
+    M(k, order) = 1.0;
+    rhs(k) = y[k + order];
+  }
+  const Eigen::VectorXd c = M.colPivHouseholderQr().solve(rhs);
+  out.fit_rms = (M * c - rhs).norm() / rhs.norm();
+  Polynomial characteristic(order + 1, 0.0);  // ascending: z^order - sum c_j z^(order-j)
+  characteristic[order] = 1.0;
+  for (int j = 1; j <= order; ++j) characteristic[order - j] = -c(j - 1);
+  std::vector<std::complex<double>> z;
+  for (const auto& r : PolynomialRoots(characteristic))
+    if (r.imag() > 0.0) z.push_back(r);  // one member of each complex pair
+  if (z.empty()) return out;
+  // Amplitudes: y_k = sum_pairs (a Re z^k + b Im z^k) + constant.
+  const long n = static_cast<long>(y.size());
+  Eigen::MatrixXd V(n, 2 * static_cast<long>(z.size()) + 1);
+  for (long k = 0; k < n; ++k) {
+    for (size_t p = 0; p < z.size(); ++p) {
+      const std::complex<double> zk = std::pow(z[p], static_cast<double>(k));
+      V(k, 2 * static_cast<long>(p)) = zk.real();
+      V(k, 2 * static_cast<long>(p) + 1) = zk.imag();
+    }
+    V(k, V.cols() - 1) = 1.0;
+  }
+  const Eigen::VectorXd a =
+      V.colPivHouseholderQr().solve(Eigen::Map<const Eigen::VectorXd>(y.data(), n));
+  std::vector<double> amplitude(z.size());
+  double largest = 0.0;
+  for (size_t p = 0; p < z.size(); ++p) {
+    // Amplitude at the first sample of the window, the pair's largest if it decays.
+    amplitude[p] = std::hypot(a(2 * static_cast<long>(p)), a(2 * static_cast<long>(p) + 1));
+    largest = std::max(largest, amplitude[p]);
+  }
+  out.rate = -HUGE_VAL;
+  for (size_t p = 0; p < z.size(); ++p) {
+    if (amplitude[p] < 0.05 * largest) continue;
+    const std::complex<double> s = std::log(z[p]) / dt;
+    if (s.real() > out.rate) {
+      out.rate = s.real();
+      out.omega = s.imag();
+      out.oscillatory = true;
+    }
+  }
+  return out;
+}
+
+}  // namespace maglev

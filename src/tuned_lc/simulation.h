@@ -1,0 +1,56 @@
+// Nonlinear time-domain simulation of the tuned-LC suspension: the full circuit (eq 1) at the
+// supply frequency, L(x) of eq 5, the instantaneous force (1/2) i^2 dL/dx, the body under the
+// leaf spring or gravity, and the current-feedback law with an amplitude demodulator.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tuned_lc/model.h"
+
+namespace maglev {
+
+struct TunedLcSimOptions {
+  double duration = 0.4;             // [s]
+  double initial_gap_offset = 1e-6;  // x(0) - x_e [m]; small, so the run stays linear
+  int samples_per_period = 1;        // output samples per supply period, at fixed phase
+  double rtol = 1e-10;               // CVODE relative tolerance
+  std::string Validate() const;      // empty if usable
+};
+
+// Samples at t_k = k / (f samples_per_period).
+struct TunedLcTrace {
+  std::vector<double> t;  // [s]
+  std::vector<double> x;  // gap [m]
+  std::vector<double> i;  // coil current [A]
+  std::vector<double> e;  // supply voltage E(t) sin(wt) [V]
+  std::vector<double> H;  // demodulated feedback signal [A^2]
+};
+
+// States (q, lambda = L(x) i, x, dx/dt [, z]): capacitor charge [C], flux linkage [Wb], gap,
+// velocity, lead-filter state [A^2]. The circuit starts on its equilibrium orbit
+// (i = B_e, omega q = -A_e at t = 0) with the gap offset by `initial_gap_offset`.
+// Demodulator: H = i^2 + (omega q)^2 - (A_e^2 + B_e^2), the squared amplitude from the coil
+// current and the capacitor voltage q/C (scaled by omega C), which is the quadrature of i;
+// it is exact, with no lag and no ripple, for a steady sinusoid (docs/tuned_lc.md section 7).
+TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<TunedLcGains>& gains,
+                             const TunedLcSimOptions& options);
+
+// The oscillation of y(t) = x(t) - x_e: a Prony (linear-prediction) fit of `pairs` damped
+// sinusoids plus a constant, y_k = sum_j c_j y_{k-j} + c_0 (j = 1..2 pairs), by least squares on
+// the samples with t >= skip; the roots z of z^2p - sum c_j z^(2p-j) give s = ln(z) / dt. The
+// amplitude of each pair follows from a second least-squares fit; the reported pair is the one
+// with the largest real part among those carrying >= 5 % of the largest amplitude (a mode the
+// fit invents for rounding noise carries almost none). Two pairs are needed because designed
+// gains often leave two body/envelope pairs with nearly equal real parts.
+struct MeasuredOscillation {
+  bool oscillatory = false;  // a complex pair was found
+  double rate = 0.0;         // Re s [1/s]: > 0 growth, < 0 decay
+  double omega = 0.0;        // Im s [rad/s]
+  double fit_rms = 0.0;      // rms residual of the fit relative to the rms of y
+};
+MeasuredOscillation MeasureOscillation(const TunedLcTrace& trace, double x_e, double skip,
+                                       int pairs = 2);
+
+}  // namespace maglev

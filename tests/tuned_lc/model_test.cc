@@ -1,0 +1,114 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "common/errors.h"
+#include "tests/tuned_lc/test_util.h"
+#include "tuned_lc/static_state.h"
+
+namespace maglev {
+namespace {
+
+TEST(TunedLcStatic, TableOneCurrents) {
+  const TunedLcStatic s = ComputeTunedLcStatic(testing::JinHiguchi().nominal);
+  // Table I prints A_e = 2.23 A and B_e = -0.889 A (3 significant digits); eq 9 from the
+  // table's C, R, E, f, L_e gives 2.2299 and -0.8903: agreement to the printed rounding
+  // (half a unit in the last digit: 0.005 A and 0.0005 A, with B_e allowed 0.0015 A since
+  // -0.8903 rounds to -0.890, not -0.889: Table I is off by one in its last digit).
+  EXPECT_NEAR(s.A_e, 2.23, 0.005);
+  EXPECT_NEAR(s.B_e, -0.889, 0.0015);
+  // rho = 1/(C w) - L_e w < 0: the circuit is tuned above resonance (L_e > 1/(C w^2)),
+  // which is what makes the suspension statically stable (section 2).
+  EXPECT_LT(s.rho, 0.0);
+  // Eq 10 by hand: F_e = 5.75/4 * (2.2299^2 + 0.8903^2) = 8.287 N (to 1e-3 N, the hand
+  // computation's rounding).
+  EXPECT_NEAR(s.F_e, 8.287, 1e-3);
+}
+
+TEST(TunedLcModel, LocalInductanceConversionRoundTrips) {
+  const TunedLcModel m = testing::JinHiguchi();
+  const TunedLcInductance& l = m.nominal.inductance;
+  // FromLocal inverts L, dL/dx, d2L/dx2 at x_e; the round trip is exact up to rounding (1e-12
+  // relative, a few ulps through three divisions).
+  EXPECT_NEAR(l.L(1.4e-3), 19.2e-3, 1e-12 * 19.2e-3);
+  EXPECT_NEAR(l.dL(1.4e-3), -5.75, 1e-12 * 5.75);
+  EXPECT_NEAR(l.d2L(1.4e-3), 5000.0, 1e-12 * 5000.0);
+  // k2 = -2 K_x/K_2x - x_e = 2.3 mm - 1.4 mm = 0.9 mm (hand computation).
+  EXPECT_NEAR(l.k2, 0.9e-3, 1e-15);
+}
+
+// Writes `text` to a fresh file and returns the InputError message of loading it.
+std::string LoadError(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("maglev_lc_" + name + ".toml");
+  std::ofstream(path) << text;
+  try {
+    LoadTunedLcModel(path.string());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+const char* kValid = R"(system = "tuned_lc"
+[circuit]
+C = 9.54e-6
+R = 16.4
+E = 42.4
+f = 400.0
+[inductance]
+L_e = 19.2e-3
+K_x = -5.75
+K_2x = 5000.0
+x_e = 1.4e-3
+[mechanics]
+m = 1.07
+restoring = "spring"
+K_s = 13435.0
+[controller]
+Kp = 0.94
+T = 0.01
+n = 5
+sign = -1
+)";
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  text.replace(text.find(from), from.size(), to);
+  return text;
+}
+
+TEST(TunedLcModel, BadInputNamesKeyAndReason) {
+  // The valid text loads (so each failure below is caused by its one edit).
+  EXPECT_EQ(LoadError("valid", kValid), "no error");
+  // Each message must name the key and say why (design.md, "File formats").
+  EXPECT_NE(LoadError("negR", Replace(kValid, "R = 16.4", "R = -16.4")).find("circuit.R"),
+            std::string::npos);
+  EXPECT_NE(LoadError("unknown", Replace(kValid, "f = 400.0", "f = 400.0\nfoo = 1")).find("unknown key"),
+            std::string::npos);
+  EXPECT_NE(LoadError("Kx", Replace(kValid, "K_x = -5.75", "K_x = 5.75")).find("must be < 0"),
+            std::string::npos);
+  // K_2x so large that -2 K_x/K_2x < x_e: k2 would be negative.
+  EXPECT_NE(LoadError("k2", Replace(kValid, "K_2x = 5000.0", "K_2x = 50000.0")).find("k2"),
+            std::string::npos);
+  EXPECT_NE(LoadError("sign", Replace(kValid, "sign = -1", "sign = 2")).find("controller.sign"),
+            std::string::npos);
+  EXPECT_NE(LoadError("system", Replace(kValid, "tuned_lc", "thomson_ring")).find("tuned_lc"),
+            std::string::npos);
+  EXPECT_NE(LoadError("missing", Replace(kValid, "m = 1.07\n", "")).find("mechanics.m"),
+            std::string::npos);
+}
+
+TEST(TunedLcModel, RobustSetsOverrideNominal) {
+  const std::string text = std::string(kValid) + "[robust.sets.1]\nm = 1.2\n[robust.sets.2]\nC = 9.4e-6\n";
+  const auto path = std::filesystem::temp_directory_path() / "maglev_lc_robust.toml";
+  std::ofstream(path) << text;
+  const TunedLcModel m = LoadTunedLcModel(path.string());
+  ASSERT_EQ(m.robust_sets.size(), 2u);  // two tables given
+  EXPECT_EQ(m.robust_sets[0].parameters.m, 1.2);      // overridden exactly as written
+  EXPECT_EQ(m.robust_sets[0].parameters.C, 9.54e-6);  // others inherited
+  EXPECT_EQ(m.robust_sets[1].parameters.C, 9.4e-6);
+}
+
+}  // namespace
+}  // namespace maglev
