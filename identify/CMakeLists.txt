@@ -4,3 +4,7 @@ add_library(maglev_identify STATIC)
 add_library(maglev::identify ALIAS maglev_identify)
 target_include_directories(maglev_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(maglev_identify PUBLIC maglev::core PRIVATE maglev_warnings Ceres::ceres)
+target_sources(maglev_identify PRIVATE
+  fit_report.cc uncertainty.cc curve_fits.cc
+  ring_traces.cc ring_sensitivity.cc ring_identification.cc measurement_noise.cc
+  signal_smoothing.cc)

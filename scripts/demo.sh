@@ -1,20 +1,57 @@
 #!/usr/bin/env bash
-# The main job on the bundled data: installs what is missing, builds, then runs maglev on the
-# Table 1 jumping ring of Maximov et al. (2020). Results go to out/ (or $MAGLEV_OUT).
+# The main job on the bundled data: installs what is missing, builds, then
+#   1. identifies the jumping ring's parameters from its two bundled switch-on traces,
+#   2. fits the semi-empirical M(z) (eq 50/52) to the bundled equilibrium heights,
+#   3. designs the tuned-LC rig's feedback gains (both sign conventions, nonlinear check),
+#   4. writes one HTML report of everything and checks it against the stored baselines.
+# The jobs per dataset are those of reports/baselines/pipelines.sh (shared with the tests).
+# Results go to out/ (or $MAGLEV_OUT).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+echo "[1/5] checking the Debian packages"
 bash "$root/scripts/setup.sh"
+echo "[2/5] building"
 bash "$root/scripts/build.sh"
 maglev="${MAGLEV_BUILD_DIR:-$root/build}/src/cli/maglev"
 out="${MAGLEV_OUT:-$root/out}"
 mkdir -p "$out"
-ring="$root/datasets/thomson_ring/maximov2020.toml"
+pipelines="$root/reports/baselines/pipelines.sh"
+cd "$root"  # the results record input paths relative to the repository root
 
-echo "== Equilibrium heights of the Table 1 ring (perturbation eq 44 and exact periodic) =="
-"$maglev" equilibrium --model "$ring" --V-rms 120 150 180 --json "$out/equilibrium.json"
-"$maglev" equilibrium --model "$ring" --V-rms 120 150 180
+echo "[3/5] running the jobs on the bundled datasets"
+all=()
+for dataset in $(bash "$pipelines" --list); do
+  echo "      $dataset"
+  mkdir -p "$out/$dataset"
+  bash "$pipelines" "$maglev" "$dataset" "$out/$dataset" > "$out/$dataset/results.txt"
+  mapfile -t results < "$out/$dataset/results.txt"
+  all+=("${results[@]}")
+done
 echo
-echo "== Switch-on transient at 120 V, 2.5 s =="
-"$maglev" simulate --model "$ring" --V-rms 120 --duration 2.5 --out "$out/switch_on_120V.csv"
+echo "== Ring parameters identified from the switch-on traces (maglev identify) =="
+excerpt() { awk '/^parameters:/{p=1} /^(channels|note):/{p=0} p' "$1"; }
+excerpt "$out/thomson_ring_maximov2020/identify.log"
+echo "== Semi-empirical fit of the equilibrium heights (maglev fit semi-empirical) =="
+excerpt "$out/thomson_ring_maximov2020/semi_empirical.log"
+echo "== Tuned-LC gain design (maglev design --sign both --verify) =="
+cat "$out/tuned_lc_jin_higuchi1996/design.log"
 echo
-echo "Results are in $out/"
+
+echo "[4/5] writing the report"
+"$maglev" report --results "${all[@]}" --out "$out/report.html" --title "maglev demo: bundled datasets"
+
+echo "[5/5] regression check against reports/baselines/"
+status=0
+for dataset in $(bash "$pipelines" --list); do
+  mapfile -t results < "$out/$dataset/results.txt"
+  if "$maglev" report --no-progress --results "${results[@]}" --out "$out/$dataset/regression.html" \
+       --baseline "$root/reports/baselines/$dataset.json" > "$out/$dataset/regression.txt" 2>&1; then
+    echo "      $dataset: $(tail -n 1 "$out/$dataset/regression.txt")"
+  else
+    status=1
+    echo "      $dataset: REGRESSION (verdict table in $out/$dataset/regression.txt)"
+  fi
+done
+echo
+echo "Report: $out/report.html"
+exit $status

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages maglev needs, only those that are missing. Idempotent.
+# `setup.sh --tests` adds what only the test suite needs (headless Chromium for the report
+# render test).
 set -euo pipefail
 
 packages=(
@@ -7,7 +9,12 @@ packages=(
   libceres-dev libnlopt-cxx-dev libeigen3-dev libboost-dev libsundials-dev libcli11-dev
   libtomlplusplus-dev nlohmann-json3-dev libgtest-dev
   python3 python3-numpy python3-scipy   # peer baselines in bench/
+  gnuplot-nox                           # maglev report draws its plots with gnuplot
+  zlib1g-dev                            # PNG decoding in the report render test
 )
+if [ "${1:-}" = "--tests" ]; then
+  packages+=(chromium)                  # the report render test (headless Chromium)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -6,7 +6,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=${1:-${MAGLEV_BUILD_DIR:-$root/build}}
 model=$root/datasets/tuned_lc/jin_higuchi1996.toml
-cmake --build "$build" --target bench_design -j2 >/dev/null
+MAGLEV_BUILD_DIR="$build" bash "$root/scripts/build.sh" --target bench_design
 m=$("$build/bench/design/bench_design" "$model")
 s=$(/usr/bin/python3 "$here/scipy_de.py" "$model")
 /usr/bin/python3 - "$m" "$s" <<'PY'

@@ -2,10 +2,12 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "cli/commands.h"
 #include "common/errors.h"
 #include "common/progress.h"
+#include "identify/measurement_noise.h"
 #include "io/csv.h"
 #include "ring/ring_model.h"
 #include "ring/ring_simulation.h"
@@ -23,6 +25,11 @@ struct SimulateOptions {
   std::string method = "adams";
   std::string out;
   std::string supply_trace;
+  // Synthetic measurement (identify/measurement_noise.h): noise sd per channel, its seed,
+  // the camera rate of z, and the columns written.
+  std::string noise, channels;
+  uint64_t seed = 1;
+  double z_rate = 0.0;
 };
 
 void RunSimulate(const SimulateOptions& o) {
@@ -40,11 +47,28 @@ void RunSimulate(const SimulateOptions& o) {
   sim.ode.method = o.method == "bdf" ? OdeMethod::kBdf : OdeMethod::kAdams;
   Progress progress("simulate");
   const RingSimulationResult r = SimulateRing(model, sim, &progress);
-  if (!o.out.empty()) {
+  const bool measured = !o.noise.empty() || !o.channels.empty() || o.z_rate > 0.0;
+  if (!o.out.empty() && !measured) {
     const RingTrace& t = r.trace;
     WriteCsv(o.out, {"t", "v", "i1", "i2", "z", "zdot"}, {t.t, t.v, t.i1, t.i2, t.z, t.zdot},
              {"maglev simulate --model " + o.model + " (V_rms = " + std::to_string(model.supply.V_rms) +
               " V, rtol = " + std::to_string(o.rtol) + ")"});
+  }
+  if (!o.out.empty() && measured) {
+    identify::MeasurementOptions mo;
+    if (!o.noise.empty()) mo.noise = identify::ParseChannelValues(o.noise, "--noise");
+    mo.seed = o.seed;
+    mo.z_rate = o.z_rate;
+    std::stringstream ss(o.channels);
+    for (std::string c; std::getline(ss, c, ',');)
+      if (!c.empty()) mo.channels.push_back(c);
+    const identify::MeasuredColumns m = identify::Measure(r.trace, mo);
+    WriteCsv(o.out, m.names, m.columns,
+             {"maglev simulate --model " + o.model + " (V_rms = " + std::to_string(model.supply.V_rms) +
+                  " V, rtol = " + std::to_string(o.rtol) + ")",
+              "synthetic measurement: --noise " + (o.noise.empty() ? std::string("none") : o.noise) +
+                  " --seed " + std::to_string(o.seed) + " --z-rate " + std::to_string(o.z_rate) +
+                  " Hz (empty cell = not sampled)"});
   }
   std::cout << "model " << o.model << ", V_rms = " << model.supply.V_rms << " V, f = "
             << model.supply.f << " Hz, M(z) " << MzKindName(model.mutual_inductance.kind) << "\n"
@@ -82,6 +106,15 @@ void RegisterSimulate(CLI::App& app) {
                   "Drive the coil with the measured voltage of a trace CSV (columns t, v; linear\n"
                   "interpolation) instead of the model's sinusoid; --duration must not exceed it")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--noise", o->noise,
+                  "add seeded Gaussian noise to the written trace, sd per channel, e.g.\n"
+                  "i1=0.05,v=0.2,z=0.001 (V, A, m, m/s)");
+  cmd->add_option("--seed", o->seed, "seed of --noise (std::mt19937_64)")->capture_default_str();
+  cmd->add_option("--z-rate", o->z_rate,
+                  "camera frame rate of z and zdot, Hz (e.g. 120): other rows are left empty")
+      ->check(CLI::Range(0.0, 1e7));
+  cmd->add_option("--channels", o->channels,
+                  "columns to write besides t, e.g. v,i1,z (default: v,i1,i2,z,zdot)");
   cmd->add_option("--out", o->out, "Write the trace as CSV with columns t,v,i1,i2,z,zdot (s, V, A, A, m, m/s)");
   cmd->callback([o] { RunSimulate(*o); });
 }

@@ -12,5 +12,9 @@ void RegisterSimulate(CLI::App& app);
 void RegisterEquilibrium(CLI::App& app);
 void RegisterRoots(CLI::App& app);
 void RegisterDesign(CLI::App& app);
+void RegisterInductance(CLI::App& app);
+void RegisterFit(CLI::App& app);
+void RegisterIdentify(CLI::App& app);
+void RegisterReport(CLI::App& app);
 
 }  // namespace maglev::cli

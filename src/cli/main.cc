@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
   maglev::cli::RegisterEquilibrium(app);
   maglev::cli::RegisterRoots(app);
   maglev::cli::RegisterDesign(app);
+  maglev::cli::RegisterInductance(app);
+  maglev::cli::RegisterFit(app);
+  maglev::cli::RegisterIdentify(app);
+  maglev::cli::RegisterReport(app);
 
   try {
     app.parse(argc, argv);

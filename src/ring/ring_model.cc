@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "inductance/geometry.h"
+#include "inductance/geometry_curve.h"
 #include "io/csv.h"
 #include "io/toml_reader.h"
 
@@ -15,8 +17,28 @@ double Waveform::Evaluate(double time) const {
   if (it == t.begin()) return v.front();
   if (it == t.end()) return v.back();
   const size_t i = static_cast<size_t>(it - t.begin());
-  const double s = (time - t[i - 1]) / (t[i] - t[i - 1]);
-  return v[i - 1] + s * (v[i] - v[i - 1]);
+  const double h = t[i] - t[i - 1];
+  const double s = (time - t[i - 1]) / h;
+  if (curvature.empty()) return v[i - 1] + s * (v[i] - v[i - 1]);
+  const double a = 1.0 - s;
+  return a * v[i - 1] + s * v[i] +
+         ((a * a * a - a) * curvature[i - 1] + (s * s * s - s) * curvature[i]) * h * h / 6.0;
+}
+
+void Waveform::FitCubicSpline() {
+  // Natural spline: tridiagonal system for the second derivatives (Thomas algorithm).
+  const size_t n = t.size();
+  curvature.assign(n, 0.0);
+  if (n < 3) return;
+  std::vector<double> c(n, 0.0), d(n, 0.0);
+  for (size_t k = 1; k + 1 < n; ++k) {
+    const double h0 = t[k] - t[k - 1], h1 = t[k + 1] - t[k];
+    const double rhs = 6.0 * ((v[k + 1] - v[k]) / h1 - (v[k] - v[k - 1]) / h0);
+    const double diag = 2.0 * (h0 + h1) - h0 * c[k - 1];
+    c[k] = h1 / diag;
+    d[k] = (rhs - h0 * d[k - 1]) / diag;
+  }
+  for (size_t k = n - 2; k >= 1; --k) curvature[k] = d[k] - c[k] * curvature[k + 1];
 }
 
 double Supply::Voltage(double t) const {
@@ -37,6 +59,16 @@ std::shared_ptr<const MzCurve> LoadTableCurve(const std::string& path) {
                        ": column 'M' must be given and > 0");
   }
   return std::make_shared<const MzCurve>(MzCurve::Monotone(table.columns[zc], table.columns[mc]));
+}
+
+// model = "geometry": M(z) from eqs 9 + 11 (src/inductance) on z = 0 ... 0.5 m in 1 mm steps
+// at 1e-9 relative, cached as a cubic Hermite curve with the exact slopes (interpolation
+// error ~ h^4 M''''/384 < 1e-9 relative for decay rates below ~25 /m).
+std::shared_ptr<const MzCurve> LoadGeometryCurve(const std::string& path) {
+  std::vector<double> z;
+  for (int i = 0; i <= 500; ++i) z.push_back(1e-3 * i);
+  const GeometryCurve c = ComputeGeometryCurve(LoadGeometry(path), z);
+  return std::make_shared<const MzCurve>(MzCurve::Hermite(c.z, c.M, c.dM_dz));
 }
 
 MzModel ReadMutualInductance(TomlSection& s, RingParameters<double>& p) {
@@ -62,8 +94,17 @@ MzModel ReadMutualInductance(TomlSection& s, RingParameters<double>& p) {
       s.Fail("curve", e.what());
     }
     mz.source = file;
+  } else if (kind == "geometry") {
+    mz.kind = MzKind::kGeometry;
+    const std::string file = s.ResolvePath(s.String("geometry"));
+    try {
+      mz.curve = LoadGeometryCurve(file);
+    } catch (const InputError& e) {
+      s.Fail("geometry", e.what());
+    }
+    mz.source = file;
   } else {
-    s.Fail("model", "must be exponential, semi_empirical or table (got \"" + kind + "\")");
+    s.Fail("model", "must be exponential, semi_empirical, table or geometry (got \"" + kind + "\")");
   }
   return mz;
 }

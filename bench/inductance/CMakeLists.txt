@@ -1,0 +1,2 @@
+add_executable(inductance_bench bench_inductance.cc)
+target_link_libraries(inductance_bench PRIVATE maglev::core maglev_warnings)

@@ -1,0 +1,92 @@
+// The result of every fit in maglev::identify (curve fits and trace identification): fitted
+// parameters with standard errors, the correlation matrix, statistics per channel, the
+// termination reason and identifiability warnings; written as the results JSON of design.md.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+
+namespace maglev::identify {
+
+struct FitParameter {
+  std::string name;  // the paper's symbol: "R1", "alpha1", "gamma", "L_inf", ...
+  std::string unit;  // SI unit, e.g. "Ohm"
+  double value = 0.0;
+  double start = 0.0;                 // the value the fit started from
+  std::optional<double> std_error;    // absent when fixed or not identifiable
+  bool fixed = false;
+  bool identifiable = true;           // false: the data do not determine it (no std_error)
+};
+
+// Fit statistics of one measured channel (or one curve), in the channel's own unit.
+struct ChannelStatistics {
+  std::string source;   // trace or curve file
+  std::string channel;  // "i1", "z", "M", ...
+  std::string unit;
+  size_t samples = 0;
+  double sigma = 0.0;             // noise level used as weight (same unit)
+  bool sigma_estimated = false;   // estimated from the data rather than given
+  double rms_residual = 0.0;      // sqrt(mean((model − data)²))
+  double chi2_per_sample = 0.0;   // mean(((model − data)/sigma)²)
+  double relative_l2 = 0.0;       // sqrt(Σ(model − data)² / Σ data²)
+};
+
+struct IdentifiabilityWarning {
+  std::string kind;                     // no_effect | rank_deficient | correlated | poorly_determined
+  std::vector<std::string> parameters;  // the parameters involved
+  std::string message;                  // what the data cannot determine
+  std::string remedy;                   // which measurement or fixed value would resolve it
+};
+
+// A quantity derived from the fitted parameters (e.g. L_e, K_x at x_e), with its standard
+// error by the delta method when the parameters it depends on are identifiable.
+struct DerivedQuantity {
+  std::string name, unit;
+  double value = 0.0;
+  std::optional<double> std_error;
+};
+
+struct InputFile {
+  std::string path;
+  std::string fnv1a64;  // FNV-1a 64-bit hash of the file's bytes, 16 hex digits
+};
+
+// Pessimistic defaults in the manner of ceres::Solver::Summary: a report that was never
+// filled in says so.
+struct FitReport {
+  std::string command;                   // the command line that produced it
+  std::vector<InputFile> inputs;
+  bool converged = false;
+  std::string termination = "FAILURE";   // CONVERGENCE | NO_CONVERGENCE | FAILURE
+  std::string message = "the fit was not run";
+  int iterations = 0;
+  double initial_cost = 0.0, final_cost = 0.0;  // ½ Σ (weighted residual)²
+  size_t residuals = 0;                         // number of residuals
+  double residual_variance = 0.0;               // 2 cost / (residuals − free parameters)
+  double seconds = 0.0;                         // wall time of the fit
+  std::vector<FitParameter> parameters;         // free ones first, in fit order
+  std::vector<std::string> correlation_names;   // the free parameters
+  Eigen::MatrixXd correlation;                  // NaN where not identifiable
+  std::vector<ChannelStatistics> channels;
+  std::vector<DerivedQuantity> derived;
+  std::vector<IdentifiabilityWarning> identifiability;
+  std::vector<std::string> notes;  // e.g. estimated noise levels, ignored columns
+
+  const FitParameter& Parameter(const std::string& name) const;  // std::out_of_range if absent
+  const DerivedQuantity& Derived(const std::string& name) const;  // std::out_of_range if absent
+  // A multi-line human-readable summary (parameters ± std errors, statistics, warnings).
+  std::string Summary() const;
+};
+
+// The results JSON (design.md): command, version, inputs, parameters {value, std_error,
+// unit, fixed, identifiable}, correlation, statistics, termination, identifiability.
+nlohmann::json ToJson(const FitReport& report);
+
+// The file's name and FNV-1a hash (io/file_hash.h); InputError if unreadable.
+InputFile DescribeInput(const std::string& path);
+
+}  // namespace maglev::identify

@@ -1,0 +1,34 @@
+// Synthetic measurements from a simulated ring trace (`maglev simulate --noise`): seeded
+// Gaussian noise per channel, a camera channel z decimated to its frame rate (the other rows
+// left empty, "not sampled"), and a choice of recorded columns.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ring/ring_simulation.h"
+
+namespace maglev::identify {
+
+// "i1=0.05,z=0.001" → {i1: 0.05, z: 0.001}. InputError naming `option` for a malformed pair,
+// a repeated name or a non-finite value.
+std::map<std::string, double> ParseChannelValues(const std::string& spec, const std::string& option);
+
+struct MeasurementOptions {
+  std::map<std::string, double> noise;  // channel → standard deviation (v [V], i1, i2 [A], z [m], zdot [m/s])
+  uint64_t seed = 1;                    // std::mt19937_64 seed; same seed, same noise
+  double z_rate = 0.0;                  // camera frame rate for z and zdot, Hz; 0: every row
+  std::vector<std::string> channels;    // columns to write besides t; empty: all of them
+};
+
+struct MeasuredColumns {
+  std::vector<std::string> names;            // "t" first
+  std::vector<std::vector<double>> columns;  // NaN = not sampled (written as an empty cell)
+};
+
+// InputError for unknown channel names, negative noise or a z_rate above the trace's rate.
+MeasuredColumns Measure(const RingTrace& trace, const MeasurementOptions& options);
+
+}  // namespace maglev::identify

@@ -1,0 +1,627 @@
+// The trace identification's Ceres problem: one residual block per trace, whose cost
+// function runs the sensitivity-augmented simulation of ring_sensitivity.h.
+#include "identify/ring_identification.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "common/errors.h"
+#include "identify/ring_sensitivity.h"
+#include "identify/signal_smoothing.h"
+#include "identify/uncertainty.h"
+#include "ring/ring_dynamics.h"
+
+namespace maglev::identify {
+namespace {
+
+// The model for one trace at parameter values p_free: its supply is the trace's measured v,
+// or a sinusoid at the trace's V_rms.
+RingModel TraceModel(const RingModel& base, const RingTraceData& trace,
+                     const std::vector<int>& slots, const double* p_free) {
+  RingModel m = base;
+  for (size_t j = 0; j < slots.size(); ++j) m.parameters[static_cast<size_t>(slots[j])] = p_free[j];
+  m.supply.measured = trace.v;
+  if (!trace.v) m.supply.V_rms = *trace.V_rms;
+  return m;
+}
+
+// Output times of a trace (every row where some channel is sampled) and, per channel, the
+// index of each sample among them.
+struct TraceSchedule {
+  std::vector<double> times;
+  std::vector<std::vector<size_t>> index;  // index[c][k]
+  size_t residuals = 0;
+};
+
+TraceSchedule Schedule(const RingTraceData& trace) {
+  std::set<size_t> rows;
+  for (const MeasuredChannel& ch : trace.channels) rows.insert(ch.rows.begin(), ch.rows.end());
+  TraceSchedule s;
+  // The model starts from rest at the trace's first row (the switch-on).
+  std::vector<size_t> ordered(rows.begin(), rows.end());
+  std::vector<size_t> position(trace.t.size(), 0);
+  s.times.push_back(trace.t.front());
+  for (size_t r : ordered) {
+    if (r != 0) s.times.push_back(trace.t[r]);
+    position[r] = s.times.size() - 1;
+  }
+  for (const MeasuredChannel& ch : trace.channels) {
+    std::vector<size_t> idx;
+    for (size_t r : ch.rows) idx.push_back(position[r]);
+    s.residuals += idx.size();
+    s.index.push_back(std::move(idx));
+  }
+  return s;
+}
+
+// ρ(r²) of the robust loss, applied to each weighted residual r by the square-root trick:
+// ψ(r) = sign(r) √ρ(r²), dψ/dr = ρ'(r²) |r| / √ρ(r²), so that ½ Σ ψ² = ½ Σ ρ(r²).
+class RobustResidual {
+ public:
+  RobustResidual(const std::string& loss, double scale) {
+    if (loss == "huber") loss_ = std::make_unique<ceres::HuberLoss>(scale);
+    else if (loss == "cauchy") loss_ = std::make_unique<ceres::CauchyLoss>(scale);
+  }
+  // Returns ψ(r) and sets *slope = dψ/dr.
+  double Apply(double r, double* slope) const {
+    if (!loss_) {
+      *slope = 1.0;
+      return r;
+    }
+    double rho[3];
+    loss_->Evaluate(r * r, rho);
+    const double root = std::sqrt(std::max(rho[0], 0.0));
+    *slope = root > 0.0 ? rho[1] * std::fabs(r) / root : std::sqrt(rho[1]);
+    return r >= 0.0 ? root : -root;
+  }
+
+ private:
+  std::unique_ptr<ceres::LossFunction> loss_;
+};
+
+// One trace's residuals (x_c(t_k) − y_k)/σ_c, robustified, and their Jacobian from the
+// sensitivities. Every evaluation integrates the sensitivities and caches the result: Ceres
+// evaluates a trial point without the Jacobian and, once the step is accepted, asks for it
+// at the same point (as do Problem::Evaluate and ceres::Covariance at the optimum), so the
+// cache saves a whole forward solve per iteration at the price of a costlier rejected step.
+class TraceCost final : public ceres::CostFunction {
+ public:
+  TraceCost(const RingModel& base, const RingTraceData& trace, const std::vector<int>& slots,
+            const RobustResidual& robust, const OdeOptions& ode)
+      : base_(base), trace_(trace), slots_(slots), robust_(robust), schedule_(Schedule(trace)) {
+    ode_.ode = ode;
+    set_num_residuals(static_cast<int>(schedule_.residuals));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(slots.size()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const size_t P = slots_.size(), N = schedule_.residuals;
+    const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+    std::lock_guard<std::mutex> lock(cache_.mutex);
+    if (!cache_.valid || !std::equal(cache_.theta.begin(), cache_.theta.end(), parameters[0])) {
+      cache_.theta.assign(parameters[0], parameters[0] + P);
+      cache_.valid = Compute(parameters[0]);
+    }
+    if (!cache_.valid) return false;
+    std::copy(cache_.residuals.begin(), cache_.residuals.end(), residuals);
+    if (want_jacobian) std::copy(cache_.jacobian.begin(), cache_.jacobian.begin() + static_cast<std::ptrdiff_t>(N * P), jacobians[0]);
+    return true;
+  }
+
+ private:
+  bool Compute(const double* theta) const {
+    const size_t P = slots_.size();
+    std::vector<double> p(P);
+    for (size_t j = 0; j < P; ++j) p[j] = std::exp(theta[j]);
+    const RingModel model = TraceModel(base_, trace_, slots_, p.data());
+    if (!CheckRingModel(model).empty()) return false;  // outside the physical region
+    RingSensitivityResult sim;
+    try {
+      sim = SimulateRingSensitivities(model, slots_, schedule_.times, ode_);
+    } catch (const SolverError&) {
+      return false;  // Ceres shrinks the step
+    }
+    cache_.residuals.resize(schedule_.residuals);
+    cache_.jacobian.resize(schedule_.residuals * P);
+    size_t row = 0;
+    for (size_t c = 0; c < trace_.channels.size(); ++c) {
+      const MeasuredChannel& ch = trace_.channels[c];
+      const size_t state = static_cast<size_t>(ch.info.state);
+      for (size_t k = 0; k < ch.values.size(); ++k, ++row) {
+        const size_t at = schedule_.index[c][k];
+        const double r = (sim.states[kRingStates * at + state] - ch.values[k]) / ch.sigma;
+        double slope = 1.0;
+        cache_.residuals[row] = robust_.Apply(r, &slope);
+        const double* s = &sim.sensitivities[(kRingStates * at + state) * P];
+        for (size_t j = 0; j < P; ++j) cache_.jacobian[row * P + j] = slope * s[j] / ch.sigma;
+      }
+    }
+    return true;
+  }
+
+  struct Cache {
+    std::mutex mutex;
+    bool valid = false;
+    std::vector<double> theta, residuals, jacobian;
+  };
+
+  const RingModel& base_;
+  const RingTraceData& trace_;
+  const std::vector<int>& slots_;
+  const RobustResidual& robust_;
+  TraceSchedule schedule_;
+  RingSensitivityOptions ode_;  // sensitivities on
+  mutable Cache cache_;
+};
+
+struct FreeParameter {
+  ParameterInfo info;
+  double start = 0.0, lower = 0.0, upper = 0.0;
+};
+
+std::vector<FreeParameter> ResolveFree(const RingModel& model, const RingIdentifyOptions& o) {
+  const std::vector<ParameterInfo> all = RingParameterInfo(model.mutual_inductance.kind);
+  auto list = [&] {
+    std::string s;
+    for (const ParameterInfo& i : all) s += (s.empty() ? "" : ", ") + i.name;
+    return s;
+  };
+  if (o.free.empty()) throw InputError("--free: name at least one parameter to fit (" + list() + ")");
+  std::vector<FreeParameter> out;
+  std::set<std::string> seen;
+  for (const std::string& name : o.free) {
+    const auto it = std::find_if(all.begin(), all.end(), [&](const ParameterInfo& i) { return i.name == name; });
+    if (it == all.end())
+      throw InputError("--free: unknown parameter '" + name + "' for this model (M(z) " +
+                       MzKindName(model.mutual_inductance.kind) + "); known: " + list());
+    if (!seen.insert(name).second) throw InputError("--free: '" + name + "' is given twice");
+    FreeParameter f{*it, model.parameters[static_cast<size_t>(it->slot)], 0.0, 0.0};
+    if (!(f.start > 0.0))
+      throw InputError(model.file + ": the starting value of " + name + " is " +
+                       std::to_string(f.start) +
+                       "; a free parameter is fitted as log(" + name + ") and must start > 0");
+    f.lower = f.start / 100.0;
+    f.upper = f.start * 100.0;
+    if (const auto b = o.bounds.find(name); b != o.bounds.end()) {
+      f.lower = b->second.first;
+      f.upper = b->second.second;
+      if (!(f.lower > 0.0) || !(f.upper > f.lower))
+        throw InputError("--bounds " + name + ": need 0 < lower < upper");
+      if (f.start < f.lower || f.start > f.upper) {
+        std::ostringstream os;
+        os << model.file << ": the starting value " << name << " = " << f.start
+           << " lies outside its bounds [" << f.lower << ", " << f.upper << "] (--bounds)";
+        throw InputError(os.str());
+      }
+    }
+    out.push_back(f);
+  }
+  for (const auto& [name, range] : o.bounds)
+    if (!seen.count(name))
+      throw InputError("--bounds: '" + name + "' is not a free parameter (--free)");
+  return out;
+}
+
+void AssignNoise(std::vector<RingTraceData>& traces, const RingIdentifyOptions& o,
+                 std::vector<std::string>* notes) {
+  for (const auto& [name, sd] : o.noise) {
+    const bool known = std::any_of(RingChannels().begin(), RingChannels().end(),
+                                   [&](const RingChannelInfo& c) { return name == c.name; });
+    if (!known)
+      throw InputError("--noise: the thomson_ring model has no channel '" + name +
+                       "' (its channels: i1, i2, z)");
+    if (!(sd > 0.0)) throw InputError("--noise " + name + ": the standard deviation must be > 0");
+  }
+  for (RingTraceData& trace : traces) {
+    for (MeasuredChannel& ch : trace.channels) {
+      if (const auto it = o.noise.find(ch.info.name); it != o.noise.end()) {
+        ch.sigma = it->second;
+        ch.sigma_estimated = false;
+        continue;
+      }
+      ch.sigma = EstimateNoise(ch.values);
+      ch.sigma_estimated = true;
+      double rms = 0.0;
+      for (double v : ch.values) rms += v * v;
+      rms = std::sqrt(rms / static_cast<double>(ch.values.size()));
+      std::ostringstream os;
+      os.precision(4);
+      os << trace.file << ": noise of " << ch.info.name << " estimated from 4th differences as "
+         << ch.sigma << " " << ch.info.unit;
+      const double floor = 1e-6 * rms;
+      if (!(ch.sigma > floor)) {
+        ch.sigma = floor > 0.0 ? floor : 1e-12;
+        os << "; the data look noise-free, so sigma = 1e-6 rms = " << ch.sigma << " is used";
+      }
+      notes->push_back(os.str());
+    }
+  }
+}
+
+// Smooths each trace's measured v (signal_smoothing.h) and reports what was done.
+void SmoothSupply(std::vector<RingTraceData>& traces, double supply_f, double harmonic,
+                  std::vector<std::string>* notes) {
+  if (!(harmonic > 0.0)) return;
+  for (RingTraceData& trace : traces) {
+    if (!trace.v) continue;
+    const std::vector<double>& t = trace.v->t;
+    const size_t n = t.size();
+    const double dt = (t.back() - t.front()) / static_cast<double>(n - 1);
+    bool uniform = n >= 5;
+    for (size_t k = 1; k < n && uniform; ++k) uniform = std::fabs(t[k] - t[k - 1] - dt) < 0.01 * dt;
+    const double rate = 1.0 / dt, cutoff = harmonic * supply_f;
+    std::ostringstream os;
+    os.precision(3);
+    if (!uniform || !(cutoff < 0.45 * rate)) {
+      os << trace.file << ": v drives the model unsmoothed ("
+         << (uniform ? "the cutoff is too close to the Nyquist frequency" : "v is not uniformly sampled")
+         << ")";
+      notes->push_back(os.str());
+      continue;
+    }
+    auto w = std::make_shared<Waveform>(*trace.v);
+    const double lambda = WhittakerLambda(cutoff, rate);
+    w->v = WhittakerSmooth(w->v, lambda);
+    w->FitCubicSpline();
+    os << trace.file << ": v (noise ~" << EstimateNoise(trace.v->v) << " V from 4th differences) "
+       << "smoothed zero-phase with cutoff " << cutoff << " Hz; gain error at " << supply_f
+       << " Hz " << 1.0 - WhittakerGain(lambda, supply_f, rate) << ", at " << 3 * supply_f
+       << " Hz " << 1.0 - WhittakerGain(lambda, 3 * supply_f, rate);
+    notes->push_back(os.str());
+    trace.v = w;
+  }
+}
+
+std::string TerminationName(ceres::TerminationType t) {
+  switch (t) {
+    case ceres::CONVERGENCE: return "CONVERGENCE";
+    case ceres::NO_CONVERGENCE: return "NO_CONVERGENCE";
+    case ceres::USER_SUCCESS: return "USER_SUCCESS";
+    case ceres::USER_FAILURE: return "USER_FAILURE";
+    case ceres::FAILURE: break;
+  }
+  return "FAILURE";
+}
+
+struct Setup {
+  const RingModel& model;
+  const std::vector<RingTraceData>& traces;
+  const std::vector<int>& slots;
+  const std::vector<FreeParameter>& free;
+  const RobustResidual& robust;
+  const RingIdentifyOptions& options;
+
+  // The problem over θ (log p) with one residual block per trace, and the bounds.
+  std::unique_ptr<ceres::Problem> Build(double* theta) const {
+    auto problem = std::make_unique<ceres::Problem>();
+    for (const RingTraceData& trace : traces)
+      problem->AddResidualBlock(new TraceCost(model, trace, slots, robust, options.ode), nullptr,
+                                theta);
+    for (size_t j = 0; j < free.size(); ++j) {
+      problem->SetParameterLowerBound(theta, static_cast<int>(j), std::log(free[j].lower));
+      problem->SetParameterUpperBound(theta, static_cast<int>(j), std::log(free[j].upper));
+    }
+    return problem;
+  }
+};
+
+// One start: its outcome, and the problem and θ it ended at (for the uncertainty, whose
+// evaluations at the optimum then hit the cost functions' caches).
+struct StartRun {
+  RingStartOutcome outcome;
+  std::vector<double> theta;
+  std::unique_ptr<ceres::Problem> problem;
+};
+
+StartRun RunStart(const Setup& setup, std::vector<double> theta_start, int ceres_threads) {
+  StartRun run;
+  run.theta = std::move(theta_start);
+  std::vector<double>& theta = run.theta;
+  RingStartOutcome& out = run.outcome;
+  for (double t : theta) out.start.push_back(std::exp(t));
+  run.problem = setup.Build(theta.data());
+  ceres::Problem* problem = run.problem.get();
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = setup.options.max_iterations;
+  so.function_tolerance = setup.options.function_tolerance;
+  so.parameter_tolerance = setup.options.parameter_tolerance;
+  so.gradient_tolerance = setup.options.gradient_tolerance;
+  so.num_threads = ceres_threads;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, problem, &summary);
+  out.initial_cost = summary.initial_cost;
+  out.final_cost = summary.final_cost;
+  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  out.termination = TerminationName(summary.termination_type);
+  out.message = summary.message;
+  out.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  for (double t : theta) out.final.push_back(std::exp(t));
+  return run;
+}
+
+}  // namespace
+
+std::string RingIdentifyOptions::Validate() const {
+  if (loss != "none" && loss != "huber" && loss != "cauchy")
+    return "loss must be none, huber or cauchy";
+  if (!(loss_scale > 0.0)) return "loss scale must be > 0";
+  if (starts < 1) return "starts must be >= 1";
+  if (threads < 1) return "threads must be >= 1";
+  if (!(start_spread >= 0.0)) return "start spread must be >= 0";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (!(function_tolerance > 0.0) || !(parameter_tolerance > 0.0) || !(gradient_tolerance > 0.0))
+    return "tolerances must be > 0";
+  return ode.Validate(kRingStates);
+}
+
+RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceData> traces,
+                                const RingIdentifyOptions& options) {
+  const auto t_begin = std::chrono::steady_clock::now();
+  if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
+  if (traces.empty()) throw InputError("give at least one --trace");
+  const std::vector<FreeParameter> free = ResolveFree(model, options);
+  std::vector<int> slots;
+  for (const FreeParameter& f : free) slots.push_back(f.info.slot);
+  const size_t P = free.size();
+  RingIdentifyResult result;
+  FitReport& report = result.report;
+  for (const RingTraceData& trace : traces) {
+    if (!trace.v && !trace.V_rms)
+      throw InputError(trace.file + ": the trace has no supply column 'v'; give its V_rms "
+                       "(--V-rms-per-trace)");
+    report.notes.insert(report.notes.end(), trace.notes.begin(), trace.notes.end());
+  }
+  AssignNoise(traces, options, &report.notes);
+  size_t residuals = 0;
+  for (const RingTraceData& trace : traces)
+    for (const MeasuredChannel& ch : trace.channels) residuals += ch.values.size();
+  if (residuals <= P)
+    throw InputError("the traces hold " + std::to_string(residuals) + " samples, too few for " +
+                     std::to_string(P) + " free parameters");
+
+  SmoothSupply(traces, model.supply.f, options.v_cutoff_harmonic, &report.notes);
+
+  // Absolute tolerances: rtol × each state's peak in a forward run at the start.
+  RingIdentifyOptions tuned = options;
+  {
+    double peak[kRingStates] = {0.0, 0.0, 0.0, 0.0};
+    RingSensitivityOptions forward;
+    forward.ode = options.ode;
+    forward.ode.atol = {options.ode.rtol * 1e-3};
+    forward.sensitivities = false;
+    std::vector<double> p0;
+    for (const FreeParameter& f : free) p0.push_back(f.start);
+    for (const RingTraceData& trace : traces) {
+      RingSensitivityResult sim;
+      try {
+        sim = SimulateRingSensitivities(TraceModel(model, trace, slots, p0.data()), slots, trace.t, forward);
+      } catch (const SolverError& e) {
+        throw SolverError("the model cannot be simulated at its starting values (" + model.file +
+                          ") for " + trace.file + ": " + e.what());
+      }
+      for (size_t k = 0; k < sim.states.size(); ++k)
+        peak[k % kRingStates] = std::max(peak[k % kRingStates], std::fabs(sim.states[k]));
+    }
+    const double floors[kRingStates] = {1e-3, 1e-3, 1e-4, 1e-3};  // A, A, m, m/s
+    tuned.ode.atol.clear();
+    for (int i = 0; i < kRingStates; ++i) tuned.ode.atol.push_back(options.ode.rtol * std::max(peak[i], floors[i]));
+  }
+
+  const RobustResidual robust(options.loss, options.loss_scale);
+  const Setup setup{model, traces, slots, free, robust, tuned};
+
+  // Starts: the model file's values, then seeded log-normal perturbations kept in bounds.
+  std::vector<std::vector<double>> starts(static_cast<size_t>(options.starts));
+  std::mt19937_64 rng(options.seed);
+  std::normal_distribution<double> normal(0.0, options.start_spread);
+  for (size_t s = 0; s < starts.size(); ++s) {
+    for (const FreeParameter& f : free) {
+      double theta = std::log(f.start);
+      if (s > 0) theta += normal(rng);
+      starts[s].push_back(std::clamp(theta, std::log(f.lower), std::log(f.upper)));
+    }
+  }
+  // The model must run at the model file's values; a failure there is the user's to fix.
+  {
+    const std::unique_ptr<ceres::Problem> probe = setup.Build(starts[0].data());
+    double cost = 0.0;
+    if (!probe->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
+      throw SolverError("the model cannot be simulated at its starting values (" + model.file +
+                        "): " + CheckRingModel(model));
+  }
+  result.starts.resize(starts.size());
+  std::vector<StartRun> runs(starts.size());
+  const int workers = std::min(options.threads, options.starts);
+  const int ceres_threads = options.starts == 1 ? std::min(options.threads, static_cast<int>(traces.size())) : 1;
+  std::atomic<size_t> next{0};
+  std::mutex error_mutex;
+  std::string worker_error;
+  auto work = [&] {
+    for (size_t s = next++; s < starts.size(); s = next++) {
+      try {
+        runs[s] = RunStart(setup, starts[s], ceres_threads);
+        result.starts[s] = runs[s].outcome;
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        result.starts[s].message = e.what();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& th : pool) th.join();
+
+  // The best converged start.
+  size_t best = starts.size();
+  for (size_t s = 0; s < starts.size(); ++s)
+    if (result.starts[s].converged &&
+        (best == starts.size() || result.starts[s].final_cost < result.starts[best].final_cost))
+      best = s;
+  std::ostringstream all;
+  for (size_t s = 0; s < starts.size(); ++s) {
+    const RingStartOutcome& o = result.starts[s];
+    all << "start " << s << ": " << o.termination << " after " << o.iterations
+        << " iterations, cost " << o.initial_cost << " -> " << o.final_cost << " (" << o.message
+        << ")\n";
+  }
+  if (best == starts.size())
+    throw SolverError("the identification did not converge from any start:\n" + all.str());
+  const RingStartOutcome& won = result.starts[best];
+  for (size_t s = 0; s < starts.size(); ++s) {
+    if (s != best && !result.starts[s].converged && result.starts[s].final_cost < won.final_cost)
+      report.notes.push_back("start " + std::to_string(s) +
+                             " did not converge but reached a lower cost; raise --max-iterations");
+  }
+
+  report.converged = true;
+  report.termination = won.termination;
+  report.message = won.message;
+  report.iterations = won.iterations;
+  report.initial_cost = result.starts[0].initial_cost;
+  report.final_cost = won.final_cost;
+  result.fitted = model;
+  for (size_t j = 0; j < P; ++j) {
+    result.fitted.parameters[static_cast<size_t>(slots[j])] = won.final[j];
+    report.parameters.push_back({free[j].info.name, free[j].info.unit, won.final[j], free[j].start,
+                                 std::nullopt, false, true});
+  }
+  for (const ParameterInfo& info : RingParameterInfo(model.mutual_inductance.kind)) {
+    if (std::find(slots.begin(), slots.end(), info.slot) != slots.end()) continue;
+    const double v = model.parameters[static_cast<size_t>(info.slot)];
+    report.parameters.push_back({info.name, info.unit, v, v, std::nullopt, true, true});
+  }
+  if (starts.size() > 1) report.notes.push_back("multi-start (seed " + std::to_string(options.seed) + "), best start " + std::to_string(best) + ":\n" + all.str());
+
+  // The fitted model at every row of every trace, with sensitivities for the unmeasured
+  // channels' identifiability check; per-channel statistics.
+  std::vector<std::string> missing;
+  for (const RingChannelInfo& info : RingChannels()) {
+    bool measured = false;
+    for (const RingTraceData& trace : traces)
+      for (const MeasuredChannel& ch : trace.channels) measured |= ch.info.name == std::string(info.name);
+    if (!measured) missing.push_back(info.name);
+  }
+  // Weighted Jacobian rows, row-major, of the measured and of each missing channel.
+  std::vector<double> rows_measured;
+  std::vector<std::vector<double>> rows_missing(missing.size());
+  auto append = [&](std::vector<double>& rows, const double* s, double weight) {
+    for (size_t j = 0; j < P; ++j) rows.push_back(s[j] * weight);
+  };
+  auto to_matrix = [&](const std::vector<double>& rows) {
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const auto n = static_cast<Eigen::Index>(P ? rows.size() / P : 0);
+    return Eigen::MatrixXd(Eigen::Map<const RowMajor>(rows.data(), n, static_cast<Eigen::Index>(P)));
+  };
+  RingSensitivityOptions so;
+  so.ode = tuned.ode;
+  std::vector<RingSensitivityResult> finals(traces.size());
+  {
+    std::atomic<size_t> next_trace{0};
+    auto simulate = [&] {
+      for (size_t k = next_trace++; k < traces.size(); k = next_trace++)
+        finals[k] = SimulateRingSensitivities(TraceModel(model, traces[k], slots, won.final.data()),
+                                              slots, traces[k].t, so);
+    };
+    std::vector<std::thread> helpers;
+    for (int w = 1; w < std::min(options.threads, static_cast<int>(traces.size())); ++w) helpers.emplace_back(simulate);
+    simulate();
+    for (std::thread& th : helpers) th.join();
+  }
+  for (size_t tk = 0; tk < traces.size(); ++tk) {
+    const RingTraceData& trace = traces[tk];
+    const RingModel m = TraceModel(model, trace, slots, won.final.data());
+    const RingSensitivityResult& sim = finals[tk];
+    RingTrace fitted;
+    fitted.t = trace.t;
+    for (size_t r = 0; r < trace.t.size(); ++r) {
+      const double* x = &sim.states[kRingStates * r];
+      fitted.v.push_back(m.supply.Voltage(trace.t[r]));
+      fitted.i1.push_back(x[kI1]);
+      fitted.i2.push_back(x[kI2]);
+      fitted.z.push_back(x[kZ]);
+      fitted.zdot.push_back(x[kZdot]);
+    }
+    for (const MeasuredChannel& ch : trace.channels) {
+      ChannelStatistics st;
+      st.source = trace.file;
+      st.channel = ch.info.name;
+      st.unit = ch.info.unit;
+      st.samples = ch.values.size();
+      st.sigma = ch.sigma;
+      st.sigma_estimated = ch.sigma_estimated;
+      double sse = 0.0, sy = 0.0;
+      for (size_t k = 0; k < ch.values.size(); ++k) {
+        const size_t at = kRingStates * ch.rows[k] + static_cast<size_t>(ch.info.state);
+        const double e = sim.states[at] - ch.values[k];
+        sse += e * e;
+        sy += ch.values[k] * ch.values[k];
+        if (P > 0 && (ch.rows.size() < 4000 || k % 4 == 0))  // a thinned copy suffices for rank
+          append(rows_measured, &sim.sensitivities[at * P], 1.0 / ch.sigma);
+      }
+      st.rms_residual = std::sqrt(sse / static_cast<double>(st.samples));
+      st.chi2_per_sample = sse / (ch.sigma * ch.sigma * static_cast<double>(st.samples));
+      st.relative_l2 = sy > 0.0 ? std::sqrt(sse / sy) : NAN;
+      report.channels.push_back(st);
+    }
+    for (size_t c = 0; c < missing.size(); ++c) {
+      const auto info = std::find_if(RingChannels().begin(), RingChannels().end(),
+                                     [&](const RingChannelInfo& i) { return missing[c] == i.name; });
+      double scale = 0.0;
+      for (size_t r = 0; r < trace.t.size(); ++r)
+        scale = std::max(scale, std::fabs(sim.states[kRingStates * r + static_cast<size_t>(info->state)]));
+      for (size_t r = 0; r < trace.t.size(); r += 8)  // a hypothetical channel, 1 % noise
+        append(rows_missing[c], &sim.sensitivities[(kRingStates * r + static_cast<size_t>(info->state)) * P],
+               scale > 0.0 ? 100.0 / scale : 1.0);
+    }
+    result.fitted_traces.push_back(std::move(fitted));
+  }
+
+  // Which unmeasured channel would resolve the null directions (a simulated check).
+  const UncertaintyOptions uopt;
+  const size_t null_now = NullDirections(to_matrix(rows_measured), uopt.rank_tolerance).size();
+  std::vector<std::string> resolving;
+  for (size_t c = 0; c < missing.size() && null_now > 0; ++c) {
+    std::vector<double> rows = rows_measured;
+    rows.insert(rows.end(), rows_missing[c].begin(), rows_missing[c].end());
+    if (NullDirections(to_matrix(rows), uopt.rank_tolerance).size() < null_now)
+      resolving.push_back(missing[c]);
+  }
+  const RemedyFn remedy = [&](const std::vector<int>& involved) {
+    std::string names;
+    for (int j : involved) names += (names.empty() ? "" : ", ") + report.parameters[static_cast<size_t>(j)].name;
+    std::string text = "fix " + std::string(involved.size() > 1 ? "one of " : "") + names +
+                       " at an independently measured value (leave it out of --free)";
+    if (!resolving.empty()) {
+      std::string ch;
+      for (const std::string& c : resolving) ch += (ch.empty() ? "" : " or ") + c;
+      text += "; or also measure " + ch + " (a simulated check at the optimum shows it would "
+              "remove the rank deficiency)";
+    } else if (!missing.empty()) {
+      std::string ch;
+      for (const std::string& c : missing) ch += (ch.empty() ? "" : ", ") + c;
+      text += "; or also measure " + ch;
+    }
+    if (traces.size() < 2) text += "; or add a trace at another supply voltage";
+    return text;
+  };
+  ComputeUncertainty(runs[best].problem.get(), runs[best].theta.data(), std::vector<bool>(P, true),
+                     remedy, uopt, &report);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
+  return result;
+}
+
+}  // namespace maglev::identify

@@ -1,0 +1,166 @@
+#include "identify/ring_sensitivity.h"
+
+#include <ceres/jet.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "common/errors.h"
+#include "ring/ring_dynamics.h"
+#include "ring/ring_events.h"
+
+namespace maglev::identify {
+namespace {
+
+using Jet = ceres::Jet<double, kMaxFreeRingParameters>;
+using StateJet = ceres::Jet<double, kRingStates>;
+
+// Index of S_ij = ∂x_i/∂θ_j in the augmented state (x, S column by column).
+constexpr size_t SensIndex(size_t i, size_t j) { return kRingStates + i + kRingStates * j; }
+
+}  // namespace
+
+RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
+                                                const std::vector<int>& free_slots,
+                                                const std::vector<double>& times,
+                                                const RingSensitivityOptions& options) {
+  const size_t P = free_slots.size();
+  if (P > static_cast<size_t>(kMaxFreeRingParameters))
+    throw std::logic_error("SimulateRingSensitivities: too many free parameters");
+  if (times.empty()) throw std::logic_error("SimulateRingSensitivities: no output times");
+  const bool with_sens = options.sensitivities && P > 0;
+  const size_t n = with_sens ? kRingStates * (1 + P) : kRingStates;
+  const RingParameters<double>& p = model.parameters;
+  const MzModel& mz = model.mutual_inductance;
+  const double omega = model.omega();
+  const Supply& supply = model.supply;
+
+  // Parameters as Jets: ∂p_slot/∂θ_j = p_slot for the free slot j (θ = log p).
+  RingParameters<Jet> pj = CastParameters<Jet>(p);
+  for (size_t j = 0; j < P; ++j) pj[static_cast<size_t>(free_slots[j])].v[static_cast<int>(j)] = p[static_cast<size_t>(free_slots[j])];
+  RingContact contact = RingContact::kResting;
+
+  auto load_jets = [&](const double* X, Jet* xj) {
+    for (size_t i = 0; i < kRingStates; ++i) {
+      xj[i] = Jet(X[i]);
+      for (size_t j = 0; j < P; ++j) xj[i].v[static_cast<int>(j)] = X[SensIndex(i, j)];
+    }
+  };
+
+  OdeIntegrator::Problem problem;
+  problem.num_states = n;
+  problem.rhs = [&](double t, const double* X, double* Xdot) {
+    const double v = supply.Voltage(t);
+    if (!with_sens) {
+      RingRhs<double>(mz, p, omega, contact, v, X, Xdot);
+      return;
+    }
+    Jet xj[kRingStates], fj[kRingStates];
+    load_jets(X, xj);
+    RingRhs<Jet>(mz, pj, omega, contact, Jet(v), xj, fj);
+    for (size_t i = 0; i < kRingStates; ++i) {
+      Xdot[i] = fj[i].a;
+      for (size_t j = 0; j < P; ++j) Xdot[SensIndex(i, j)] = fj[i].v[static_cast<int>(j)];
+    }
+  };
+  // For BDF: the state Jacobian in every diagonal block (the sensitivity equations' own
+  // Newton matrix; the coupling ∂(J S)/∂x is left out, which only slows Newton's convergence).
+  problem.jacobian = [&](double t, const double* X, double* jac) {
+    double j4[kRingStates * kRingStates];
+    RingStateJacobian(mz, p, omega, contact, supply.Voltage(t), X, j4);
+    std::fill(jac, jac + n * n, 0.0);
+    for (size_t b = 0; b < n / kRingStates; ++b)
+      for (size_t r = 0; r < kRingStates; ++r)
+        for (size_t c = 0; c < kRingStates; ++c)
+          jac[(b * kRingStates + r) + n * (b * kRingStates + c)] = j4[r + kRingStates * c];
+  };
+  problem.num_roots = kNumRingEvents;
+  problem.root_directions = {-1, -1, -1};
+  problem.roots = [&](double, const double* X, double* g) {
+    RingEventFunctions<double>(mz, p, omega, contact, X, g);
+  };
+  OdeOptions ode = options.ode;
+  if (ode.atol.size() == kRingStates && with_sens)  // S_ij carries the unit of x_i
+    for (size_t j = 0; j < P; ++j)
+      for (size_t i = 0; i < kRingStates; ++i) ode.atol.push_back(options.ode.atol[i]);
+  OdeIntegrator integrator(std::move(problem), ode);
+
+  std::vector<double> X(n, 0.0);
+  double t = times.front();
+  integrator.Reset(t, X.data());
+
+  // The sensitivity jump at an event (header comment): g is the event function of the mode
+  // before, `reset_zdot` says whether h sets z and ż to zero (landing) or keeps them.
+  auto jump = [&](RingContact before, const double* x_minus, bool reset_z, double time) {
+    const double v = supply.Voltage(time);
+    double f_minus[kRingStates], f_plus[kRingStates];
+    RingRhs<double>(mz, p, omega, before, v, x_minus, f_minus);
+    RingRhs<double>(mz, p, omega, contact, v, X.data(), f_plus);
+    // g_x f⁻ (the event function's rate along the trajectory) with state Jets.
+    StateJet xs[kRingStates], gs[kNumRingEvents];
+    for (int i = 0; i < kRingStates; ++i) xs[i] = StateJet(x_minus[i], i);
+    RingEventFunctions<StateJet>(mz, CastParameters<StateJet>(p), omega, before, xs, gs);
+    double gdot = 0.0;
+    for (int i = 0; i < kRingStates; ++i) gdot += gs[kTouchdown].v[i] * f_minus[i];
+    if (!(std::fabs(gdot) > 0.0)) return;  // grazing contact: τ does not move to first order
+    // g_x S⁻ + g_θ with parameter Jets, S⁻ from before the reset.
+    std::vector<double> s_minus(X.begin() + kRingStates, X.end());
+    Jet xj[kRingStates], gj[kNumRingEvents];
+    for (size_t i = 0; i < kRingStates; ++i) {
+      xj[i] = Jet(x_minus[i]);
+      for (size_t j = 0; j < P; ++j) xj[i].v[static_cast<int>(j)] = s_minus[i + kRingStates * j];
+    }
+    RingEventFunctions<Jet>(mz, pj, omega, before, xj, gj);
+    for (size_t j = 0; j < P; ++j) {
+      const double dtau = -gj[kTouchdown].v[static_cast<int>(j)] / gdot;
+      for (size_t i = 0; i < kRingStates; ++i) {
+        const bool kept = !(reset_z && (i == kZ || i == kZdot));
+        const double carried = kept ? s_minus[i + kRingStates * j] + f_minus[i] * dtau : 0.0;
+        X[SensIndex(i, j)] = carried - f_plus[i] * dtau;
+      }
+    }
+  };
+
+  RingSensitivityResult result;
+  result.num_free = P;
+  auto handle_event = [&](const std::vector<int>& fired, double time) {
+    double x_minus[kRingStates];
+    std::copy(X.begin(), X.begin() + kRingStates, x_minus);
+    const RingContact before = contact;
+    if (contact == RingContact::kFlying) {
+      if (fired[kRangeEnd] != 0) {
+        std::ostringstream os;
+        os << "the ring left the modelled range of M(z) (z <= " << mz.z_max() << " m) at t = "
+           << time << " s";
+        throw SolverError(os.str());
+      }
+      if (fired[kTouchdown] == 0) return;  // an apex: nothing changes
+      contact = RingLand(mz, p, omega, X.data());
+      ++result.landings;
+      if (with_sens) jump(before, x_minus, true, time);
+    } else {
+      if (fired[kTouchdown] == 0) return;
+      contact = RingLiftOff(X.data());
+      ++result.liftoffs;
+      if (!result.liftoff_time) result.liftoff_time = time;
+      if (with_sens) jump(before, x_minus, false, time);
+    }
+    integrator.Reset(time, X.data());
+  };
+
+  result.states.reserve(times.size() * kRingStates);
+  if (with_sens) result.sensitivities.reserve(times.size() * kRingStates * P);
+  std::vector<int> fired;
+  for (double tk : times) {
+    while (tk > t && !integrator.AdvanceTo(tk, &t, X.data(), nullptr, &fired))
+      handle_event(fired, t);
+    result.states.insert(result.states.end(), X.begin(), X.begin() + kRingStates);
+    if (with_sens)
+      for (size_t i = 0; i < kRingStates; ++i)
+        for (size_t j = 0; j < P; ++j) result.sensitivities.push_back(X[SensIndex(i, j)]);
+  }
+  result.statistics = integrator.Statistics();
+  return result;
+}
+
+}  // namespace maglev::identify

@@ -1,0 +1,46 @@
+// The identification's forward model of the jumping ring: the switch-on transient of eqs 5–7
+// from rest, with the forward sensitivities S = ∂x/∂θ of the state with respect to the free
+// parameters in log coordinates (θ_j = log p_j), integrated alongside the state by CVODES:
+//   S' = (∂f/∂x) S + ∂f/∂θ,   both from one ceres::Jet evaluation of the templated RingRhs.
+// Lift-off and landing are the events of src/ring/ring_events.h, as in SimulateRing. At an
+// event at time τ(θ) defined by g(x, θ) = 0 with state reset x⁺ = h(x⁻) and right-hand side
+// f⁻ → f⁺, the sensitivities jump (docs/identification.md):
+//   dτ/dθ = −(g_x S⁻ + g_θ) / (g_x f⁻),   S⁺ = h_x (S⁻ + f⁻ dτ/dθ) − f⁺ dτ/dθ.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "ring/ring_model.h"
+#include "sim/ode_integrator.h"
+
+namespace maglev::identify {
+
+// Free parameters at most: R1, l1, R2, l2, m, beta and four M(z) parameters.
+constexpr int kMaxFreeRingParameters = 10;
+
+struct RingSensitivityOptions {
+  OdeOptions ode;                 // Adams by default; sensitivities share the error test
+  bool sensitivities = true;      // false: the state only (a plain forward solve)
+};
+
+struct RingSensitivityResult {
+  size_t num_free = 0;
+  // At output time k: state x_i(t_k) = states[4k + i]; ∂x_i(t_k)/∂θ_j = sens[(4k + i) P + j].
+  std::vector<double> states;
+  std::vector<double> sensitivities;
+  std::optional<double> liftoff_time;
+  int liftoffs = 0, landings = 0;
+  OdeStatistics statistics;
+};
+
+// Integrates from rest (currents 0, z = ż = 0, resting) at t0 = times.front() and reports
+// the state (and sensitivities) at every time in `times` (non-decreasing). free_slots:
+// RingParameter slots of the free parameters (at most kMaxFreeRingParameters, all > 0).
+// Throws SolverError when CVODES fails or the ring leaves the range of M(z).
+RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
+                                                const std::vector<int>& free_slots,
+                                                const std::vector<double>& times,
+                                                const RingSensitivityOptions& options);
+
+}  // namespace maglev::identify

@@ -1,0 +1,102 @@
+#include "identify/ring_traces.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "common/errors.h"
+#include "io/csv.h"
+#include "ring/ring_dynamics.h"
+
+namespace maglev::identify {
+
+const std::vector<RingChannelInfo>& RingChannels() {
+  static const std::vector<RingChannelInfo> channels = {
+      {"i1", "A", kI1}, {"i2", "A", kI2}, {"z", "m", kZ}};
+  return channels;
+}
+
+RingTraceData LoadRingTrace(const std::string& path) {
+  const CsvTable table = ReadCsv(path);
+  RingTraceData trace;
+  trace.file = path;
+  const size_t tc = table.Require("t");
+  table.RequireStrictlyIncreasing(tc);
+  trace.t = table.columns[tc];
+  for (const std::string& name : table.names) {
+    if (name == "t" || name == "v") continue;
+    if (name == "e" || name == "i" || name == "x")
+      throw InputError(path + ": column '" + name +
+                       "' is a tuned_lc channel; the thomson_ring model has no such channel "
+                       "(it predicts i1, i2, z, driven by v)");
+    const auto known = std::find_if(RingChannels().begin(), RingChannels().end(),
+                                    [&](const RingChannelInfo& c) { return name == c.name; });
+    if (known == RingChannels().end())
+      trace.notes.push_back(path + ": column '" + name + "' is not a measured channel of the "
+                            "ring model; ignored");
+  }
+  for (const RingChannelInfo& info : RingChannels()) {
+    const auto column = table.Find(info.name);
+    if (!column) continue;
+    MeasuredChannel ch;
+    ch.info = info;
+    for (size_t r = 0; r < table.rows(); ++r) {
+      if (!table.present[*column][r]) continue;
+      ch.rows.push_back(r);
+      ch.values.push_back(table.columns[*column][r]);
+    }
+    if (ch.rows.size() < kMinChannelSamples) {
+      std::ostringstream os;
+      os << path << ": column '" << info.name << "' has " << ch.rows.size()
+         << " samples, too few to fit and to estimate its noise (need at least "
+         << kMinChannelSamples << ")";
+      throw InputError(os.str());
+    }
+    trace.channels.push_back(std::move(ch));
+  }
+  if (trace.channels.empty())
+    throw InputError(path + ": no measured channel (i1, i2 or z) to fit");
+  if (table.Find("v")) {
+    auto w = std::make_shared<Waveform>(*LoadSupplyWaveform(path));
+    w->FitCubicSpline();  // see Waveform: linear interpolation would bias the impedances
+    trace.v = w;
+    const double t0 = trace.v->t.front(), t1 = trace.v->t.back();
+    for (const MeasuredChannel& ch : trace.channels) {
+      for (size_t k = 0; k < ch.rows.size(); ++k) {
+        const double tk = trace.t[ch.rows[k]];
+        if (tk < t0 || tk > t1) {
+          std::ostringstream os;
+          os << path << ":" << table.lines[ch.rows[k]] << ": '" << ch.info.name << "' sampled at t = "
+             << tk << " s, outside the span of the measured supply v [" << t0 << ", " << t1
+             << "] s";
+          throw InputError(os.str());
+        }
+      }
+    }
+  }
+  return trace;
+}
+
+double EstimateNoise(const std::vector<double>& y) {
+  if (y.size() < 5) return NAN;
+  std::vector<double> d(y.size() - 4);
+  for (size_t k = 0; k + 4 < y.size(); ++k)
+    d[k] = std::fabs(y[k] - 4.0 * y[k + 1] + 6.0 * y[k + 2] - 4.0 * y[k + 3] + y[k + 4]);
+  std::vector<double> sorted = d;
+  auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), mid, sorted.end());
+  const double robust = 1.4826 * *mid;  // sd of d from its median absolute value
+  // Refined: the RMS of the differences within 4 robust sds (Gaussian efficiency ~100 %
+  // instead of the median's 37 %; the cut loses 6e-5 of a Gaussian's mass).
+  double sum = 0.0;
+  size_t used = 0;
+  for (double x : d)
+    if (x <= 4.0 * robust) {
+      sum += x * x;
+      ++used;
+    }
+  if (used == 0 || !(robust > 0.0)) return robust / std::sqrt(70.0);
+  return std::sqrt(sum / static_cast<double>(used) / 70.0);
+}
+
+}  // namespace maglev::identify

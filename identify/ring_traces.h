@@ -1,0 +1,56 @@
+// Measured traces of a jumping ring for identification: the CSV of design.md (columns t and
+// any of v, i1, i2, z; an empty cell = not sampled), split into the measured supply v and the
+// channels the model predicts, each with its sample rows and noise level.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ring/ring_model.h"
+
+namespace maglev::identify {
+
+// A channel of the ring model that a trace can measure.
+struct RingChannelInfo {
+  const char* name;  // CSV column
+  const char* unit;
+  int state;         // RingState index it observes
+};
+const std::vector<RingChannelInfo>& RingChannels();  // i1 [A], i2 [A], z [m]
+
+struct MeasuredChannel {
+  RingChannelInfo info;
+  std::vector<size_t> rows;   // trace rows where the channel was sampled
+  std::vector<double> values;
+  double sigma = 0.0;            // noise standard deviation used as weight
+  bool sigma_estimated = false;
+};
+
+struct RingTraceData {
+  std::string file;
+  std::vector<double> t;                    // s, every row
+  std::shared_ptr<const Waveform> v;        // measured supply voltage, if column v exists
+  std::optional<double> V_rms;              // the supply of a trace without v
+  std::vector<MeasuredChannel> channels;    // at least one
+  std::vector<std::string> notes;           // e.g. ignored columns
+};
+
+// Minimum samples per measured channel (the noise estimate needs a few dozen).
+constexpr size_t kMinChannelSamples = 20;
+
+// Reads a trace. InputError (naming the file, and the line where there is one) for: no t
+// column or t not strictly increasing, a tuned_lc channel (e, i, x), no measured channel,
+// fewer than kMinChannelSamples samples in a channel, fewer than 2 samples of v, a
+// measured channel sampled outside the span of v. Unknown columns are ignored with a note.
+RingTraceData LoadRingTrace(const std::string& path);
+
+// Noise standard deviation of a smoothly varying, uniformly sampled signal from its
+// high-frequency content: 4th differences d_k = y_k − 4y_{k+1} + 6y_{k+2} − 4y_{k+3} + y_{k+4}
+// of white noise have variance 70 σ², and the signal's share is O((ωΔt)⁴); the median
+// absolute difference makes it robust to the few samples around lift-off:
+//   σ₀ = 1.4826 · median|d|, then σ̂ = RMS(d over |d| <= 4 σ₀) / √70.
+double EstimateNoise(const std::vector<double>& values);
+
+}  // namespace maglev::identify

@@ -1,0 +1,231 @@
+#include "identify/uncertainty.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <cmath>
+#include <sstream>
+
+#include "common/errors.h"
+
+namespace maglev::identify {
+namespace {
+
+// Right singular vectors and singular values (descending) of the column-scaled Jacobian.
+struct ScaledSvd {
+  Eigen::VectorXd column_norms;
+  Eigen::VectorXd singular_values;
+  Eigen::MatrixXd V;
+};
+
+ScaledSvd AnalyseJacobian(const Eigen::MatrixXd& J) {
+  ScaledSvd out;
+  const Eigen::Index P = J.cols();
+  out.column_norms = J.colwise().norm().transpose();
+  const double largest = out.column_norms.size() ? out.column_norms.maxCoeff() : 0.0;
+  Eigen::MatrixXd Jn = J;
+  for (Eigen::Index j = 0; j < P; ++j) {
+    if (out.column_norms[j] > 1e-14 * largest) Jn.col(j) /= out.column_norms[j];
+    else Jn.col(j).setZero();
+  }
+  // For tall Jacobians, the SVD of R from a QR has the same singular values and V.
+  Eigen::MatrixXd R = Jn;
+  if (Jn.rows() > P) {
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(Jn);
+    R = qr.matrixQR().topRows(P).triangularView<Eigen::Upper>();
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeFullV);
+  out.singular_values = Eigen::VectorXd::Zero(P);
+  out.singular_values.head(svd.singularValues().size()) = svd.singularValues();
+  out.V = svd.matrixV();
+  return out;
+}
+
+std::string Coordinate(const std::string& name, bool log) { return log ? "log(" + name + ")" : name; }
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string s;
+  for (size_t k = 0; k < names.size(); ++k) s += (k ? (k + 1 == names.size() ? " and " : ", ") : "") + names[k];
+  return s;
+}
+
+}  // namespace
+
+std::vector<Eigen::VectorXd> NullDirections(const Eigen::MatrixXd& jacobian,
+                                            double rank_tolerance) {
+  const ScaledSvd a = AnalyseJacobian(jacobian);
+  std::vector<Eigen::VectorXd> out;
+  const double largest = a.column_norms.size() ? a.column_norms.maxCoeff() : 0.0;
+  const double smax = a.singular_values.size() ? a.singular_values[0] : 0.0;
+  for (Eigen::Index j = 0; j < jacobian.cols(); ++j)
+    if (!(a.column_norms[j] > 1e-14 * largest)) out.push_back(Eigen::VectorXd::Unit(jacobian.cols(), j));
+  for (Eigen::Index i = 0; i < a.singular_values.size(); ++i) {
+    if (a.singular_values[i] < rank_tolerance * smax) {
+      const Eigen::VectorXd v = a.V.col(i);
+      bool zero_column_only = false;  // already reported as a unit vector
+      for (Eigen::Index j = 0; j < v.size(); ++j)
+        if (std::fabs(v[j]) > 0.999 && !(a.column_norms[j] > 1e-14 * largest)) zero_column_only = true;
+      if (!zero_column_only) out.push_back(v);
+    }
+  }
+  return out;
+}
+
+void ComputeUncertainty(ceres::Problem* problem, double* theta,
+                        const std::vector<bool>& log_coordinate, const RemedyFn& remedy,
+                        const UncertaintyOptions& options, FitReport* report) {
+  const int P = static_cast<int>(log_coordinate.size());
+  std::vector<FitParameter>& params = report->parameters;
+  // The weighted Jacobian at the optimum, dense (N×P).
+  ceres::Problem::EvaluateOptions eval;
+  eval.parameter_blocks = {theta};
+  eval.num_threads = 2;
+  double cost = 0.0;
+  std::vector<double> residuals;
+  ceres::CRSMatrix crs;
+  if (!problem->Evaluate(eval, &cost, &residuals, nullptr, &crs))
+    throw SolverError("the model could not be evaluated at the optimum");
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r)
+    for (int k = crs.rows[static_cast<size_t>(r)]; k < crs.rows[static_cast<size_t>(r) + 1]; ++k)
+      J(r, crs.cols[static_cast<size_t>(k)]) = crs.values[static_cast<size_t>(k)];
+  const size_t N = residuals.size();
+  report->residuals = N;
+  report->residual_variance = N > static_cast<size_t>(P) ? 2.0 * cost / static_cast<double>(N - static_cast<size_t>(P)) : NAN;
+  const double s2 = report->residual_variance;
+
+  report->correlation_names.clear();
+  for (int j = 0; j < P; ++j) report->correlation_names.push_back(params[static_cast<size_t>(j)].name);
+  report->correlation = Eigen::MatrixXd::Constant(P, P, NAN);
+  auto name = [&](int j) { return params[static_cast<size_t>(j)].name; };
+  auto involved_names = [&](const std::vector<int>& idx) {
+    std::vector<std::string> n;
+    for (int j : idx) n.push_back(name(j));
+    return n;
+  };
+
+  // Identifiability from the column-scaled SVD.
+  const ScaledSvd a = AnalyseJacobian(J);
+  const double largest = a.column_norms.size() ? a.column_norms.maxCoeff() : 0.0;
+  const double smax = a.singular_values.size() ? a.singular_values[0] : 0.0;
+  std::vector<bool> identifiable(static_cast<size_t>(P), std::isfinite(s2));
+  for (int j = 0; j < P; ++j) {
+    if (a.column_norms[j] > 1e-14 * largest) continue;
+    identifiable[static_cast<size_t>(j)] = false;
+    report->identifiability.push_back(
+        {"no_effect", {name(j)},
+         "the data do not depend on " + name(j) + " at all (its column of the Jacobian is zero)",
+         remedy({j})});
+  }
+  for (int i = 0; i < P; ++i) {
+    if (!(a.singular_values[i] < options.rank_tolerance * smax)) continue;
+    // The null direction in fit coordinates is u = D⁻¹ v (J u = 0). Participation is judged
+    // on the relative parameter changes it implies (u_j for log coordinates, u_j / |p_j|
+    // otherwise), normalised to a largest of 1.
+    std::vector<int> idx;
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(P), rel = Eigen::VectorXd::Zero(P);
+    for (int j = 0; j < P; ++j) {
+      if (!(a.column_norms[j] > 1e-14 * largest)) continue;
+      u[j] = a.V(j, i) / a.column_norms[j];
+      const double pj = std::fabs(params[static_cast<size_t>(j)].value);
+      rel[j] = log_coordinate[static_cast<size_t>(j)] ? u[j] : (pj > 0.0 ? u[j] / pj : u[j]);
+    }
+    const double rmax = rel.cwiseAbs().maxCoeff();
+    for (int j = 0; j < P; ++j)
+      if (rmax > 0.0 && std::fabs(rel[j]) > options.participation * rmax) idx.push_back(j);
+    const double umax = rmax;
+    u = rel;
+    std::ostringstream dir;
+    dir.precision(3);
+    for (int j : idx)
+      dir << (u[j] >= 0 ? " +" : " -") << std::fabs(u[j]) / umax << " "
+          << Coordinate(name(j), log_coordinate[static_cast<size_t>(j)]);
+    if (idx.empty()) continue;  // a zero column, reported above
+    for (int j : idx) identifiable[static_cast<size_t>(j)] = false;
+    std::ostringstream msg;
+    msg.precision(2);
+    msg << "the Jacobian is rank-deficient (singular value ratio " << a.singular_values[i] / smax
+        << "): moving " << JoinNames(involved_names(idx)) << " together along" << dir.str()
+        << " leaves every residual unchanged, so the data determine only combinations across "
+           "this direction; no standard errors are given for them";
+    report->identifiability.push_back({"rank_deficient", involved_names(idx), msg.str(), remedy(idx)});
+  }
+
+  // Covariance of θ by ceres::Covariance, scaled by the residual variance.
+  ceres::Covariance::Options copt;
+  copt.algorithm_type = ceres::DENSE_SVD;
+  copt.null_space_rank = -1;  // pseudo-inverse: null directions are reported, not inverted
+  copt.min_reciprocal_condition_number = options.rank_tolerance * options.rank_tolerance;
+  copt.num_threads = 2;
+  ceres::Covariance covariance(copt);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> C(P, P);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{theta, theta}};
+  const bool have_cov = covariance.Compute(blocks, problem) &&
+                        covariance.GetCovarianceBlock(theta, theta, C.data());
+  if (!have_cov) {
+    for (int j = 0; j < P; ++j) identifiable[static_cast<size_t>(j)] = false;
+    report->notes.push_back("ceres::Covariance failed; no standard errors are reported");
+  }
+  if (have_cov) C *= s2;
+  for (int j = 0; j < P; ++j) {
+    FitParameter& p = params[static_cast<size_t>(j)];
+    p.identifiable = identifiable[static_cast<size_t>(j)];
+    p.std_error.reset();
+    if (!p.identifiable) continue;
+    const double dp = log_coordinate[static_cast<size_t>(j)] ? std::fabs(p.value) : 1.0;
+    p.std_error = dp * std::sqrt(std::max(C(j, j), 0.0));
+  }
+  for (int j = 0; j < P; ++j)
+    for (int k = 0; k < P; ++k)
+      if (identifiable[static_cast<size_t>(j)] && identifiable[static_cast<size_t>(k)])
+        report->correlation(j, k) = C(j, k) / std::sqrt(C(j, j) * C(k, k));
+
+  // Strong correlations among the identifiable parameters, grouped into connected sets.
+  std::vector<int> group(static_cast<size_t>(P), -1);
+  int groups = 0;
+  for (int j = 0; j < P; ++j) {
+    for (int k = j + 1; k < P; ++k) {
+      if (!(std::fabs(report->correlation(j, k)) > options.correlation_threshold)) continue;
+      int& gj = group[static_cast<size_t>(j)];
+      int& gk = group[static_cast<size_t>(k)];
+      if (gj < 0 && gk < 0) gj = gk = groups++;
+      else if (gj < 0) gj = gk;
+      else if (gk < 0) gk = gj;
+      else if (gj != gk) {
+        const int from = gk;
+        for (int& g : group) if (g == from) g = gj;
+      }
+    }
+  }
+  for (int g = 0; g < groups; ++g) {
+    std::vector<int> idx;
+    for (int j = 0; j < P; ++j) if (group[static_cast<size_t>(j)] == g) idx.push_back(j);
+    if (idx.empty()) continue;
+    std::ostringstream msg;
+    msg.precision(4);
+    msg << JoinNames(involved_names(idx)) << " are strongly correlated (";
+    bool first = true;
+    for (size_t u = 0; u < idx.size(); ++u)
+      for (size_t w = u + 1; w < idx.size(); ++w) {
+        const double rho = report->correlation(idx[u], idx[w]);
+        if (!(std::fabs(rho) > options.correlation_threshold)) continue;
+        msg << (first ? "" : ", ") << "rho(" << name(idx[u]) << ", " << name(idx[w]) << ") = " << rho;
+        first = false;
+      }
+    msg << "): the data determine mainly a combination of them, and their standard errors "
+           "hold only jointly";
+    report->identifiability.push_back({"correlated", involved_names(idx), msg.str(), remedy(idx)});
+  }
+  for (int j = 0; j < P; ++j) {
+    const FitParameter& p = params[static_cast<size_t>(j)];
+    if (!p.std_error || !(*p.std_error > options.poorly_determined * std::fabs(p.value))) continue;
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << p.name << " is poorly determined: relative standard error "
+        << 100.0 * *p.std_error / std::fabs(p.value) << " %";
+    report->identifiability.push_back({"poorly_determined", {p.name}, msg.str(), remedy({j})});
+  }
+}
+
+}  // namespace maglev::identify

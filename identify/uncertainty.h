@@ -1,0 +1,54 @@
+// Uncertainty at the optimum of a least-squares fit, and the identifiability analysis.
+//   * covariance: ceres::Covariance (DENSE_SVD) of the fit coordinates θ, scaled by the
+//     residual variance s² = 2 cost / (N − P); standard errors of the physical parameters by
+//     the delta method, σ_p = |dp/dθ| σ_θ (p σ_θ for a log parametrisation).
+//   * identifiability: from the SVD of the column-scaled Jacobian J D⁻¹ (D = column norms):
+//     a zero column is a parameter the data do not depend on; a singular value below
+//     rank_tolerance × the largest is a null direction, and every parameter with a component
+//     in it is unidentifiable (no standard error is reported for it); |correlation| above
+//     correlation_threshold and relative standard errors above poorly_determined are warned.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "identify/fit_report.h"
+
+namespace ceres {
+class Problem;
+}
+
+namespace maglev::identify {
+
+struct UncertaintyOptions {
+  // A direction v of the column-scaled Jacobian with σ_v < rank_tolerance σ_max is a null
+  // direction: the parameters whose relative change along it exceeds participation × the
+  // largest are not identifiable.
+  double rank_tolerance = 1e-7;
+  double participation = 0.1;
+  double correlation_threshold = 0.99;  // |ρ| above this: warn "correlated"
+  double poorly_determined = 0.5;       // σ_p / |p| above this: warn "poorly_determined"
+};
+
+// What would resolve a problem among the free parameters `involved` (indices into the
+// report's first P parameters); supplied by the caller, who knows the measurements.
+using RemedyFn = std::function<std::string(const std::vector<int>& involved)>;
+
+// Fills, for the P free parameters report->parameters[0..P-1] held in the parameter block
+// `theta` of `problem`: std_error and identifiable, correlation_names / correlation,
+// residual_variance, and the identifiability warnings. log_coordinate[j]: θ_j = log p_j
+// (else θ_j = p_j).
+void ComputeUncertainty(ceres::Problem* problem, double* theta,
+                        const std::vector<bool>& log_coordinate, const RemedyFn& remedy,
+                        const UncertaintyOptions& options, FitReport* report);
+
+// Null directions of a dense Jacobian (N×P) after column scaling: the right singular vectors
+// with σ < rank_tolerance σ_max, plus unit vectors for zero columns. Used to test whether an
+// extra measurement would resolve them.
+std::vector<Eigen::VectorXd> NullDirections(const Eigen::MatrixXd& jacobian,
+                                            double rank_tolerance);
+
+}  // namespace maglev::identify

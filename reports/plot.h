@@ -1,0 +1,37 @@
+// A plot as data (titles, axes, series) and its gnuplot script; rendering goes through
+// gnuplot.h. Every figure of the report is one Plot.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace maglev::reports {
+
+enum class SeriesStyle { kLine, kDashed, kPoints, kOpenPoints, kCrosses };
+
+struct Series {
+  std::string label;
+  std::vector<double> x, y;  // same length; non-finite pairs are skipped
+  SeriesStyle style = SeriesStyle::kLine;
+  int color = 0;  // gnuplot line colour index; 0: by position in the plot
+};
+
+struct Plot {
+  std::string title, xlabel, ylabel;
+  std::vector<Series> series;
+  int width = 760, height = 420;  // px
+  std::optional<std::pair<double, double>> xrange, yrange;
+  bool axes_through_origin = false;  // draw x = 0 and y = 0 (pole maps)
+  bool HasData() const;              // some series has a finite point
+};
+
+// Gnuplot commands (without terminal and output): one datablock per series, then one plot.
+std::string GnuplotScript(const Plot& plot);
+
+// Renders `plot` to an inline SVG element; ids prefixed with `id_prefix`. SolverError if
+// gnuplot is missing or fails; a programmer error (std::logic_error) if there is no data.
+std::string RenderPlot(const Plot& plot, const std::string& id_prefix);
+
+}  // namespace maglev::reports

@@ -1,0 +1,65 @@
+// What every section of a report reads and writes: the results, the rigs, the document and
+// its figures, and the progress line.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/progress.h"
+#include "reports/html.h"
+#include "reports/plot.h"
+#include "reports/regression.h"
+#include "reports/result_file.h"
+#include "reports/rig_models.h"
+
+namespace maglev::reports {
+
+class ReportContext {
+ public:
+  ReportContext(std::vector<ResultFile> results_in, RigSet rigs_in, std::string title, Progress* progress)
+      : results(std::move(results_in)), rigs(std::move(rigs_in)), html(std::move(title)), progress_(progress) {}
+
+  const std::vector<ResultFile> results;
+  const RigSet rigs;
+  HtmlDocument html;
+  std::vector<Verdict> verdicts;  // filled in regression mode
+  bool compared = false;
+
+  // The results of one kind, in command-line order.
+  std::vector<const ResultFile*> OfKind(ResultKind kind) const;
+  std::vector<const ResultFile*> FitResults() const;
+
+  // Renders `plot` with gnuplot into the document (skipped, with a note, if it has no data).
+  void AddFigure(const Plot& plot, const std::string& caption);
+  size_t figures() const { return figures_; }
+
+  // Advances the progress line (one step per section).
+  void Step(const std::string& what);
+  void SetSteps(int steps) { steps_ = steps; }
+
+ private:
+  Progress* progress_;
+  size_t figures_ = 0;
+  int steps_ = 1, step_ = 0;
+};
+
+// Each writes one <section> with the id in its name; a section whose data the results lack
+// says so in a note, so every report has the same outline.
+// j[key] when it is a number, else nullopt (results files may lack any key).
+inline std::optional<double> Num(const nlohmann::json& j, const char* key) {
+  if (j.is_object() && j.contains(key) && j[key].is_number()) return j[key].get<double>();
+  return std::nullopt;
+}
+
+void WriteRigSection(ReportContext& ctx);           // id "rig": rigs, results and data files
+void WriteParametersSection(ReportContext& ctx);    // id "parameters"
+void WriteTracesSection(ReportContext& ctx);        // id "traces": measured vs fitted, residuals
+void WriteMzSection(ReportContext& ctx);            // id "mz"
+void WriteHeightsSection(ReportContext& ctx);       // id "heights": height vs V_rms
+void WritePolesSection(ReportContext& ctx);         // id "poles"
+void WriteVerificationSection(ReportContext& ctx);  // id "verification"
+void WriteRegressionSection(ReportContext& ctx);    // id "regression" (regression mode only)
+
+}  // namespace maglev::reports

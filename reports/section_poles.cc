@@ -1,0 +1,98 @@
+// Section "poles": the roots of the tuned-LC loop — uncontrolled (computed from the model
+// file), with the model file's gains, and with each designed sign — in the complex plane,
+// once in full and once around the slow (body and envelope) modes.
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+#include "reports/report_context.h"
+#include "tuned_lc/characteristic.h"
+
+namespace maglev::reports {
+namespace {
+
+using nlohmann::json;
+
+Series RootSeries(const std::string& label, const json& roots, SeriesStyle style) {
+  Series s{label, {}, {}, style};
+  if (!roots.is_array()) return s;
+  for (const json& r : roots) {
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number()) continue;
+    s.x.push_back(r[0].get<double>());
+    s.y.push_back(r[1].get<double>());
+  }
+  return s;
+}
+
+Series RootSeries(const std::string& label, const std::vector<std::complex<double>>& roots, SeriesStyle style) {
+  Series s{label, {}, {}, style};
+  for (const auto& r : roots) {
+    s.x.push_back(r.real());
+    s.y.push_back(r.imag());
+  }
+  return s;
+}
+
+void PoleMaps(ReportContext& ctx, std::vector<Series> series, const std::string& caption) {
+  Plot full;
+  full.title = "closed-loop roots";
+  full.xlabel = "Re s [1/s]";
+  full.ylabel = "Im s [rad/s]";
+  full.axes_through_origin = true;
+  full.series = series;
+  ctx.AddFigure(full, caption);
+  // Zoom: the slow modes, those within 3x the magnitude of the slowest complex pair of each set.
+  double reach = 0.0;
+  for (const Series& s : series) {
+    double slowest = HUGE_VAL;
+    for (size_t k = 0; k < s.x.size(); ++k)
+      if (s.y[k] > 0.0) slowest = std::min(slowest, std::hypot(s.x[k], s.y[k]));
+    if (std::isfinite(slowest)) reach = std::max(reach, 3.0 * slowest);
+  }
+  if (reach <= 0.0) return;
+  Plot zoom = full;
+  zoom.title = "slow modes (|s| < " + FormatNumber(reach, 3) + " 1/s)";
+  zoom.xrange = std::make_pair(-reach, 0.25 * reach);
+  zoom.yrange = std::make_pair(-reach, reach);
+  ctx.AddFigure(zoom, "The same roots around the body and envelope modes; right of the vertical axis is unstable.");
+}
+
+}  // namespace
+
+void WritePolesSection(ReportContext& ctx) {
+  ctx.html.BeginSection("poles", "Pole map: nominal and designed loops");
+  bool any = false;
+  for (const ResultFile* r : ctx.OfKind(ResultKind::kDesign)) {
+    any = true;
+    std::vector<Series> series;
+    std::string caption = "True closed-loop roots recorded in " + r->path;
+    for (const RecordedInput& in : r->inputs) {
+      if (const LcRig* rig = in.resolved.empty() ? nullptr : ctx.rigs.FindLc(in.resolved)) {
+        series.push_back(RootSeries("uncontrolled", AnalyseModes(rig->model.nominal, std::nullopt).true_roots,
+                                    SeriesStyle::kCrosses));
+        caption += "; uncontrolled roots computed now from " + in.recorded;
+      }
+    }
+    const json& j = r->json;
+    if (j.contains("nominal_gains"))
+      series.push_back(RootSeries("model file's gains", j["nominal_gains"].value("roots", json()), SeriesStyle::kOpenPoints));
+    for (const json& d : j["by_sign"]) {
+      const int sign = d.value("sign", 0);
+      series.push_back(RootSeries(std::string("designed, sign ") + (sign > 0 ? "+1" : "-1") +
+                                      (d.value("feasible", false) ? "" : " (not stabilising)"),
+                                  d.value("roots", json()), SeriesStyle::kPoints));
+    }
+    ctx.html.Subheading(r->path);
+    PoleMaps(ctx, series, caption + " (the spurious root -1/T of the derivation is left out).");
+  }
+  for (const ResultFile* r : ctx.OfKind(ResultKind::kRoots)) {
+    any = true;
+    ctx.html.Subheading(r->path);
+    PoleMaps(ctx, {RootSeries("roots", r->json["roots"], SeriesStyle::kPoints)},
+             "True roots recorded in " + r->path + ".");
+  }
+  if (!any) ctx.html.Note("No design or roots results were given.");
+  ctx.html.EndSection();
+}
+
+}  // namespace maglev::reports

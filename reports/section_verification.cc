@@ -1,0 +1,123 @@
+// Section "verification": the nonlinear time-domain run of the tuned-LC rig with the
+// designed gains (and with the model file's gains), simulated here with the core library
+// as `maglev design --verify` does, beside the decay the roots predict.
+#include <cmath>
+
+#include "common/errors.h"
+#include "reports/report_context.h"
+#include "tuned_lc/simulation.h"
+
+namespace maglev::reports {
+namespace {
+
+using nlohmann::json;
+
+
+TunedLcGains GainsOf(const json& j) {
+  TunedLcGains g;
+  g.Kp = j.at("Kp").get<double>();
+  g.T = j.at("T").get<double>();
+  g.n = j.at("n").get<int>();
+  g.sign = j.at("sign").get<int>();
+  return g;
+}
+
+struct Run {
+  std::string label;
+  TunedLcGains gains;
+  TunedLcTrace trace;
+  MeasuredOscillation measured;
+};
+
+}  // namespace
+
+void WriteVerificationSection(ReportContext& ctx) {
+  ctx.html.BeginSection("verification", "Nonlinear verification");
+  bool any = false;
+  for (const ResultFile* r : ctx.OfKind(ResultKind::kDesign)) {
+    const LcRig* rig = nullptr;
+    for (const RecordedInput& in : r->inputs)
+      if (!in.resolved.empty() && (rig = ctx.rigs.FindLc(in.resolved))) break;
+    ctx.html.Subheading(r->path);
+    if (!rig) {
+      ctx.html.Note("The model file of " + r->path + " was not found; the nonlinear run needs it.");
+      continue;
+    }
+    any = true;
+    const json& j = r->json;
+    const json& recorded = j.value("verify", json());
+    TunedLcSimOptions options;  // the defaults maglev design --verify uses
+    if (const auto d = Num(recorded, "duration")) options.duration = *d;
+    const double skip = 0.1 * options.duration;  // as in design::VerifyGains
+    const TunedLcParameters& p = rig->model.nominal;
+    std::vector<Run> runs = {{"designed gains (sign " + std::to_string(j.at("sign").get<int>()) + ")", GainsOf(j), {}, {}}};
+    if (j.contains("nominal_gains")) runs.push_back({"model file's gains", GainsOf(j["nominal_gains"]), {}, {}});
+    Plot plot;
+    plot.title = "gap deviation x - x_e after a " + FormatNumber(options.initial_gap_offset) + " m offset";
+    plot.xlabel = "t [s]";
+    plot.ylabel = "x - x_e [m]";
+    std::vector<Row> rows;
+    try {
+      for (Run& run : runs) {
+        run.trace = SimulateTunedLc(p, run.gains, options);
+        run.measured = MeasureOscillation(run.trace, p.x_e, skip);
+        Series s{run.label, run.trace.t, {}, SeriesStyle::kLine};
+        for (double x : run.trace.x) s.y.push_back(x - p.x_e);
+        plot.series.push_back(s);
+        rows.push_back({{run.label + " — recomputed now"}, {FormatNumber(run.measured.rate), "num"},
+                        {FormatNumber(run.measured.omega / (2.0 * M_PI)), "num"},
+                        {FormatNumber(run.measured.fit_rms, 3), "num"},
+                        run.measured.rate < 0.0 ? Cell{"decays", "pass"} : Cell{"does not decay", "fail"}});
+      }
+    } catch (const SolverError& e) {
+      ctx.html.Warning(std::string("The nonlinear simulation failed: ") + e.what());
+      continue;
+    }
+    // The roots' prediction for the designed loop: an envelope ±A e^(sigma (t - t0)) through
+    // the largest deviation in the first predicted period after the skipped start.
+    if (const auto sigma = Num(recorded, "predicted_decay_rate"), fhz = Num(recorded, "predicted_frequency_hz");
+        sigma && fhz && *fhz > 0.0) {
+      const TunedLcTrace& t = runs.front().trace;
+      double a0 = 0.0, t0 = skip;
+      for (size_t k = 0; k < t.t.size(); ++k)
+        if (t.t[k] >= skip && t.t[k] <= skip + 1.0 / *fhz && std::fabs(t.x[k] - p.x_e) > a0) {
+          a0 = std::fabs(t.x[k] - p.x_e);
+          t0 = t.t[k];
+        }
+      Series up{"predicted envelope (roots)", {}, {}, SeriesStyle::kDashed};
+      up.color = static_cast<int>(plot.series.size()) + 1;
+      Series down = up;
+      down.label = "";
+      for (double time : t.t) {
+        if (time < skip) continue;
+        up.x.push_back(time);
+        up.y.push_back(a0 * std::exp(*sigma * (time - t0)));
+      }
+      down.x = up.x;
+      for (double y : up.y) down.y.push_back(-y);
+      plot.series.push_back(up);
+      plot.series.push_back(down);
+      rows.insert(rows.begin(), Row{{"designed gains — predicted by the roots"}, {FormatNumber(*sigma), "num"},
+                                    {FormatNumber(*fhz), "num"}, {"—"}, {""}});
+      rows.insert(rows.begin() + 1,
+                  Row{{"designed gains — measured by maglev design --verify"},
+                      {FormatNumber(Num(recorded, "measured_decay_rate")), "num"},
+                      {FormatNumber(Num(recorded, "measured_frequency_hz")), "num"},
+                      {FormatNumber(Num(recorded, "fit_relative_rms"), 3), "num"},
+                      recorded.value("decays", false) ? Cell{"decays", "pass"} : Cell{"does not decay", "fail"}});
+    } else {
+      ctx.html.Note(r->path + " has no verify block (run maglev design with --verify); the runs below "
+                    "are computed by the report.");
+    }
+    ctx.AddFigure(plot, "Nonlinear simulation (SimulateTunedLc: full circuit at " + FormatNumber(p.f) +
+                            " Hz, L(x), force ½ i² dL/dx, current feedback) of " + rig->file + " for " +
+                            FormatNumber(options.duration) + " s, sampled once per supply period.");
+    ctx.html.Table({"run", "decay rate Re s [1/s]", "frequency [Hz]", "Prony fit rms (rel.)", "verdict"}, rows);
+    ctx.html.Paragraph("Decay rates and frequencies of the dominant oscillation, fitted (Prony) to the gap after "
+                       "the first " + FormatNumber(skip) + " s.");
+  }
+  if (!any) ctx.html.Note("No design results with a readable tuned-LC model file were given.");
+  ctx.html.EndSection();
+}
+
+}  // namespace maglev::reports

@@ -1,0 +1,126 @@
+#include "reports/tolerances.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "common/errors.h"
+
+namespace maglev::reports {
+
+bool Tolerance::Accepts(double baseline, double current) const {
+  return std::fabs(current - baseline) <= std::max(absolute, relative * std::fabs(baseline));
+}
+
+std::string Tolerance::Describe() const {
+  std::ostringstream os;
+  os.precision(3);
+  if (relative > 0.0) os << "rel " << relative;
+  if (relative > 0.0 && absolute > 0.0) os << " | ";
+  if (absolute > 0.0) os << "abs " << absolute;
+  if (relative <= 0.0 && absolute <= 0.0) os << "exact";
+  return os.str();
+}
+
+bool GlobMatch(const std::string& pattern, const std::string& text) {
+  // Iterative wildcard match with backtracking to the last '*'.
+  size_t p = 0, t = 0, star = std::string::npos, mark = 0;
+  while (t < text.size()) {
+    if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == text[t])) {
+      ++p;
+      ++t;
+    } else if (p < pattern.size() && pattern[p] == '*') {
+      star = p++;
+      mark = t;
+    } else if (star != std::string::npos) {
+      p = star + 1;
+      t = ++mark;
+    } else {
+      return false;
+    }
+  }
+  while (p < pattern.size() && pattern[p] == '*') ++p;
+  return p == pattern.size();
+}
+
+Tolerances Tolerances::Defaults() {
+  // Every run is deterministic (seeded searches, fixed solver tolerances), so the defaults
+  // only absorb what a different compiler or library build may move: about the solver
+  // tolerances for values, looser for second-order quantities (standard errors, residual
+  // statistics, the Prony fit of a simulated trace), exact for flags and integers.
+  const std::vector<std::pair<const char*, Tolerance>> rules = {
+      {"*.std_error", {0.0, 1e-2}},
+      {"*channel[*", {0.0, 1e-3}},
+      {"*:final_cost", {0.0, 1e-3}},
+      {"*:residual_variance", {0.0, 1e-3}},
+      {"*verify.measured_*", {0.0, 1e-3}},
+      {"*spectral_abscissa", {1e-6, 1e-6}},
+      {"*decay_rate", {1e-6, 1e-6}},
+      {"*dominant_pair.re", {1e-6, 1e-6}},
+      {"*feasible", {0.0, 0.0}},
+      {"*stable", {0.0, 0.0}},
+      {"*converged", {0.0, 0.0}},
+      {"*decays", {0.0, 0.0}},
+      {"*.n", {0.0, 0.0}},
+      {"*", {1e-12, 1e-5}},
+  };
+  Tolerances t;
+  for (const auto& [pattern, tolerance] : rules) t.rules_.push_back({pattern, tolerance, "built-in"});
+  return t;
+}
+
+void Tolerances::LoadOverrides(const std::string& path) {
+  toml::table doc;
+  try {
+    doc = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+       << e.description();
+    throw InputError(os.str());
+  }
+  auto where = [&](const toml::node& n) {
+    return path + ":" + std::to_string(n.source().begin.line) + ": ";
+  };
+  std::vector<ToleranceRule> loaded;
+  for (const auto& [key, node] : doc) {
+    if (key.str() != "rule" || !node.is_array_of_tables())
+      throw InputError(where(node) + "unknown key '" + std::string(key.str()) +
+                       "' (expected [[rule]] tables with match, relative, absolute)");
+  }
+  if (const toml::array* rules = doc["rule"].as_array()) {
+    for (const toml::node& n : *rules) {
+      const toml::table& t = *n.as_table();
+      ToleranceRule rule;
+      rule.origin = where(t);
+      rule.origin.resize(rule.origin.size() - 2);  // "file:line"
+      for (const auto& [k, v] : t) {
+        const std::string name(k.str());
+        if (name == "match") {
+          if (!v.is_string()) throw InputError(where(v) + "key 'rule.match' must be a string");
+          rule.pattern = *v.value<std::string>();
+        } else if (name == "relative" || name == "absolute") {
+          const std::optional<double> x = v.value<double>();
+          if (!x || !(*x >= 0.0) || !std::isfinite(*x))
+            throw InputError(where(v) + "key 'rule." + name + "' must be a number >= 0");
+          (name == "relative" ? rule.tolerance.relative : rule.tolerance.absolute) = *x;
+        } else {
+          throw InputError(where(v) + "unknown key 'rule." + name +
+                           "' (expected match, relative, absolute)");
+        }
+      }
+      if (rule.pattern.empty()) throw InputError(where(t) + "a [[rule]] needs a non-empty 'match'");
+      loaded.push_back(std::move(rule));
+    }
+  }
+  rules_.insert(rules_.begin(), loaded.begin(), loaded.end());
+}
+
+const ToleranceRule& Tolerances::For(const std::string& key) const {
+  for (const ToleranceRule& r : rules_)
+    if (GlobMatch(r.pattern, key)) return r;
+  return rules_.back();  // the built-in catch-all "*"
+}
+
+}  // namespace maglev::reports

@@ -1,0 +1,199 @@
+// maglev identify: fit the parameters of a jumping-ring model jointly to measured transients.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/commands.h"
+#include "common/errors.h"
+#include "identify/measurement_noise.h"
+#include "identify/ring_identification.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "io/model_system.h"
+#include "ring/ring_model.h"
+
+namespace maglev::cli {
+namespace {
+
+struct IdentifyCliOptions {
+  std::string model;
+  std::vector<std::string> traces;
+  std::vector<double> V_rms_per_trace;
+  std::string free, bounds, noise;
+  std::string loss = "none";
+  double loss_scale = 3.0;
+  int starts = 1;
+  uint64_t seed = 1;
+  int threads = 2;
+  int max_iterations = 50;
+  double rtol = 1e-6;
+  double v_smoothing = 10.0;
+  std::string json, out_model, fitted_traces;
+};
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// "R1=5:20,beta=0.1:1" → {R1: (5, 20), beta: (0.1, 1)}.
+std::map<std::string, std::pair<double, double>> ParseBounds(const std::string& spec) {
+  std::map<std::string, std::pair<double, double>> out;
+  for (const std::string& item : SplitList(spec)) {
+    const size_t eq = item.find('='), colon = item.find(':');
+    double lo = 0, hi = 0;
+    bool ok = eq != std::string::npos && colon != std::string::npos && colon > eq;
+    if (ok) {
+      try {
+        lo = std::stod(item.substr(eq + 1, colon - eq - 1));
+        hi = std::stod(item.substr(colon + 1));
+      } catch (const std::exception&) {
+        ok = false;
+      }
+    }
+    if (!ok) throw InputError("--bounds: expected name=lower:upper, got '" + item + "'");
+    out[item.substr(0, eq)] = {lo, hi};
+  }
+  return out;
+}
+
+std::string CommandLine(const IdentifyCliOptions& o) {
+  std::ostringstream os;
+  os << "maglev identify --model " << o.model;
+  for (const std::string& t : o.traces) os << " --trace " << t;
+  for (double v : o.V_rms_per_trace) os << " --V-rms-per-trace " << v;
+  os << " --free " << o.free;
+  if (!o.bounds.empty()) os << " --bounds " << o.bounds;
+  if (!o.noise.empty()) os << " --noise " << o.noise;
+  if (o.loss != "none") os << " --loss " << o.loss << " --loss-scale " << o.loss_scale;
+  if (o.starts > 1) os << " --starts " << o.starts << " --seed " << o.seed;
+  return os.str();
+}
+
+void RunIdentify(const IdentifyCliOptions& o) {
+  const std::string system = ReadModelSystem(o.model);
+  if (system != "thomson_ring")
+    throw InputError(o.model + ": identify for system \"" + system +
+                     "\" is not available yet (only thomson_ring)");
+  const RingModel model = LoadRingModel(o.model);
+  if (!o.V_rms_per_trace.empty() && o.V_rms_per_trace.size() != o.traces.size())
+    throw InputError("--V-rms-per-trace: give one value per --trace (" +
+                     std::to_string(o.traces.size()) + ")");
+  std::vector<identify::RingTraceData> traces;
+  for (size_t k = 0; k < o.traces.size(); ++k) {
+    identify::RingTraceData t = identify::LoadRingTrace(o.traces[k]);
+    if (!o.V_rms_per_trace.empty()) {
+      if (t.v) t.notes.push_back(t.file + ": driven by its measured v; --V-rms-per-trace ignored");
+      else t.V_rms = o.V_rms_per_trace[k];
+    }
+    traces.push_back(std::move(t));
+  }
+  identify::RingIdentifyOptions io;
+  io.free = SplitList(o.free);
+  if (!o.bounds.empty()) io.bounds = ParseBounds(o.bounds);
+  if (!o.noise.empty()) io.noise = identify::ParseChannelValues(o.noise, "--noise");
+  io.loss = o.loss;
+  io.loss_scale = o.loss_scale;
+  io.starts = o.starts;
+  io.seed = o.seed;
+  io.threads = o.threads;
+  io.max_iterations = o.max_iterations;
+  io.ode.rtol = o.rtol;
+  io.v_cutoff_harmonic = o.v_smoothing;
+
+  identify::RingIdentifyResult r = identify::IdentifyRing(model, std::move(traces), io);
+  identify::FitReport& report = r.report;
+  report.command = CommandLine(o);
+  report.inputs.push_back(identify::DescribeInput(o.model));
+  for (const std::string& t : o.traces) report.inputs.push_back(identify::DescribeInput(t));
+  std::cout << report.Summary() << "wall time " << report.seconds << " s\n";
+  if (!o.json.empty()) {
+    nlohmann::json j = identify::ToJson(report);
+    nlohmann::json starts = nlohmann::json::array();
+    for (const identify::RingStartOutcome& s : r.starts)
+      starts.push_back({{"start", s.start},
+                        {"final", s.final},
+                        {"initial_cost", s.initial_cost},
+                        {"final_cost", s.final_cost},
+                        {"termination", s.termination},
+                        {"iterations", s.iterations}});
+    j["starts"] = starts;
+    WriteFileAtomically(o.json, j.dump(2) + "\n");
+    std::cout << "results written to " << o.json << "\n";
+  }
+  if (!o.out_model.empty()) {
+    WriteFileAtomically(o.out_model, FormatRingModel(r.fitted, {"fitted by " + report.command}));
+    std::cout << "fitted model written to " << o.out_model << "\n";
+  }
+  if (!o.fitted_traces.empty()) {
+    std::filesystem::create_directories(o.fitted_traces);
+    for (size_t k = 0; k < o.traces.size(); ++k) {
+      const RingTrace& f = r.fitted_traces[k];
+      const std::string stem = std::filesystem::path(o.traces[k]).stem().string();
+      const std::string out = (std::filesystem::path(o.fitted_traces) / (stem + "_fit.csv")).string();
+      WriteCsv(out, {"t", "v", "i1", "i2", "z", "zdot"}, {f.t, f.v, f.i1, f.i2, f.z, f.zdot},
+               {"fitted model at the rows of " + o.traces[k], report.command});
+      std::cout << "fitted trace written to " << out << "\n";
+    }
+  }
+}
+
+}  // namespace
+
+void RegisterIdentify(CLI::App& app) {
+  auto o = std::make_shared<IdentifyCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "identify",
+      "Identify ring parameters from measured switch-on transients: a joint weighted\n"
+      "least-squares fit of all traces with the model (eqs 5-7) in the loop, exact gradients\n"
+      "from CVODES-integrated forward sensitivities, log parametrisation and bounds, optional\n"
+      "robust loss and seeded parallel multi-start. Reports standard errors, correlations and\n"
+      "identifiability warnings. Each trace starts at switch-on with the ring resting on the\n"
+      "coil. Exit 1 if the fit does not converge, 2 for bad input.");
+  cmd->add_option("--model", o->model, "model file (starting values and fixed parameters)")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--trace", o->traces,
+                  "trace CSV: t and any of v (drives the model), i1, i2, z (fitted); empty cells\n"
+                  "= not sampled. Repeat for a joint fit")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--V-rms-per-trace", o->V_rms_per_trace,
+                  "supply V_rms of each trace, V, for traces without a v column (one per --trace)")
+      ->delimiter(',');
+  cmd->add_option("--free", o->free,
+                  "comma-separated parameters to fit: R1,l1,R2,l2,m,beta and alpha1,alpha2,beta1,\n"
+                  "beta2 (exponential M) or gamma,delta (semi_empirical M)")
+      ->required();
+  cmd->add_option("--bounds", o->bounds, "bounds name=lower:upper,... (default start/100 to start*100)");
+  cmd->add_option("--noise", o->noise,
+                  "noise sd per channel, e.g. i1=0.05,z=0.001 (A, m); unlisted channels are\n"
+                  "estimated from 4th differences of the data and reported");
+  cmd->add_option("--loss", o->loss, "robust loss on the weighted residuals")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}))->capture_default_str();
+  cmd->add_option("--loss-scale", o->loss_scale, "where the robust loss departs from quadratic, in sigmas")
+      ->check(CLI::Range(1e-6, 1e6))->capture_default_str();
+  cmd->add_option("--starts", o->starts, "number of starts (the model file, then seeded perturbations)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the multi-start perturbations")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "worker threads")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--max-iterations", o->max_iterations, "Levenberg-Marquardt iterations per start")
+      ->check(CLI::Range(1, 10000))->capture_default_str();
+  cmd->add_option("--rtol", o->rtol, "CVODES relative tolerance (states and sensitivities)")
+      ->check(CLI::Range(1e-12, 1e-3))->capture_default_str();
+  cmd->add_option("--v-smoothing", o->v_smoothing,
+                  "cutoff of the zero-phase smoother of the measured v, as a multiple of the supply\n"
+                  "frequency (0: drive the model with the raw samples)")
+      ->check(CLI::Range(0.0, 1e4))->capture_default_str();
+  cmd->add_option("--json", o->json, "write the results JSON here (atomically)");
+  cmd->add_option("--out-model", o->out_model, "write the fitted model file here");
+  cmd->add_option("--fitted-traces", o->fitted_traces, "write <trace>_fit.csv of the fitted model into this directory");
+  cmd->callback([o] { RunIdentify(*o); });
+}
+
+}  // namespace maglev::cli

@@ -1,0 +1,146 @@
+// `maglev fit`, `maglev identify` and `maglev simulate --noise` end to end: outputs, the
+// results JSON, model files other commands accept, and exit statuses with messages.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "io/csv.h"
+#include "test_support.h"
+
+namespace maglev {
+namespace {
+
+using testing::ReadFile;
+using testing::RunMaglev;
+using testing::SourcePath;
+using testing::TempDir;
+
+const std::string kModel = SourcePath("datasets/thomson_ring/maximov2020.toml");
+
+// A short noisy trace at 170 V (v, i1 at 5 kHz; z at 120 fps) of the perturbed truth of
+// datasets/thomson_ring/traces (so that a fit from Table 1 has work to do).
+std::string MakeTrace(const TempDir& dir, const std::string& name, double duration = 0.3) {
+  const std::string path = dir.File(name);
+  const auto r = RunMaglev("simulate --model " + SourcePath("datasets/thomson_ring/traces/truth.toml") +
+                           " --V-rms 170 --duration " +
+                           std::to_string(duration) +
+                           " --noise i1=0.05,v=0.2,z=0.001 --seed 3 --z-rate 120 --channels v,i1,z --out " + path);
+  EXPECT_EQ(r.status, 0) << r.output;
+  return path;
+}
+
+TEST(SimulateNoise, IsSeededAndDecimatesTheCamera) {
+  TempDir dir;
+  const std::string a = MakeTrace(dir, "a.csv"), b = MakeTrace(dir, "b.csv");
+  EXPECT_EQ(ReadFile(a), ReadFile(b));
+  const CsvTable t = ReadCsv(a);
+  EXPECT_EQ(t.names, (std::vector<std::string>{"t", "v", "i1", "z"}));
+  const size_t z = *t.Find("z");
+  size_t frames = 0;
+  for (uint8_t p : t.present[z]) frames += p;
+  EXPECT_EQ(frames, 37u);  // frames at k/120 s for t in [0, 0.3]
+  const auto other = RunMaglev("simulate --model " + SourcePath("datasets/thomson_ring/traces/truth.toml") +
+                               " --V-rms 170 --duration 0.3 --noise i1=0.05,v=0.2,z=0.001 --seed 4 "
+                               "--z-rate 120 --channels v,i1,z --out " + dir.File("c.csv"));
+  EXPECT_EQ(other.status, 0) << other.output;
+  EXPECT_NE(ReadFile(dir.File("c.csv")), ReadFile(a));
+  const auto bad = RunMaglev("simulate --model " + kModel + " --duration 0.01 --noise x=1 --out " + dir.File("d.csv"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("no channel 'x'"), std::string::npos) << bad.output;
+}
+
+TEST(FitCli, CurveFitsWriteResultsAndModels) {
+  TempDir dir;
+  const std::string json = dir.File("gap.json");
+  const auto gap = RunMaglev("fit inductance-gap --data " + SourcePath("datasets/tuned_lc/inductance_gap.csv") +
+                             " --x-e 1.4e-3 --json " + json);
+  ASSERT_EQ(gap.status, 0) << gap.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_EQ(j["termination"]["type"], "CONVERGENCE");
+  EXPECT_NEAR(j["derived"]["L_e"]["value"].get<double>(), 19.2e-3, 0.1e-3);
+  EXPECT_TRUE(j["parameters"]["k1"]["std_error"].is_number());
+  EXPECT_EQ(j["inputs"][0]["fnv1a64"].get<std::string>().size(), 16u);
+  EXPECT_EQ(j["correlation"]["matrix"].size(), 3u);
+
+  const std::string curve = dir.File("m.csv"), model = dir.File("se.toml");
+  const auto se = RunMaglev("fit semi-empirical --heights " + SourcePath("datasets/thomson_ring/heights_synthetic.csv") +
+                            " --model " + kModel + " --curve-out " + curve + " --out-model " + model);
+  ASSERT_EQ(se.status, 0) << se.output;
+  EXPECT_NE(se.output.find("model = \"semi_empirical\""), std::string::npos) << se.output;
+  const auto sim = RunMaglev("simulate --model " + model + " --duration 0.05");
+  EXPECT_EQ(sim.status, 0) << sim.output;
+
+  const auto exp_fit = RunMaglev("fit exponential --curve " + curve + " --json " + dir.File("e.json"));
+  EXPECT_EQ(exp_fit.status, 0) << exp_fit.output;
+  EXPECT_NE(exp_fit.output.find("max_relative_deviation"), std::string::npos) << exp_fit.output;
+
+  std::ofstream(dir.File("bad.csv")) << "z,M\n0,1e-4\n0.01,nan\n";
+  const auto bad = RunMaglev("fit exponential --curve " + dir.File("bad.csv"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("bad.csv:3"), std::string::npos) << bad.output;
+}
+
+TEST(IdentifyCli, FitsAndWritesJsonModelAndFittedTraces) {
+  TempDir dir;
+  const std::string trace = MakeTrace(dir, "a.csv");
+  const std::string json = dir.File("out.json"), model = dir.File("fitted.toml");
+  const auto r = RunMaglev("identify --model " + kModel + " --trace " + trace +
+                           " --free R1,l1 --json " + json + " --out-model " + model +
+                           " --fitted-traces " + dir.path());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  for (const char* key : {"command", "version", "inputs", "parameters", "correlation", "statistics",
+                          "termination", "identifiability"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["parameters"]["R1"]["unit"], "Ohm");
+  EXPECT_FALSE(j["parameters"]["R1"]["fixed"].get<bool>());
+  EXPECT_TRUE(j["parameters"]["m"]["fixed"].get<bool>());
+  EXPECT_TRUE(j["parameters"]["m"]["std_error"].is_null());
+  EXPECT_EQ(j["inputs"].size(), 2u);
+  EXPECT_TRUE(std::filesystem::exists(dir.File("a_fit.csv")));
+  const auto sim = RunMaglev("simulate --model " + model + " --duration 0.05");
+  EXPECT_EQ(sim.status, 0) << sim.output;
+}
+
+TEST(IdentifyCli, BadInputExitsWith2AndNamesTheCause) {
+  TempDir dir;
+  const std::string trace = MakeTrace(dir, "a.csv", 0.3);
+  struct Case {
+    std::string args, needle;
+  } cases[] = {
+      {"--free R1,foo", "unknown parameter 'foo'"},
+      {"--free R1 --bounds R1=12:20", "lies outside its bounds"},
+      {"--free R1 --noise x=0.1", "no channel 'x'"},
+      {"--free R1 --bounds R1=12", "expected name=lower:upper"},
+  };
+  for (const Case& c : cases) {
+    const auto r = RunMaglev("identify --model " + kModel + " --trace " + trace + " " + c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.needle), std::string::npos) << c.args << "\n" << r.output;
+  }
+  // A NaN cell names the file and line.
+  std::string text = ReadFile(trace);
+  const size_t at = text.find('\n', text.find("t,v,i1,z")) + 1;
+  const size_t comma = text.find(',', at);
+  text.replace(comma + 1, text.find(',', comma + 1) - comma - 1, "nan");
+  std::ofstream(dir.File("nan.csv")) << text;
+  const auto nan = RunMaglev("identify --model " + kModel + " --trace " + dir.File("nan.csv") + " --free R1");
+  EXPECT_EQ(nan.status, 2) << nan.output;
+  EXPECT_NE(nan.output.find("nan.csv:"), std::string::npos) << nan.output;
+}
+
+TEST(IdentifyCli, NonConvergenceExitsWith1AndWritesNothing) {
+  TempDir dir;
+  const std::string trace = MakeTrace(dir, "a.csv", 0.2);
+  const std::string json = dir.File("out.json");
+  const auto r = RunMaglev("identify --model " + kModel + " --trace " + trace +
+                           " --free R1,l1,alpha1 --bounds R1=1:100 --max-iterations 1 --json " + json);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("did not converge"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(json));
+}
+
+}  // namespace
+}  // namespace maglev

@@ -1,0 +1,109 @@
+// The identification's Jacobian: forward sensitivities ∂x(t_k)/∂log p_j against central
+// finite differences of whole simulations (in this test only), including a run with a
+// landing and a second lift-off, where the event jumps of the sensitivities matter.
+#include "identify/ring_sensitivity.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "identify_test_support.h"
+#include "ring/ring_dynamics.h"
+#include "ring/ring_simulation.h"
+
+namespace maglev::identify {
+namespace {
+
+const std::vector<int> kAllSlots = {kR1, kL1, kR2, kL2, kMass, kBeta, kMz0, kMz1, kMz2, kMz3};
+
+std::vector<double> Times(double duration, int n) {
+  std::vector<double> t;
+  for (int k = 0; k <= n; ++k) t.push_back(duration * k / n);
+  return t;
+}
+
+RingSensitivityOptions Tight(bool sens) {
+  RingSensitivityOptions o;
+  o.ode.rtol = 1e-11;
+  o.ode.atol = {1e-11, 1e-10, 1e-13, 1e-12};
+  o.sensitivities = sens;
+  return o;
+}
+
+// Central differences in θ = log p with step h = 1e-3: truncation error O(h²) ~ 1e-6 of the
+// column, plus the integration noise of the two runs, ~ rtol · |x_i| / h (with a factor 20
+// for its growth over the run). The tolerance is 1e-4 of each column's peak on top of that.
+void CheckAgainstFiniteDifferences(const RingModel& model, double duration, int outputs) {
+  const std::vector<double> times = Times(duration, outputs);
+  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, times, Tight(true));
+  const size_t P = kAllSlots.size();
+  const double h = 1e-3;
+  for (size_t j = 0; j < P; ++j) {
+    RingModel plus = model, minus = model;
+    plus.parameters[static_cast<size_t>(kAllSlots[j])] *= std::exp(h);
+    minus.parameters[static_cast<size_t>(kAllSlots[j])] *= std::exp(-h);
+    const RingSensitivityResult a = SimulateRingSensitivities(plus, kAllSlots, times, Tight(false));
+    const RingSensitivityResult b = SimulateRingSensitivities(minus, kAllSlots, times, Tight(false));
+    for (size_t i = 0; i < kRingStates; ++i) {
+      double scale = 0.0;  // peak |x_i| over the run
+      for (size_t k = 0; k < times.size(); ++k) scale = std::max(scale, std::fabs(s.states[4 * k + i]));
+      double peak = 0.0, worst = 0.0;
+      size_t worst_k = 0;
+      for (size_t k = 0; k < times.size(); ++k) {
+        const double fd = (a.states[4 * k + i] - b.states[4 * k + i]) / (2.0 * h);
+        const double exact = s.sensitivities[(4 * k + i) * P + j];
+        peak = std::max(peak, std::fabs(fd));
+        if (std::fabs(exact - fd) > worst) {
+          worst = std::fabs(exact - fd);
+          worst_k = k;
+        }
+      }
+      EXPECT_LE(worst, 1e-4 * peak + 20.0 * 1e-11 * scale / h)
+          << "d x" << i << " / d log p(slot " << kAllSlots[j] << "): worst error " << worst
+          << " at t = " << times[worst_k] << " s, column peak " << peak;
+    }
+  }
+}
+
+TEST(RingSensitivity, MatchesCentralDifferencesThroughLiftOff) {
+  // 120 V: one lift-off at ~1 ms and a flight towards the equilibrium height.
+  RingModel model = testing::Table1();
+  model.supply.V_rms = 120.0;
+  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, Times(0.3, 60), Tight(false));
+  ASSERT_EQ(s.liftoffs, 1);
+  CheckAgainstFiniteDifferences(model, 0.3, 60);
+}
+
+TEST(RingSensitivity, MatchesCentralDifferencesThroughLandingAndSecondLiftOff) {
+  // 60 V: the ring hops, lands (inelastic: z = ż = 0, where the current sensitivities jump
+  // because the motional EMF vanishes) and lifts off again.
+  RingModel model = testing::Table1();
+  model.supply.V_rms = 60.0;
+  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, Times(1.0, 100), Tight(false));
+  ASSERT_GE(s.landings, 1);
+  ASSERT_GE(s.liftoffs, 2);
+  CheckAgainstFiniteDifferences(model, 1.0, 100);
+}
+
+TEST(RingSensitivity, StatesMatchSimulateRing) {
+  // The forward model is SimulateRing's: same events, same trajectory (1e-7 m, 1e-5 A).
+  RingModel model = testing::Table1();
+  model.supply.V_rms = 60.0;
+  RingSimulationOptions so;
+  so.duration = 1.0;
+  so.rate = 100.0;
+  so.ode.rtol = 1e-10;
+  so.ode.atol = {1e-12};
+  const RingSimulationResult ref = SimulateRing(model, so);
+  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, ref.trace.t, Tight(true));
+  EXPECT_EQ(s.liftoffs, ref.liftoffs);
+  EXPECT_EQ(s.landings, ref.landings);
+  for (size_t k = 0; k < ref.trace.t.size(); ++k) {
+    EXPECT_NEAR(s.states[4 * k + kZ], ref.trace.z[k], 1e-7) << ref.trace.t[k];
+    EXPECT_NEAR(s.states[4 * k + kI1], ref.trace.i1[k], 1e-5) << ref.trace.t[k];
+  }
+}
+
+}  // namespace
+}  // namespace maglev::identify

@@ -1,0 +1,108 @@
+// The report as a browser shows it: headless Chromium (Debian's `chromium`, installed by
+// scripts/setup.sh) renders it; the screenshot is not blank and its plots add colour, and the
+// DOM Chromium builds has every section and figure.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <regex>
+
+#include "png_image.h"
+#include "report_fixtures.h"
+#include "reports/report.h"
+#include "test_support.h"
+
+namespace maglev::reports {
+namespace {
+
+using maglev::testing::ReadFile;
+using maglev::testing::TempDir;
+
+constexpr int kWidth = 1200, kHeight = 9000;  // px: the whole fixture report
+
+// Runs chromium headless with `action` ("--screenshot=F" or "--dump-dom"); stdout.
+std::string Chromium(const TempDir& dir, const std::string& action, const std::string& html) {
+  const std::string cmd =
+      "chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync --hide-scrollbars "
+      "--user-data-dir=" + dir.path() + "/profile --window-size=" + std::to_string(kWidth) + "," +
+      std::to_string(kHeight) + " " + action + " file://" + html + " 2>/dev/null";
+  std::string out;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return out;
+  char buf[4096];
+  size_t n = 0;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+  pclose(pipe);
+  return out;
+}
+
+struct PixelStats {
+  double non_white = 0.0;  // fraction of pixels that are not (near) white
+  size_t saturated = 0;    // pixels with max - min channel > 96: plot lines, markers, links
+  size_t colours = 0;      // distinct colours (in 4-bit-per-channel bins)
+};
+
+PixelStats Stats(const maglev::testing::PngImage& img) {
+  PixelStats s;
+  std::vector<bool> seen(4096, false);
+  size_t non_white = 0;
+  const size_t n = size_t{img.width} * img.height;
+  for (size_t p = 0; p < n; ++p) {
+    const uint8_t* px = &img.pixels[p * static_cast<size_t>(img.channels)];
+    const int lo = std::min({px[0], px[1], px[2]}), hi = std::max({px[0], px[1], px[2]});
+    if (lo < 240) ++non_white;
+    if (hi - lo > 96) ++s.saturated;
+    seen[static_cast<size_t>((px[0] >> 4) << 8 | (px[1] >> 4) << 4 | (px[2] >> 4))] = true;
+  }
+  s.non_white = static_cast<double>(non_white) / static_cast<double>(n);
+  s.colours = static_cast<size_t>(std::count(seen.begin(), seen.end(), true));
+  return s;
+}
+
+TEST(Render, ChromiumShowsSectionsAndPlots) {
+  // setup.sh installs chromium, so its absence is a failure, not a skip.
+  ASSERT_EQ(std::system("command -v chromium > /dev/null"), 0)
+      << "chromium is not installed: run scripts/setup.sh (it installs Debian's chromium)";
+  TempDir dir;
+  ReportOptions o;
+  o.results = testing::ReportFixtureResults(dir);
+  o.out = dir.path() + "/report.html";
+  o.progress = false;
+  const ReportOutcome outcome = WriteReport(o);
+  ASSERT_GT(outcome.figures, 0u);
+
+  // The same document without its figures: the control for "the plots render".
+  const std::string html = ReadFile(o.out);
+  const std::string bare = std::regex_replace(html, std::regex("<svg[\\s\\S]*?</svg>"), "");
+  ASSERT_LT(bare.size(), html.size() / 2);
+  std::ofstream(dir.path() + "/bare.html") << bare;
+
+  Chromium(dir, "--screenshot=" + dir.path() + "/report.png", o.out);
+  Chromium(dir, "--screenshot=" + dir.path() + "/bare.png", dir.path() + "/bare.html");
+  const auto shot = maglev::testing::ReadPng(dir.path() + "/report.png");
+  const auto control = maglev::testing::ReadPng(dir.path() + "/bare.png");
+  EXPECT_EQ(shot.width, static_cast<uint32_t>(kWidth));  // the window size asked for
+  EXPECT_EQ(shot.height, static_cast<uint32_t>(kHeight));
+  const PixelStats with = Stats(shot), without = Stats(control);
+  // Not blank: text, tables and plots cover some of the page, in many colours.
+  EXPECT_GT(with.non_white, 0.01);
+  EXPECT_GT(with.colours, 32u);
+  // The plots draw anti-aliased curves in gnuplot's line colours: against the same page
+  // without them (where only links and table cells are coloured), many more distinct colours
+  // and a quarter more saturated pixels. Measured: 490 vs 135 colours, 24 198 vs 16 233 pixels.
+  EXPECT_GT(with.colours, without.colours + 150) << with.colours << " vs " << without.colours;
+  EXPECT_GT(static_cast<double>(with.saturated), 1.25 * static_cast<double>(without.saturated))
+      << with.saturated << " vs " << without.saturated;
+
+  // The DOM Chromium parsed: every section, and every figure as an SVG element with content.
+  const std::string dom = Chromium(dir, "--dump-dom", o.out);
+  for (const char* id : {"contents", "rig", "parameters", "traces", "mz", "heights", "poles", "verification"})
+    EXPECT_NE(dom.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
+  size_t svgs = 0;
+  for (size_t at = dom.find("<svg"); at != std::string::npos; at = dom.find("<svg", at + 1)) ++svgs;
+  EXPECT_EQ(svgs, outcome.figures);
+}
+
+}  // namespace
+}  // namespace maglev::reports

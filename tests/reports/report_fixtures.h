@@ -1,0 +1,25 @@
+// Results files for report tests: the hand-written fit fixture, and design and equilibrium
+// results made by running maglev on the bundled models (fast: about 0.2 s).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "test_support.h"
+
+namespace maglev::reports::testing {
+
+inline std::vector<std::string> ReportFixtureResults(const maglev::testing::TempDir& dir) {
+  using maglev::testing::RunMaglev;
+  using maglev::testing::SourcePath;
+  const std::string design = dir.path() + "/design.json", eq = dir.path() + "/equilibrium.json";
+  const auto d = RunMaglev("design --model " + SourcePath("datasets/tuned_lc/jin_higuchi1996.toml") +
+                           " --sign both --verify --json " + design);
+  const auto e = RunMaglev("equilibrium --model " + SourcePath("datasets/thomson_ring/maximov2020.toml") +
+                           " --V-rms 120 150 180 --json " + eq);
+  if (d.status != 0 || e.status != 0) throw std::runtime_error("fixture runs failed:\n" + d.output + e.output);
+  return {SourcePath("tests/reports/fixtures/exponential_fit.json"), design, eq};
+}
+
+}  // namespace maglev::reports::testing

@@ -1,0 +1,151 @@
+// Report content: the quantities read from a results file, the sections and figures of the
+// HTML, its self-containment, escaping, input-change detection, and a missing gnuplot.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "common/errors.h"
+#include "reports/plot.h"
+#include "reports/quantities.h"
+#include "reports/report.h"
+#include "reports/result_file.h"
+#include "report_fixtures.h"
+#include "test_support.h"
+
+namespace maglev::reports {
+namespace {
+
+using maglev::testing::ReadFile;
+using maglev::testing::SourcePath;
+using maglev::testing::TempDir;
+
+const std::string kFixture = SourcePath("tests/reports/fixtures/exponential_fit.json");
+
+TEST(ResultFile, ClassifiesAndResolvesInputs) {
+  const ResultFile r = LoadResultFile(kFixture);
+  // The command recorded in the fixture is `maglev fit exponential` (result_file.h).
+  EXPECT_EQ(r.kind, ResultKind::kFitExponential);
+  ASSERT_EQ(r.inputs.size(), 1u);
+  // "mz_curve.csv" is found beside the results file, and its hash matches the recorded one.
+  EXPECT_EQ(r.inputs[0].resolved, SourcePath("tests/reports/fixtures/mz_curve.csv"));
+  EXPECT_EQ(r.inputs[0].current_hash, r.inputs[0].recorded_hash);
+  // A results file of another tool with a parameters table gets the generic kind.
+  EXPECT_EQ(LoadResultFile(SourcePath("tests/reports/fixtures/lab_calibration.json")).kind, ResultKind::kFit);
+}
+
+TEST(Quantities, FitParametersStatisticsAndFlags) {
+  const std::vector<Quantity> q = ExtractQuantities(LoadResultFile(kFixture));
+  auto find = [&](const std::string& key) -> const Quantity& {
+    for (const Quantity& x : q)
+      if (x.key == key) return x;
+    throw std::runtime_error("no quantity " + key);
+  };
+  // Values as written in fixtures/exponential_fit.json.
+  EXPECT_DOUBLE_EQ(*find("exponential_fit:alpha1").value, 4.6e-4);
+  EXPECT_EQ(find("exponential_fit:alpha1").unit, "H");
+  EXPECT_DOUBLE_EQ(*find("exponential_fit:beta1.std_error").value, 0.05);
+  EXPECT_FALSE(find("exponential_fit:beta2.std_error").value.has_value());  // null: not identifiable
+  EXPECT_DOUBLE_EQ(*find("exponential_fit:max_relative_deviation").value, 0.0071);
+  EXPECT_DOUBLE_EQ(*find("exponential_fit:channel[mz_curve.csv:M].relative_l2").value, 0.004);
+  EXPECT_DOUBLE_EQ(*find("exponential_fit:converged").value, 1.0);
+  EXPECT_EQ(find("exponential_fit:converged").unit, "bool");
+  for (const Quantity& x : q) EXPECT_EQ(x.key.find("seconds"), std::string::npos) << x.key;  // wall time left out
+}
+
+// Every "http://" or "https://" in `html` sits inside an xmlns attribute (SVG namespaces),
+// i.e. the document loads nothing from the network.
+void ExpectSelfContained(const std::string& html) {
+  const std::regex url(R"(https?://)");
+  size_t urls = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), url); it != std::sregex_iterator(); ++it) {
+    ++urls;
+    const size_t at = static_cast<size_t>(it->position());
+    const std::string before = html.substr(at >= 20 ? at - 20 : 0, at >= 20 ? 20 : at);
+    EXPECT_NE(before.find("xmlns"), std::string::npos) << "external reference: " << html.substr(at, 80);
+  }
+  EXPECT_GT(urls, 0u);  // the inline SVGs declare their namespace, so the scan did run
+  for (const char* tag : {"<script", "<link", "<img", "@import", "src="})
+    EXPECT_EQ(html.find(tag), std::string::npos) << tag;
+}
+
+TEST(Report, SectionsFiguresAndSelfContainment) {
+  TempDir dir;
+  const std::vector<std::string> results = testing::ReportFixtureResults(dir);
+  ReportOptions o;
+  o.results = results;
+  o.out = dir.path() + "/report.html";
+  o.title = "fixture <rig> & co";
+  o.progress = false;
+  const ReportOutcome outcome = WriteReport(o);
+  const std::string html = ReadFile(o.out);
+  // The outline of report_context.h: one section per part of issue 6.
+  for (const char* id : {"rig", "parameters", "traces", "mz", "heights", "poles", "verification"})
+    EXPECT_NE(html.find(std::string("<section id=\"") + id + "\">"), std::string::npos) << id;
+  EXPECT_EQ(html.find("<section id=\"regression\">"), std::string::npos);  // no baseline given
+  // Figures: curve fit + residual, M(z), heights, two pole maps, one verification run.
+  EXPECT_EQ(outcome.figures, 7u);
+  size_t svgs = 0;
+  for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
+  EXPECT_EQ(svgs, outcome.figures);
+  EXPECT_NE(html.find("Produced by GNUPLOT"), std::string::npos);  // drawn by gnuplot
+  ExpectSelfContained(html);
+  // Text from the files is escaped: the title and the fixture's warning carry < > &.
+  EXPECT_NE(html.find("fixture &lt;rig&gt; &amp; co"), std::string::npos);
+  EXPECT_NE(html.find("&lt;rho = -0.995&gt; &amp; co"), std::string::npos);
+  EXPECT_EQ(html.find("<rho"), std::string::npos);
+  // The parameter table has the fixture's standard error and flags beta2 as not identifiable.
+  EXPECT_NE(html.find("0.05</td>"), std::string::npos);
+  EXPECT_NE(html.find("NOT identifiable"), std::string::npos);
+  // The input's hash is shown and unchanged.
+  const ResultFile fit = LoadResultFile(kFixture);
+  EXPECT_NE(html.find(*fit.inputs[0].recorded_hash), std::string::npos);
+}
+
+TEST(Report, ChangedInputIsFlagged) {
+  TempDir dir;
+  // A copy of the fixture whose data file has changed since the (recorded) run.
+  std::filesystem::copy(kFixture, dir.path() + "/exponential_fit.json");
+  std::ofstream(dir.path() + "/mz_curve.csv") << ReadFile(SourcePath("tests/reports/fixtures/mz_curve.csv"))
+                                               << "0.21,1e-4\n";
+  ReportOptions o;
+  o.results = {dir.path() + "/exponential_fit.json"};
+  o.out = dir.path() + "/r.html";
+  o.progress = false;
+  WriteReport(o);
+  EXPECT_NE(ReadFile(o.out).find("CHANGED since the run"), std::string::npos);
+}
+
+TEST(Report, MissingGnuplotIsASolverError) {
+  TempDir empty;
+  const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  setenv("PATH", empty.path().c_str(), 1);  // no gnuplot on PATH
+  Plot p;
+  p.series = {{"s", {0.0, 1.0}, {0.0, 1.0}}};
+  try {
+    RenderPlot(p, "x");
+    setenv("PATH", path.c_str(), 1);
+    FAIL() << "no error";
+  } catch (const SolverError& e) {
+    setenv("PATH", path.c_str(), 1);
+    // gnuplot.h: the message says gnuplot is missing and how to install it.
+    EXPECT_NE(std::string(e.what()).find("gnuplot is not installed"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Report, GnuplotErrorIsASolverErrorWithItsDiagnostics) {
+  Plot p;
+  p.series = {{"s", {0.0, 1.0}, {0.0, 1.0}}};
+  p.xrange = std::make_pair(1.0, 1.0);  // an empty x range: gnuplot refuses to plot
+  try {
+    RenderPlot(p, "x");
+    FAIL() << "no error";
+  } catch (const SolverError& e) {
+    EXPECT_NE(std::string(e.what()).find("gnuplot failed"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace maglev::reports
