@@ -7,4 +7,5 @@ target_link_libraries(maglev_identify PUBLIC maglev::core PRIVATE maglev_warning
 target_sources(maglev_identify PRIVATE
   fit_report.cc uncertainty.cc curve_fits.cc
   ring_traces.cc ring_sensitivity.cc ring_identification.cc measurement_noise.cc
-  signal_smoothing.cc)
+  lc_sensitivity.cc lc_identification.cc
+  signal_smoothing.cc parameter_bounds.cc)

@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "common/errors.h"
-#include "io/file_hash.h"
+#include "io/provenance.h"
 
 namespace maglev::identify {
 namespace {
@@ -72,13 +72,7 @@ std::string FitReport::Summary() const {
 
 nlohmann::json ToJson(const FitReport& r) {
   using nlohmann::json;
-  json j;
-  j["command"] = r.command;
-  j["version"] = MAGLEV_VERSION;
-  json inputs = json::array();
-  for (const InputFile& f : r.inputs) inputs.push_back({{"path", f.path}, {"fnv1a64", f.fnv1a64}});
-  j["inputs"] = inputs;
-  j["hash_algorithm"] = "FNV-1a 64-bit of the file bytes";
+  json j = Provenance(r.command, r.inputs);
   json params = json::object();
   for (const FitParameter& p : r.parameters) {
     params[p.name] = {{"value", p.value},
@@ -134,12 +128,6 @@ nlohmann::json ToJson(const FitReport& r) {
   j["identifiability"] = warnings;
   j["notes"] = r.notes;
   return j;
-}
-
-InputFile DescribeInput(const std::string& path) {
-  const std::optional<std::string> hash = HashFile(path);
-  if (!hash) throw InputError(path + ": cannot be read");
-  return {path, *hash};
 }
 
 }  // namespace maglev::identify

@@ -50,16 +50,12 @@ struct DerivedQuantity {
   std::optional<double> std_error;
 };
 
-struct InputFile {
-  std::string path;
-  std::string fnv1a64;  // FNV-1a 64-bit hash of the file's bytes, 16 hex digits
-};
 
 // Pessimistic defaults in the manner of ceres::Solver::Summary: a report that was never
 // filled in says so.
 struct FitReport {
   std::string command;                   // the command line that produced it
-  std::vector<InputFile> inputs;
+  std::vector<std::string> inputs;  // input files, hashed into the JSON (io/provenance.h)
   bool converged = false;
   std::string termination = "FAILURE";   // CONVERGENCE | NO_CONVERGENCE | FAILURE
   std::string message = "the fit was not run";
@@ -86,7 +82,5 @@ struct FitReport {
 // unit, fixed, identifiable}, correlation, statistics, termination, identifiability.
 nlohmann::json ToJson(const FitReport& report);
 
-// The file's name and FNV-1a hash (io/file_hash.h); InputError if unreadable.
-InputFile DescribeInput(const std::string& path);
 
 }  // namespace maglev::identify

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "common/errors.h"
+#include "identify/parameter_bounds.h"
 #include "identify/ring_sensitivity.h"
 #include "identify/signal_smoothing.h"
 #include "identify/uncertainty.h"
@@ -186,30 +187,11 @@ std::vector<FreeParameter> ResolveFree(const RingModel& model, const RingIdentif
       throw InputError("--free: unknown parameter '" + name + "' for this model (M(z) " +
                        MzKindName(model.mutual_inductance.kind) + "); known: " + list());
     if (!seen.insert(name).second) throw InputError("--free: '" + name + "' is given twice");
-    FreeParameter f{*it, model.parameters[static_cast<size_t>(it->slot)], 0.0, 0.0};
-    if (!(f.start > 0.0))
-      throw InputError(model.file + ": the starting value of " + name + " is " +
-                       std::to_string(f.start) +
-                       "; a free parameter is fitted as log(" + name + ") and must start > 0");
-    f.lower = f.start / 100.0;
-    f.upper = f.start * 100.0;
-    if (const auto b = o.bounds.find(name); b != o.bounds.end()) {
-      f.lower = b->second.first;
-      f.upper = b->second.second;
-      if (!(f.lower > 0.0) || !(f.upper > f.lower))
-        throw InputError("--bounds " + name + ": need 0 < lower < upper");
-      if (f.start < f.lower || f.start > f.upper) {
-        std::ostringstream os;
-        os << model.file << ": the starting value " << name << " = " << f.start
-           << " lies outside its bounds [" << f.lower << ", " << f.upper << "] (--bounds)";
-        throw InputError(os.str());
-      }
-    }
-    out.push_back(f);
+    const double start = model.parameters[static_cast<size_t>(it->slot)];
+    const ParameterBox box = FreeParameterBox(name, start, o.bounds, model.file);
+    out.push_back(FreeParameter{*it, start, box.lower, box.upper});
   }
-  for (const auto& [name, range] : o.bounds)
-    if (!seen.count(name))
-      throw InputError("--bounds: '" + name + "' is not a free parameter (--free)");
+  RequireBoundsOnFreeParameters(o.bounds, seen);
   return out;
 }
 

@@ -37,7 +37,7 @@ ResultKind Classify(const std::string& path, const nlohmann::json& j) {
     throw InputError(path + ": unknown result kind: expected a JSON object or the array of "
                             "`maglev equilibrium --json`");
   const std::string command = j.value("command", std::string());
-  if (command == "design" && j.contains("by_sign")) return ResultKind::kDesign;
+  if (StartsWith(command, "maglev design") && j.contains("by_sign")) return ResultKind::kDesign;
   if (HasParameterTable(j)) {
     if (StartsWith(command, "maglev fit exponential")) return ResultKind::kFitExponential;
     if (StartsWith(command, "maglev fit semi-empirical")) return ResultKind::kFitSemiEmpirical;

@@ -1,6 +1,7 @@
 // maglev design: NLopt search of the tuned-LC current-feedback gains (K_p, T, n).
 #include <CLI/CLI.hpp>
 #include <iomanip>
+#include <sstream>
 #include <iostream>
 #include <optional>
 
@@ -9,6 +10,7 @@
 #include "design/gain_design.h"
 #include "design/verify.h"
 #include "io/atomic_file.h"
+#include "io/provenance.h"
 #include "tuned_lc/model.h"
 
 namespace maglev::cli {
@@ -41,6 +43,22 @@ std::pair<double, double> ParseRange(const std::string& option, const std::strin
   }
 }
 
+// The command as the user could retype it (recorded in the results JSON).
+std::string DesignCommandLine(const DesignCliOptions& o) {
+  std::ostringstream os;
+  os << "maglev design --model " << o.model;
+  if (!o.Kp.empty()) os << " --Kp " << o.Kp;
+  if (!o.T.empty()) os << " --T " << o.T;
+  if (!o.n.empty()) os << " --n " << o.n;
+  if (o.min_damping) os << " --min-damping " << *o.min_damping;
+  if (o.max_gain) os << " --max-gain " << *o.max_gain;
+  if (!o.sign.empty()) os << " --sign " << o.sign;
+  os << " --seed " << o.seed;
+  if (o.verify) os << " --verify";
+  os << " --json " << o.json;
+  return os.str();
+}
+
 void RunDesign(const DesignCliOptions& o) {
   const TunedLcModel model = LoadTunedLcModel(o.model);
   design::GainDesignOptions opt;
@@ -68,7 +86,7 @@ void RunDesign(const DesignCliOptions& o) {
 
   nlohmann::json j = design::ToJson(result);
   j["model"] = o.model;
-  j["command"] = "design";
+  j.update(Provenance(DesignCommandLine(o), {o.model}));
   j["seed"] = o.seed;
   j["nominal_gains"] = ToJson(AnalyseModes(model.nominal, model.gains), model.gains);
   j["nominal_gains"]["Kp"] = model.gains.Kp;

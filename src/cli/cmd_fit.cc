@@ -40,7 +40,7 @@ CurveData ReadCurve(const std::string& path, const std::string& xname, const std
 void Finish(FitReport& report, const std::string& command, const std::vector<std::string>& inputs,
             const std::string& json) {
   report.command = command;
-  for (const std::string& f : inputs) report.inputs.push_back(identify::DescribeInput(f));
+  report.inputs = inputs;
   std::cout << report.Summary();
   if (!json.empty()) {
     WriteFileAtomically(json, ToJson(report).dump(2) + "\n");

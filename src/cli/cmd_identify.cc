@@ -1,19 +1,22 @@
-// maglev identify: fit the parameters of a jumping-ring model jointly to measured transients.
+// maglev identify: fit the parameters of a jumping-ring or tuned-LC model jointly to measured traces.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli/commands.h"
 #include "common/errors.h"
+#include "identify/lc_identification.h"
 #include "identify/measurement_noise.h"
 #include "identify/ring_identification.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/model_system.h"
 #include "ring/ring_model.h"
+#include "tuned_lc/model.h"
 
 namespace maglev::cli {
 namespace {
@@ -29,7 +32,8 @@ struct IdentifyCliOptions {
   uint64_t seed = 1;
   int threads = 2;
   int max_iterations = 50;
-  double rtol = 1e-6;
+  std::optional<double> rtol;  // default 1e-6 (ring), 1e-8 (tuned_lc)
+  std::optional<double> gap_offset;  // tuned_lc only
   double v_smoothing = 10.0;
   std::string json, out_model, fitted_traces;
 };
@@ -74,14 +78,44 @@ std::string CommandLine(const IdentifyCliOptions& o) {
   if (!o.noise.empty()) os << " --noise " << o.noise;
   if (o.loss != "none") os << " --loss " << o.loss << " --loss-scale " << o.loss_scale;
   if (o.starts > 1) os << " --starts " << o.starts << " --seed " << o.seed;
+  if (o.gap_offset) os << " --gap-offset " << *o.gap_offset;
   return os.str();
+}
+
+// A tuned_lc model (identify/lc_identification.h): traces with t, e, i and/or x.
+void RunIdentifyTunedLc(const IdentifyCliOptions& o) {
+  if (!o.V_rms_per_trace.empty() || o.loss != "none" || o.starts > 1)
+    throw InputError(o.model + ": --V-rms-per-trace, --loss and --starts apply to thomson_ring "
+                     "models only (a tuned_lc trace is driven by its measured e)");
+  if (!o.out_model.empty() || !o.fitted_traces.empty())
+    throw InputError(o.model + ": --out-model and --fitted-traces are not available for "
+                     "tuned_lc models yet");
+  const TunedLcModel model = LoadTunedLcModel(o.model);
+  std::vector<identify::LcTraceData> traces;
+  for (const std::string& path : o.traces) traces.push_back(identify::LoadLcTrace(path));
+  identify::LcIdentifyOptions io;
+  io.free = SplitList(o.free);
+  if (!o.bounds.empty()) io.bounds = ParseBounds(o.bounds);
+  if (!o.noise.empty()) io.noise = identify::ParseChannelValues(o.noise, "--noise");
+  if (o.gap_offset) io.initial_gap_offset = *o.gap_offset;
+  io.max_iterations = o.max_iterations;
+  if (o.rtol) io.rtol = *o.rtol;
+  identify::LcIdentifyResult r = identify::IdentifyTunedLc(model, std::move(traces), io);
+  identify::FitReport& report = r.report;
+  report.command = CommandLine(o);
+  report.inputs.push_back(o.model);
+  report.inputs.insert(report.inputs.end(), o.traces.begin(), o.traces.end());
+  std::cout << report.Summary() << "wall time " << report.seconds << " s\n";
+  if (!o.json.empty()) {
+    WriteFileAtomically(o.json, identify::ToJson(report).dump(2) + "\n");
+    std::cout << "results written to " << o.json << "\n";
+  }
 }
 
 void RunIdentify(const IdentifyCliOptions& o) {
   const std::string system = ReadModelSystem(o.model);
-  if (system != "thomson_ring")
-    throw InputError(o.model + ": identify for system \"" + system +
-                     "\" is not available yet (only thomson_ring)");
+  if (system == "tuned_lc") return RunIdentifyTunedLc(o);
+  if (o.gap_offset) throw InputError("--gap-offset applies to tuned_lc models only");
   const RingModel model = LoadRingModel(o.model);
   if (!o.V_rms_per_trace.empty() && o.V_rms_per_trace.size() != o.traces.size())
     throw InputError("--V-rms-per-trace: give one value per --trace (" +
@@ -105,14 +139,14 @@ void RunIdentify(const IdentifyCliOptions& o) {
   io.seed = o.seed;
   io.threads = o.threads;
   io.max_iterations = o.max_iterations;
-  io.ode.rtol = o.rtol;
+  io.ode.rtol = o.rtol.value_or(1e-6);
   io.v_cutoff_harmonic = o.v_smoothing;
 
   identify::RingIdentifyResult r = identify::IdentifyRing(model, std::move(traces), io);
   identify::FitReport& report = r.report;
   report.command = CommandLine(o);
-  report.inputs.push_back(identify::DescribeInput(o.model));
-  for (const std::string& t : o.traces) report.inputs.push_back(identify::DescribeInput(t));
+  report.inputs.push_back(o.model);
+  report.inputs.insert(report.inputs.end(), o.traces.begin(), o.traces.end());
   std::cout << report.Summary() << "wall time " << report.seconds << " s\n";
   if (!o.json.empty()) {
     nlohmann::json j = identify::ToJson(report);
@@ -156,7 +190,9 @@ void RegisterIdentify(CLI::App& app) {
       "from CVODES-integrated forward sensitivities, log parametrisation and bounds, optional\n"
       "robust loss and seeded parallel multi-start. Reports standard errors, correlations and\n"
       "identifiability warnings. Each trace starts at switch-on with the ring resting on the\n"
-      "coil. Exit 1 if the fit does not converge, 2 for bad input.");
+      "coil. A tuned_lc model is fitted to traces with columns t, e (the measured supply,\n"
+      "which drives the model), i and/or x; --free any of R,C,L_inf,k1,k2,m,K_s.\n"
+      "Exit 1 if the fit does not converge, 2 for bad input.");
   cmd->add_option("--model", o->model, "model file (starting values and fixed parameters)")
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("--trace", o->traces,
@@ -168,7 +204,8 @@ void RegisterIdentify(CLI::App& app) {
       ->delimiter(',');
   cmd->add_option("--free", o->free,
                   "comma-separated parameters to fit: R1,l1,R2,l2,m,beta and alpha1,alpha2,beta1,\n"
-                  "beta2 (exponential M) or gamma,delta (semi_empirical M)")
+                  "beta2 (exponential M) or gamma,delta (semi_empirical M); tuned_lc: R,C,L_inf,\n"
+                  "k1,k2,m,K_s")
       ->required();
   cmd->add_option("--bounds", o->bounds, "bounds name=lower:upper,... (default start/100 to start*100)");
   cmd->add_option("--noise", o->noise,
@@ -184,8 +221,13 @@ void RegisterIdentify(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "worker threads")->check(CLI::Range(1, 64))->capture_default_str();
   cmd->add_option("--max-iterations", o->max_iterations, "Levenberg-Marquardt iterations per start")
       ->check(CLI::Range(1, 10000))->capture_default_str();
-  cmd->add_option("--rtol", o->rtol, "CVODES relative tolerance (states and sensitivities)")
-      ->check(CLI::Range(1e-12, 1e-3))->capture_default_str();
+  cmd->add_option("--rtol", o->rtol,
+                  "CVODES relative tolerance (states and sensitivities); default 1e-6, tuned_lc 1e-8")
+      ->check(CLI::Range(1e-12, 1e-3));
+  cmd->add_option("--gap-offset", o->gap_offset,
+                  "tuned_lc: initial gap x - x_e at the trace's first row, m (default 1e-6, as\n"
+                  "simulate); the circuit starts on its equilibrium orbit")
+      ->check(CLI::Range(-1.0, 1.0));
   cmd->add_option("--v-smoothing", o->v_smoothing,
                   "cutoff of the zero-phase smoother of the measured v, as a multiple of the supply\n"
                   "frequency (0: drive the model with the raw samples)")

@@ -1,7 +1,10 @@
-// maglev simulate: a switch-on transient of a jumping-ring model.
+// maglev simulate: a switch-on transient of a jumping-ring model, or a run of a tuned-LC rig.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli/commands.h"
@@ -9,8 +12,11 @@
 #include "common/progress.h"
 #include "identify/measurement_noise.h"
 #include "io/csv.h"
+#include "io/model_system.h"
 #include "ring/ring_model.h"
 #include "ring/ring_simulation.h"
+#include "tuned_lc/model.h"
+#include "tuned_lc/simulation.h"
 
 namespace maglev::cli {
 namespace {
@@ -18,8 +24,8 @@ namespace {
 struct SimulateOptions {
   std::string model;
   std::optional<double> V_rms;
-  double duration = 2.5;
-  double rate = 5000.0;
+  std::optional<double> duration;  // default 2.5 s (ring), 0.4 s (tuned_lc)
+  std::optional<double> rate;      // default 5000 Hz (ring), 40 f (tuned_lc)
   double rtol = 1e-8;
   double atol = 1e-10;
   std::string method = "adams";
@@ -30,9 +36,58 @@ struct SimulateOptions {
   std::string noise, channels;
   uint64_t seed = 1;
   double z_rate = 0.0;
+  // tuned_lc only.
+  std::optional<double> gap_offset;
+  bool uncontrolled = false;
 };
 
+// `maglev simulate` for a tuned_lc model: SimulateTunedLc sampled at --rate (an integer
+// multiple of f, at least 10 f so the carrier is resolved), columns t, e, i, x.
+void RunSimulateTunedLc(const SimulateOptions& o) {
+  if (o.V_rms || !o.supply_trace.empty() || !o.noise.empty() || !o.channels.empty() ||
+      o.z_rate > 0.0)
+    throw InputError(o.model + ": --V-rms, --supply-trace, --noise, --channels and --z-rate "
+                     "apply to thomson_ring models only");
+  const TunedLcModel model = LoadTunedLcModel(o.model);
+  const double f = model.nominal.f;
+  const double rate = o.rate.value_or(40.0 * f);
+  const double per_period = rate / f;
+  const long spp = std::lround(per_period);
+  if (per_period < 10.0 * (1.0 - 1e-9)) {
+    std::ostringstream os;
+    os << "--rate " << rate << " Hz does not resolve the " << f << " Hz carrier of " << o.model
+       << ": give at least 10 samples per period (--rate >= " << 10.0 * f << ")";
+    throw InputError(os.str());
+  }
+  if (std::fabs(per_period - static_cast<double>(spp)) > 1e-9 * per_period) {
+    std::ostringstream os;
+    os << "--rate " << rate << " Hz must be an integer multiple of the supply frequency " << f
+       << " Hz (samples at a fixed phase of each period)";
+    throw InputError(os.str());
+  }
+  TunedLcSimOptions sim;
+  sim.duration = o.duration.value_or(0.4);
+  if (o.gap_offset) sim.initial_gap_offset = *o.gap_offset;
+  sim.samples_per_period = static_cast<int>(spp);
+  std::optional<TunedLcGains> gains;
+  if (!o.uncontrolled) gains = model.gains;
+  const TunedLcTrace t = SimulateTunedLc(model.nominal, gains, sim);
+  std::ostringstream what;
+  what << "maglev simulate --model " << o.model << " (tuned_lc, "
+       << (o.uncontrolled ? "uncontrolled" : "controller of the model file") << ", gap offset "
+       << sim.initial_gap_offset << " m, " << rate << " Hz)";
+  if (!o.out.empty()) WriteCsv(o.out, {"t", "e", "i", "x"}, {t.t, t.e, t.i, t.x}, {what.str()});
+  double peak = 0.0;
+  for (double x : t.x) peak = std::max(peak, std::fabs(x - model.nominal.x_e));
+  std::cout << what.str() << "\n  duration " << sim.duration << " s, " << t.t.size()
+            << " samples; peak |x - x_e| = " << peak << " m\n";
+  if (!o.out.empty()) std::cout << "trace written to " << o.out << " (" << t.t.size() << " rows)\n";
+}
+
 void RunSimulate(const SimulateOptions& o) {
+  if (ReadModelSystem(o.model) == "tuned_lc") return RunSimulateTunedLc(o);
+  if (o.gap_offset || o.uncontrolled)
+    throw InputError("--gap-offset and --uncontrolled apply to tuned_lc models only");
   RingModel model = LoadRingModel(o.model);
   if (o.V_rms) model.supply.V_rms = *o.V_rms;
   if (!o.supply_trace.empty()) {
@@ -40,8 +95,8 @@ void RunSimulate(const SimulateOptions& o) {
     model.supply.measured = LoadSupplyWaveform(o.supply_trace);
   }
   RingSimulationOptions sim;
-  sim.duration = o.duration;
-  sim.rate = o.rate;
+  sim.duration = o.duration.value_or(2.5);
+  sim.rate = o.rate.value_or(5000.0);
   sim.ode.rtol = o.rtol;
   sim.ode.atol = {o.atol};
   sim.ode.method = o.method == "bdf" ? OdeMethod::kBdf : OdeMethod::kAdams;
@@ -85,15 +140,20 @@ void RegisterSimulate(CLI::App& app) {
       "Simulate a switch-on transient of a jumping-ring model (eqs 5-7 of Maximov et al. 2020)\n"
       "with SUNDIALS CVODES. The ring starts at rest on the coil (z = 0); lift-off and landing\n"
       "are events. Prints lift-off time, peak height, the mean height over the last 6 supply\n"
-      "cycles, the energy balance and solver statistics. Exit 1 if the solver fails.");
-  cmd->add_option("--model", o->model, "Model file (TOML, system = \"thomson_ring\")")
+      "cycles, the energy balance and solver statistics. For a tuned_lc model (Jin & Higuchi\n"
+      "1996): the nonlinear circuit and body from the equilibrium orbit, with the model file's\n"
+      "controller unless --uncontrolled. Exit 1 if the solver fails.");
+  cmd->add_option("--model", o->model, "Model file (TOML, system = \"thomson_ring\" or \"tuned_lc\")")
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("--V-rms", o->V_rms, "Supply RMS voltage, V (default: the model file's)")
       ->check(CLI::Range(0.0, 1e5));
-  cmd->add_option("--duration", o->duration, "Simulated time, s")->check(CLI::Range(1e-6, 1e4))
-      ->capture_default_str();
-  cmd->add_option("--rate", o->rate, "Output sample rate of the trace, Hz")
-      ->check(CLI::Range(1.0, 1e7))->capture_default_str();
+  cmd->add_option("--duration", o->duration, "Simulated time, s (default 2.5; tuned_lc 0.4)")
+      ->check(CLI::Range(1e-6, 1e4));
+  cmd->add_option("--rate", o->rate,
+                  "Output sample rate of the trace, Hz (default 5000; tuned_lc: 40 f, and it must be\n"
+                  "an integer multiple of f, at least 10 f; identify interpolates e by a cubic\n"
+                  "spline, whose error (5/384)(2 pi f / rate)^4 of the carrier wants >= 40 f)")
+      ->check(CLI::Range(1.0, 1e7));
   cmd->add_option("--rtol", o->rtol, "CVODES relative tolerance")->check(CLI::Range(1e-14, 1e-2))
       ->capture_default_str();
   cmd->add_option("--atol", o->atol, "CVODES absolute tolerance (A, m, m/s alike)")
@@ -115,7 +175,16 @@ void RegisterSimulate(CLI::App& app) {
       ->check(CLI::Range(0.0, 1e7));
   cmd->add_option("--channels", o->channels,
                   "columns to write besides t, e.g. v,i1,z (default: v,i1,i2,z,zdot)");
-  cmd->add_option("--out", o->out, "Write the trace as CSV with columns t,v,i1,i2,z,zdot (s, V, A, A, m, m/s)");
+  cmd->add_option("--gap-offset", o->gap_offset,
+                  "tuned_lc: initial gap x(0) - x_e, m (default 1e-6); the circuit starts on its\n"
+                  "equilibrium orbit")
+      ->check(CLI::Range(-1.0, 1.0));
+  cmd->add_flag("--uncontrolled", o->uncontrolled,
+                "tuned_lc: constant supply amplitude E_e (no current feedback)");
+  cmd->add_option("--out", o->out,
+                  "Write the trace as CSV with columns t,v,i1,i2,z,zdot (s, V, A, A, m, m/s); for a\n"
+                  "tuned_lc model t,e,i,x (s, V, A, m), e = E(t) sin(wt) the supply voltage\n"
+                  "(--noise is not available for tuned_lc models)");
   cmd->callback([o] { RunSimulate(*o); });
 }
 

@@ -6,6 +6,7 @@
 
 #include "common/errors.h"
 #include "sim/ode_integrator.h"
+#include "tuned_lc/dynamics.h"
 #include "tuned_lc/polynomial.h"
 #include "tuned_lc/static_state.h"
 
@@ -26,7 +27,6 @@ TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<Tun
   const TunedLcStatic st = ComputeTunedLcStatic(p);
   const double w = st.omega;
   const double H_e = st.A_e * st.A_e + st.B_e * st.B_e;
-  const bool spring = p.restoring == TunedLcRestoring::kSpring;
   const size_t n = gains ? 5 : 4;
 
   auto demodulate = [&](const double* y, double i) { return i * i + w * y[0] * w * y[0] - H_e; };
@@ -40,16 +40,10 @@ TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<Tun
   };
   OdeIntegrator::Problem problem;
   problem.num_states = n;
+  const TunedLcDynamics<double> dyn = MakeTunedLcDynamics<double>(p);
   problem.rhs = [&](double t, const double* y, double* yd) {
-    const double x = y[2];
-    const double i = y[1] / p.inductance.L(x);
-    // Eq 1: d(L i)/dt = E sin(wt) - R i - q/C.
-    yd[0] = i;
-    yd[1] = supply(y, i) * std::sin(w * t) - p.R * i - y[0] / p.C;
-    yd[2] = y[3];
-    // Force along +x (opening the gap) is (1/2) i^2 dL/dx < 0: attraction.
-    const double magnetic = 0.5 * i * i * p.inductance.dL(x);
-    yd[3] = spring ? (p.K_s * (st.x_0 - x) + magnetic) / p.m : p.g + magnetic / p.m;
+    const double i = TunedLcCurrent(dyn, y);
+    TunedLcRhs(dyn, st.x_0, supply(y, i) * std::sin(w * t), y, yd);
     if (gains) yd[4] = (demodulate(y, i) - y[4]) / gains->T;
   };
   OdeOptions options;
@@ -62,9 +56,8 @@ TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<Tun
   OdeIntegrator integrator(std::move(problem), options);
 
   std::vector<double> y(n, 0.0);
-  y[2] = p.x_e + opt.initial_gap_offset;
-  y[0] = -st.A_e / w;                     // omega q = B sin - A cos at t = 0
-  y[1] = p.inductance.L(y[2]) * st.B_e;   // i(0) = B_e
+  // On the equilibrium orbit at t = 0: i(0) = B_e, omega q(0) = -A_e.
+  TunedLcOrbitState(dyn, TunedLcEquilibriumOrbit(dyn), 0.0, p.x_e + opt.initial_gap_offset, y.data());
   integrator.Reset(0.0, y.data());
 
   TunedLcTrace trace;

@@ -1,5 +1,7 @@
 #include "tuned_lc/static_state.h"
 
+#include "tuned_lc/dynamics.h"
+
 #include <cmath>
 #include <iomanip>
 #include <ostream>
@@ -7,21 +9,21 @@
 namespace maglev {
 
 TunedLcStatic ComputeTunedLcStatic(const TunedLcParameters& p) {
+  // Eqs 7-11 (TunedLcEquilibriumOrbit in dynamics.h, shared with the simulation and the
+  // identification's sensitivities).
+  const TunedLcDynamics<double> d = MakeTunedLcDynamics<double>(p);
+  const TunedLcOrbit<double> o = TunedLcEquilibriumOrbit(d);
   TunedLcStatic s;
-  s.omega = 2.0 * M_PI * p.f;
-  s.L_e = p.inductance.L(p.x_e);
-  s.K_x = p.inductance.dL(p.x_e);
+  s.omega = d.omega;
+  s.L_e = o.L_e;
+  s.K_x = o.K_x;
   s.K_2x = p.inductance.d2L(p.x_e);
-  // Eq 7 with i_e = A_e sin + B_e cos: sin terms  rho A_e - R B_e = 0,
-  // cos terms  R A_e + rho B_e = E  (dividing by omega), whence eq 9.
-  s.rho = 1.0 / (p.C * s.omega) - s.L_e * s.omega;
-  const double z2 = s.rho * s.rho + p.R * p.R;
-  s.A_e = p.E * p.R / z2;
-  s.B_e = p.E * s.rho / z2;
-  // Eq 4/10: mean of -(1/2) dL/dx i^2 over a period; i^2 averages to (A^2 + B^2)/2.
-  s.F_e = -0.25 * s.K_x * (s.A_e * s.A_e + s.B_e * s.B_e);
+  s.rho = o.rho;
+  s.A_e = o.A_e;
+  s.B_e = o.B_e;
+  s.F_e = o.F_e;
   if (p.restoring == TunedLcRestoring::kSpring) {
-    s.x_0 = p.x_e + s.F_e / p.K_s;  // K_s (x_0 - x_e) = F_e: the spring pulls the gap open
+    s.x_0 = o.x_0;
   } else {
     s.weight_mismatch = s.F_e - p.m * p.g;
   }

@@ -1,0 +1,456 @@
+// The tuned-LC trace identification's Ceres problem: one residual block per trace, whose cost
+// function runs the sensitivity-augmented simulation of lc_sensitivity.h.
+#include "identify/lc_identification.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "common/errors.h"
+#include "identify/lc_sensitivity.h"
+#include "identify/parameter_bounds.h"
+#include "identify/uncertainty.h"
+#include "io/csv.h"
+#include "tuned_lc/dynamics.h"
+
+namespace maglev::identify {
+
+const std::vector<LcParameterInfo>& LcParameters() {
+  static const std::vector<LcParameterInfo> all = {
+      {kLcR, "R", "Ohm"},  {kLcC, "C", "F"},    {kLcLinf, "L_inf", "H"}, {kLcK1, "k1", "H m"},
+      {kLcK2, "k2", "m"}, {kLcMass, "m", "kg"}, {kLcKs, "K_s", "N/m"}};
+  return all;
+}
+
+namespace {
+
+const std::vector<RingChannelInfo>& LcChannels() {
+  static const std::vector<RingChannelInfo> channels = {{"i", "A", kLcOutI}, {"x", "m", kLcOutX}};
+  return channels;
+}
+
+double& Slot(TunedLcParameters& p, int slot) {
+  switch (slot) {
+    case kLcR: return p.R;
+    case kLcC: return p.C;
+    case kLcLinf: return p.inductance.L_inf;
+    case kLcK1: return p.inductance.k1;
+    case kLcK2: return p.inductance.k2;
+    case kLcMass: return p.m;
+    default: return p.K_s;
+  }
+}
+
+TunedLcParameters WithFree(const TunedLcParameters& base, const std::vector<int>& slots,
+                           const double* values) {
+  TunedLcParameters p = base;
+  for (size_t j = 0; j < slots.size(); ++j) Slot(p, slots[j]) = values[j];
+  return p;
+}
+
+// Output times of a trace (its first row, then every row where some channel is sampled) and,
+// per channel, the index of each sample among them.
+struct Schedule {
+  std::vector<double> times;
+  std::vector<std::vector<size_t>> index;  // index[c][k]
+  size_t residuals = 0;
+};
+
+Schedule MakeSchedule(const LcTraceData& trace) {
+  std::set<size_t> rows;
+  for (const MeasuredChannel& ch : trace.channels) rows.insert(ch.rows.begin(), ch.rows.end());
+  Schedule s;
+  std::vector<size_t> position(trace.t.size(), 0);
+  s.times.push_back(trace.t.front());
+  for (size_t r : rows) {
+    if (r != 0) s.times.push_back(trace.t[r]);
+    position[r] = s.times.size() - 1;
+  }
+  for (const MeasuredChannel& ch : trace.channels) {
+    std::vector<size_t> idx;
+    for (size_t r : ch.rows) idx.push_back(position[r]);
+    s.residuals += idx.size();
+    s.index.push_back(std::move(idx));
+  }
+  return s;
+}
+
+// One trace's weighted residuals (y_c(t_k) − y_k)/σ_c and their Jacobian from the
+// sensitivities, cached per θ (Ceres evaluates an accepted point again with the Jacobian, as
+// do Problem::Evaluate and ceres::Covariance at the optimum).
+class LcTraceCost final : public ceres::CostFunction {
+ public:
+  LcTraceCost(const TunedLcParameters& base, const LcTraceData& trace,
+              const std::vector<int>& slots, const LcIdentifyOptions& options)
+      : base_(base), trace_(trace), slots_(slots), options_(options),
+        schedule_(MakeSchedule(trace)) {
+    ode_.rtol = options.rtol;
+    set_num_residuals(static_cast<int>(schedule_.residuals));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(slots.size()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const size_t P = slots_.size();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!valid_ || !std::equal(theta_.begin(), theta_.end(), parameters[0])) {
+      theta_.assign(parameters[0], parameters[0] + P);
+      valid_ = Compute(parameters[0]);
+    }
+    if (!valid_) return false;
+    std::copy(residuals_.begin(), residuals_.end(), residuals);
+    if (jacobians != nullptr && jacobians[0] != nullptr)
+      std::copy(jacobian_.begin(), jacobian_.end(), jacobians[0]);
+    return true;
+  }
+
+ private:
+  bool Compute(const double* theta) const {
+    const size_t P = slots_.size();
+    std::vector<double> p(P);
+    for (size_t j = 0; j < P; ++j) p[j] = std::exp(theta[j]);
+    const TunedLcParameters model = WithFree(base_, slots_, p.data());
+    if (!model.Check().empty()) return false;  // outside the physical region
+    LcSensitivityResult sim;
+    const Waveform& e = *trace_.e;
+    try {
+      sim = SimulateLcSensitivities(model, slots_, [&e](double t) { return e.Evaluate(t); },
+                                    options_.initial_gap_offset, schedule_.times, ode_);
+    } catch (const SolverError&) {
+      return false;  // Ceres shrinks the step
+    }
+    residuals_.resize(schedule_.residuals);
+    jacobian_.resize(schedule_.residuals * P);
+    size_t row = 0;
+    for (size_t c = 0; c < trace_.channels.size(); ++c) {
+      const MeasuredChannel& ch = trace_.channels[c];
+      const size_t out = static_cast<size_t>(ch.info.state);
+      for (size_t k = 0; k < ch.values.size(); ++k, ++row) {
+        const size_t at = kNumLcOutputs * schedule_.index[c][k] + out;
+        residuals_[row] = (sim.outputs[at] - ch.values[k]) / ch.sigma;
+        for (size_t j = 0; j < P; ++j)
+          jacobian_[row * P + j] = sim.sensitivities[at * P + j] / ch.sigma;
+      }
+    }
+    return true;
+  }
+
+  const TunedLcParameters& base_;
+  const LcTraceData& trace_;
+  const std::vector<int>& slots_;
+  const LcIdentifyOptions& options_;
+  Schedule schedule_;
+  OdeOptions ode_;
+  mutable std::mutex mutex_;
+  mutable bool valid_ = false;
+  mutable std::vector<double> theta_, residuals_, jacobian_;
+};
+
+struct FreeParameter {
+  LcParameterInfo info;
+  double start = 0.0, lower = 0.0, upper = 0.0;
+};
+
+std::vector<FreeParameter> ResolveFree(const TunedLcModel& model, const LcIdentifyOptions& o) {
+  const bool spring = model.nominal.restoring == TunedLcRestoring::kSpring;
+  std::string known;
+  for (const LcParameterInfo& i : LcParameters())
+    if (spring || i.slot != kLcKs) known += (known.empty() ? "" : ", ") + std::string(i.name);
+  if (o.free.empty()) throw InputError("--free: name at least one parameter to fit (" + known + ")");
+  std::vector<FreeParameter> out;
+  std::set<std::string> seen;
+  TunedLcParameters start = model.nominal;
+  for (const std::string& name : o.free) {
+    const auto it = std::find_if(LcParameters().begin(), LcParameters().end(),
+                                 [&](const LcParameterInfo& i) { return name == i.name; });
+    if (it == LcParameters().end() || (!spring && it->slot == kLcKs))
+      throw InputError("--free: unknown parameter '" + name + "' for this tuned_lc model; known: " +
+                       known);
+    if (!seen.insert(name).second) throw InputError("--free: '" + name + "' is given twice");
+    const double value = Slot(start, it->slot);
+    const ParameterBox box = FreeParameterBox(name, value, o.bounds, model.file);
+    out.push_back(FreeParameter{*it, value, box.lower, box.upper});
+  }
+  RequireBoundsOnFreeParameters(o.bounds, seen);
+  return out;
+}
+
+void AssignNoise(std::vector<LcTraceData>& traces, const LcIdentifyOptions& o,
+                 std::vector<std::string>* notes) {
+  for (const auto& [name, sd] : o.noise) {
+    if (name != "i" && name != "x")
+      throw InputError("--noise: the tuned_lc model has no channel '" + name + "' (its channels: i, x)");
+    if (!(sd > 0.0)) throw InputError("--noise " + name + ": the standard deviation must be > 0");
+  }
+  for (LcTraceData& trace : traces) {
+    for (MeasuredChannel& ch : trace.channels) {
+      if (const auto it = o.noise.find(ch.info.name); it != o.noise.end()) {
+        ch.sigma = it->second;
+        ch.sigma_estimated = false;
+        continue;
+      }
+      ch.sigma = EstimateNoise(ch.values);
+      ch.sigma_estimated = true;
+      double rms = 0.0;
+      for (double v : ch.values) rms += v * v;
+      rms = std::sqrt(rms / static_cast<double>(ch.values.size()));
+      std::ostringstream os;
+      os.precision(4);
+      os << trace.file << ": noise of " << ch.info.name << " estimated from 4th differences as "
+         << ch.sigma << " " << ch.info.unit
+         << " (includes the carrier's own 4th differences, ~(w dt)^4/sqrt(70) of its amplitude;"
+            " give --noise when the carrier is not finely sampled)";
+      const double floor = 1e-6 * rms;
+      if (!(ch.sigma > floor)) {
+        ch.sigma = floor > 0.0 ? floor : 1e-12;
+        os << "; the data look noise-free, so sigma = 1e-6 rms = " << ch.sigma << " is used";
+      }
+      notes->push_back(os.str());
+    }
+  }
+}
+
+std::string TerminationName(ceres::TerminationType t) {
+  switch (t) {
+    case ceres::CONVERGENCE: return "CONVERGENCE";
+    case ceres::NO_CONVERGENCE: return "NO_CONVERGENCE";
+    case ceres::USER_SUCCESS: return "USER_SUCCESS";
+    case ceres::USER_FAILURE: return "USER_FAILURE";
+    case ceres::FAILURE: break;
+  }
+  return "FAILURE";
+}
+
+}  // namespace
+
+LcTraceData LoadLcTrace(const std::string& path) {
+  const CsvTable table = ReadCsv(path);
+  LcTraceData trace;
+  trace.file = path;
+  const size_t tc = table.Require("t");
+  table.RequireStrictlyIncreasing(tc);
+  trace.t = table.columns[tc];
+  for (const std::string& name : table.names) {
+    if (name == "t" || name == "e" || name == "i" || name == "x") continue;
+    if (name == "v" || name == "i1" || name == "i2" || name == "z")
+      throw InputError(path + ": column '" + name +
+                       "' is a thomson_ring channel; the tuned_lc model has no such channel "
+                       "(it predicts i, x, driven by e)");
+    trace.notes.push_back(path + ": column '" + name +
+                          "' is not a measured channel of the tuned_lc model; ignored");
+  }
+  const auto ec = table.Find("e");
+  if (!ec)
+    throw InputError(path + ": no column 'e': the tuned_lc identification is driven by the "
+                     "measured supply voltage e = E(t) sin(wt)");
+  for (const RingChannelInfo& info : LcChannels()) {
+    const auto column = table.Find(info.name);
+    if (!column) continue;
+    MeasuredChannel ch;
+    ch.info = info;
+    for (size_t r = 0; r < table.rows(); ++r) {
+      if (!table.present[*column][r]) continue;
+      ch.rows.push_back(r);
+      ch.values.push_back(table.columns[*column][r]);
+    }
+    if (ch.rows.size() < kMinChannelSamples) {
+      std::ostringstream os;
+      os << path << ": column '" << info.name << "' has " << ch.rows.size()
+         << " samples, too few to fit and to estimate its noise (need at least "
+         << kMinChannelSamples << ")";
+      throw InputError(os.str());
+    }
+    trace.channels.push_back(std::move(ch));
+  }
+  if (trace.channels.empty()) throw InputError(path + ": no measured channel (i or x) to fit");
+  auto w = std::make_shared<Waveform>();
+  w->source = path;
+  for (size_t r = 0; r < table.rows(); ++r) {
+    if (!table.present[*ec][r]) continue;
+    w->t.push_back(trace.t[r]);
+    w->v.push_back(table.columns[*ec][r]);
+  }
+  if (w->t.size() < 2) throw InputError(path + ": column 'e' has fewer than 2 samples");
+  w->FitCubicSpline();  // linear interpolation would shrink the carrier by (w h)^2/12
+  const double t0 = w->t.front(), t1 = w->t.back();
+  for (const MeasuredChannel& ch : trace.channels)
+    for (size_t r : ch.rows)
+      if (trace.t[r] < t0 || trace.t[r] > t1) {
+        std::ostringstream os;
+        os << path << ":" << table.lines[r] << ": '" << ch.info.name << "' sampled at t = "
+           << trace.t[r] << " s, outside the span of the measured supply e [" << t0 << ", "
+           << t1 << "] s";
+        throw InputError(os.str());
+      }
+  trace.e = w;
+  return trace;
+}
+
+std::string LcIdentifyOptions::Validate() const {
+  if (!std::isfinite(initial_gap_offset)) return "the initial gap offset must be finite";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (!(function_tolerance > 0.0) || !(parameter_tolerance > 0.0) || !(gradient_tolerance > 0.0))
+    return "tolerances must be > 0";
+  if (!(rtol > 0.0 && rtol < 1e-3)) return "rtol must be in (0, 1e-3)";
+  return "";
+}
+
+LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceData> traces,
+                                 const LcIdentifyOptions& options) {
+  const auto t_begin = std::chrono::steady_clock::now();
+  if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
+  if (traces.empty()) throw InputError("give at least one --trace");
+  const std::vector<FreeParameter> free = ResolveFree(model, options);
+  std::vector<int> slots;
+  for (const FreeParameter& f : free) slots.push_back(f.info.slot);
+  const size_t P = free.size();
+  LcIdentifyResult result;
+  FitReport& report = result.report;
+  const double period = 1.0 / model.nominal.f;
+  for (const LcTraceData& trace : traces) {
+    double widest = 0.0;
+    for (size_t k = 1; k < trace.e->t.size(); ++k)
+      widest = std::max(widest, trace.e->t[k] - trace.e->t[k - 1]);
+    if (widest > period / 10.0 * (1.0 + 1e-9)) {
+      std::ostringstream os;
+      os << trace.file << ": the supply e has a gap of " << widest << " s between samples; it "
+         << "must resolve the " << model.nominal.f << " Hz carrier with at least 10 samples per "
+         << "period (spacing <= " << period / 10.0 << " s)";
+      throw InputError(os.str());
+    }
+    if (widest > period / 40.0 * (1.0 + 1e-9)) {
+      const double wh = 2.0 * M_PI * model.nominal.f * widest;
+      std::ostringstream os;
+      os.precision(3);
+      os << trace.file << ": the supply e has only " << period / widest << " samples per period; "
+         << "its cubic spline errs by up to (5/384)(w h)^4 = " << 5.0 / 384.0 * std::pow(wh, 4)
+         << " of the carrier, which shifts the mean force and biases the gap x (sample e at >= "
+         << 40.0 * model.nominal.f << " Hz)";
+      report.notes.push_back(os.str());
+    }
+    report.notes.insert(report.notes.end(), trace.notes.begin(), trace.notes.end());
+  }
+  AssignNoise(traces, options, &report.notes);
+  size_t residuals = 0;
+  for (const LcTraceData& trace : traces)
+    for (const MeasuredChannel& ch : trace.channels) residuals += ch.values.size();
+  if (residuals <= P)
+    throw InputError("the traces hold " + std::to_string(residuals) + " samples, too few for " +
+                     std::to_string(P) + " free parameters");
+
+  std::vector<double> theta;
+  for (const FreeParameter& f : free) theta.push_back(std::log(f.start));
+  ceres::Problem problem;
+  for (const LcTraceData& trace : traces)
+    problem.AddResidualBlock(new LcTraceCost(model.nominal, trace, slots, options), nullptr,
+                             theta.data());
+  for (size_t j = 0; j < P; ++j) {
+    problem.SetParameterLowerBound(theta.data(), static_cast<int>(j), std::log(free[j].lower));
+    problem.SetParameterUpperBound(theta.data(), static_cast<int>(j), std::log(free[j].upper));
+  }
+  {  // The model must run at the model file's values; a failure there is the user's to fix.
+    double cost = 0.0;
+    if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
+      throw SolverError("the model cannot be simulated at its starting values (" + model.file +
+                        ")");
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = options.function_tolerance;
+  so.parameter_tolerance = options.parameter_tolerance;
+  so.gradient_tolerance = options.gradient_tolerance;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  report.termination = TerminationName(summary.termination_type);
+  report.message = summary.message;
+  report.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  report.initial_cost = summary.initial_cost;
+  report.final_cost = summary.final_cost;
+  if (summary.termination_type != ceres::CONVERGENCE) {
+    std::ostringstream os;
+    os << "the identification did not converge: " << report.termination << " after "
+       << report.iterations << " iterations, cost " << summary.initial_cost << " -> "
+       << summary.final_cost << " (" << summary.message << ")";
+    throw SolverError(os.str());
+  }
+  report.converged = true;
+
+  std::vector<double> fitted(P);
+  for (size_t j = 0; j < P; ++j) fitted[j] = std::exp(theta[j]);
+  result.fitted = model;
+  result.fitted.nominal = WithFree(model.nominal, slots, fitted.data());
+  for (size_t j = 0; j < P; ++j)
+    report.parameters.push_back({free[j].info.name, free[j].info.unit, fitted[j], free[j].start,
+                                 std::nullopt, false, true});
+  TunedLcParameters nominal = model.nominal;
+  for (const LcParameterInfo& info : LcParameters()) {
+    if (std::find(slots.begin(), slots.end(), info.slot) != slots.end()) continue;
+    if (info.slot == kLcKs && model.nominal.restoring != TunedLcRestoring::kSpring) continue;
+    const double v = Slot(nominal, info.slot);
+    report.parameters.push_back({info.name, info.unit, v, v, std::nullopt, true, true});
+  }
+
+  // Per-channel statistics at the optimum (the cost functions hold the residuals).
+  for (const LcTraceData& trace : traces) {
+    LcSensitivityResult sim;
+    const Waveform& e = *trace.e;
+    sim = SimulateLcSensitivities(result.fitted.nominal, slots,
+                                  [&e](double t) { return e.Evaluate(t); },
+                                  options.initial_gap_offset, trace.t, [&] {
+                                    OdeOptions o;
+                                    o.rtol = options.rtol;
+                                    return o;
+                                  }(), false);
+    for (const MeasuredChannel& ch : trace.channels) {
+      ChannelStatistics st;
+      st.source = trace.file;
+      st.channel = ch.info.name;
+      st.unit = ch.info.unit;
+      st.samples = ch.values.size();
+      st.sigma = ch.sigma;
+      st.sigma_estimated = ch.sigma_estimated;
+      double sse = 0.0, sy = 0.0;
+      for (size_t k = 0; k < ch.values.size(); ++k) {
+        const double d = sim.outputs[kNumLcOutputs * ch.rows[k] + static_cast<size_t>(ch.info.state)] - ch.values[k];
+        sse += d * d;
+        sy += ch.values[k] * ch.values[k];
+      }
+      st.rms_residual = std::sqrt(sse / static_cast<double>(st.samples));
+      st.chi2_per_sample = sse / (ch.sigma * ch.sigma * static_cast<double>(st.samples));
+      st.relative_l2 = sy > 0.0 ? std::sqrt(sse / sy) : NAN;
+      report.channels.push_back(st);
+    }
+  }
+
+  std::vector<std::string> missing;
+  for (const RingChannelInfo& info : LcChannels()) {
+    bool measured = false;
+    for (const LcTraceData& trace : traces)
+      for (const MeasuredChannel& ch : trace.channels) measured |= ch.info.name == std::string(info.name);
+    if (!measured) missing.push_back(info.name);
+  }
+  const RemedyFn remedy = [&](const std::vector<int>& involved) {
+    std::string names;
+    for (int j : involved) names += (names.empty() ? "" : ", ") + report.parameters[static_cast<size_t>(j)].name;
+    std::string text = "fix " + std::string(involved.size() > 1 ? "one of " : "") + names +
+                       " at an independently measured value (leave it out of --free)";
+    if (!missing.empty()) text += "; or also measure " + missing.front();
+    text += "; or record a longer trace with a larger gap excursion (--gap-offset) so that the "
+            "body's motion carries more information";
+    return text;
+  };
+  ComputeUncertainty(&problem, theta.data(), std::vector<bool>(P, true), remedy,
+                     UncertaintyOptions(), &report);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
+  return result;
+}
+
+}  // namespace maglev::identify
