@@ -187,32 +187,12 @@ void AssignNoise(std::vector<LcTraceData>& traces, const LcIdentifyOptions& o,
       throw InputError("--noise: the tuned_lc model has no channel '" + name + "' (its channels: i, x)");
     if (!(sd > 0.0)) throw InputError("--noise " + name + ": the standard deviation must be > 0");
   }
-  for (LcTraceData& trace : traces) {
-    for (MeasuredChannel& ch : trace.channels) {
-      if (const auto it = o.noise.find(ch.info.name); it != o.noise.end()) {
-        ch.sigma = it->second;
-        ch.sigma_estimated = false;
-        continue;
-      }
-      ch.sigma = EstimateNoise(ch.values);
-      ch.sigma_estimated = true;
-      double rms = 0.0;
-      for (double v : ch.values) rms += v * v;
-      rms = std::sqrt(rms / static_cast<double>(ch.values.size()));
-      std::ostringstream os;
-      os.precision(4);
-      os << trace.file << ": noise of " << ch.info.name << " estimated from 4th differences as "
-         << ch.sigma << " " << ch.info.unit
-         << " (includes the carrier's own 4th differences, ~(w dt)^4/sqrt(70) of its amplitude;"
-            " give --noise when the carrier is not finely sampled)";
-      const double floor = 1e-6 * rms;
-      if (!(ch.sigma > floor)) {
-        ch.sigma = floor > 0.0 ? floor : 1e-12;
-        os << "; the data look noise-free, so sigma = 1e-6 rms = " << ch.sigma << " is used";
-      }
-      notes->push_back(os.str());
-    }
-  }
+  const std::string caveat =
+      " (includes the carrier's own 4th differences, ~(w dt)^4/sqrt(70) of its amplitude;"
+      " give --noise when the carrier is not finely sampled)";
+  for (LcTraceData& trace : traces)
+    for (MeasuredChannel& ch : trace.channels)
+      if (auto note = AssignChannelNoise(ch, o.noise, trace.file, caveat)) notes->push_back(*note);
 }
 
 std::string TerminationName(ceres::TerminationType t) {

@@ -99,4 +99,29 @@ double EstimateNoise(const std::vector<double>& y) {
   return std::sqrt(sum / static_cast<double>(used) / 70.0);
 }
 
+std::optional<std::string> AssignChannelNoise(MeasuredChannel& ch,
+                                              const std::map<std::string, double>& given,
+                                              const std::string& file, const std::string& caveat) {
+  if (const auto it = given.find(ch.info.name); it != given.end()) {
+    ch.sigma = it->second;
+    ch.sigma_estimated = false;
+    return std::nullopt;
+  }
+  ch.sigma = EstimateNoise(ch.values);
+  ch.sigma_estimated = true;
+  double rms = 0.0;
+  for (double v : ch.values) rms += v * v;
+  rms = std::sqrt(rms / static_cast<double>(ch.values.size()));
+  std::ostringstream os;
+  os.precision(4);
+  os << file << ": noise of " << ch.info.name << " estimated from 4th differences as " << ch.sigma
+     << " " << ch.info.unit << caveat;
+  const double floor = 1e-6 * rms;
+  if (!(ch.sigma > floor)) {
+    ch.sigma = floor > 0.0 ? floor : 1e-12;
+    os << "; the data look noise-free, so sigma = 1e-6 rms = " << ch.sigma << " is used";
+  }
+  return os.str();
+}
+
 }  // namespace maglev::identify

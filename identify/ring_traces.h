@@ -3,6 +3,7 @@
 // channels the model predicts, each with its sample rows and noise level.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,5 +53,13 @@ RingTraceData LoadRingTrace(const std::string& path);
 // absolute difference makes it robust to the few samples around lift-off:
 //   σ₀ = 1.4826 · median|d|, then σ̂ = RMS(d over |d| <= 4 σ₀) / √70.
 double EstimateNoise(const std::vector<double>& values);
+
+// Sets ch.sigma to the user's --noise value for its channel, or else estimates it from the data
+// (EstimateNoise, floored at 1e-6 of the channel's rms for noise-free data) and returns a note
+// saying so, with `caveat` appended. Used by the ring and the tuned-LC fits alike.
+std::optional<std::string> AssignChannelNoise(MeasuredChannel& ch,
+                                              const std::map<std::string, double>& given,
+                                              const std::string& file,
+                                              const std::string& caveat = "");
 
 }  // namespace maglev::identify
