@@ -53,32 +53,6 @@ TunedLcParameters WithFree(const TunedLcParameters& base, const std::vector<int>
   return p;
 }
 
-// Output times of a trace (its first row, then every row where some channel is sampled) and,
-// per channel, the index of each sample among them.
-struct Schedule {
-  std::vector<double> times;
-  std::vector<std::vector<size_t>> index;  // index[c][k]
-  size_t residuals = 0;
-};
-
-Schedule MakeSchedule(const LcTraceData& trace) {
-  std::set<size_t> rows;
-  for (const MeasuredChannel& ch : trace.channels) rows.insert(ch.rows.begin(), ch.rows.end());
-  Schedule s;
-  std::vector<size_t> position(trace.t.size(), 0);
-  s.times.push_back(trace.t.front());
-  for (size_t r : rows) {
-    if (r != 0) s.times.push_back(trace.t[r]);
-    position[r] = s.times.size() - 1;
-  }
-  for (const MeasuredChannel& ch : trace.channels) {
-    std::vector<size_t> idx;
-    for (size_t r : ch.rows) idx.push_back(position[r]);
-    s.residuals += idx.size();
-    s.index.push_back(std::move(idx));
-  }
-  return s;
-}
 
 // One trace's weighted residuals (y_c(t_k) − y_k)/σ_c and their Jacobian from the
 // sensitivities, cached per θ (Ceres evaluates an accepted point again with the Jacobian, as
@@ -88,7 +62,7 @@ class LcTraceCost final : public ceres::CostFunction {
   LcTraceCost(const TunedLcParameters& base, const LcTraceData& trace,
               const std::vector<int>& slots, const LcIdentifyOptions& options)
       : base_(base), trace_(trace), slots_(slots), options_(options),
-        schedule_(MakeSchedule(trace)) {
+        schedule_(MakeSchedule(trace.t, trace.channels)) {
     ode_.rtol = options.rtol;
     set_num_residuals(static_cast<int>(schedule_.residuals));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(slots.size()));
@@ -144,7 +118,7 @@ class LcTraceCost final : public ceres::CostFunction {
   const LcTraceData& trace_;
   const std::vector<int>& slots_;
   const LcIdentifyOptions& options_;
-  Schedule schedule_;
+  TraceSchedule schedule_;
   OdeOptions ode_;
   mutable std::mutex mutex_;
   mutable bool valid_ = false;

@@ -36,35 +36,6 @@ RingModel TraceModel(const RingModel& base, const RingTraceData& trace,
   return m;
 }
 
-// Output times of a trace (every row where some channel is sampled) and, per channel, the
-// index of each sample among them.
-struct TraceSchedule {
-  std::vector<double> times;
-  std::vector<std::vector<size_t>> index;  // index[c][k]
-  size_t residuals = 0;
-};
-
-TraceSchedule Schedule(const RingTraceData& trace) {
-  std::set<size_t> rows;
-  for (const MeasuredChannel& ch : trace.channels) rows.insert(ch.rows.begin(), ch.rows.end());
-  TraceSchedule s;
-  // The model starts from rest at the trace's first row (the switch-on).
-  std::vector<size_t> ordered(rows.begin(), rows.end());
-  std::vector<size_t> position(trace.t.size(), 0);
-  s.times.push_back(trace.t.front());
-  for (size_t r : ordered) {
-    if (r != 0) s.times.push_back(trace.t[r]);
-    position[r] = s.times.size() - 1;
-  }
-  for (const MeasuredChannel& ch : trace.channels) {
-    std::vector<size_t> idx;
-    for (size_t r : ch.rows) idx.push_back(position[r]);
-    s.residuals += idx.size();
-    s.index.push_back(std::move(idx));
-  }
-  return s;
-}
-
 // ρ(r²) of the robust loss, applied to each weighted residual r by the square-root trick:
 // ψ(r) = sign(r) √ρ(r²), dψ/dr = ρ'(r²) |r| / √ρ(r²), so that ½ Σ ψ² = ½ Σ ρ(r²).
 class RobustResidual {
@@ -99,7 +70,11 @@ class TraceCost final : public ceres::CostFunction {
  public:
   TraceCost(const RingModel& base, const RingTraceData& trace, const std::vector<int>& slots,
             const RobustResidual& robust, const OdeOptions& ode)
-      : base_(base), trace_(trace), slots_(slots), robust_(robust), schedule_(Schedule(trace)) {
+      : base_(base),
+        trace_(trace),
+        slots_(slots),
+        robust_(robust),
+        schedule_(MakeSchedule(trace.t, trace.channels)) {
     ode_.ode = ode;
     set_num_residuals(static_cast<int>(schedule_.residuals));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(slots.size()));

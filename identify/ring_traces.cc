@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "common/errors.h"
@@ -97,6 +98,26 @@ double EstimateNoise(const std::vector<double>& y) {
     }
   if (used == 0 || !(robust > 0.0)) return robust / std::sqrt(70.0);
   return std::sqrt(sum / static_cast<double>(used) / 70.0);
+}
+
+TraceSchedule MakeSchedule(const std::vector<double>& t,
+                           const std::vector<MeasuredChannel>& channels) {
+  std::set<size_t> rows;
+  for (const MeasuredChannel& ch : channels) rows.insert(ch.rows.begin(), ch.rows.end());
+  TraceSchedule s;
+  std::vector<size_t> position(t.size(), 0);
+  s.times.push_back(t.front());
+  for (size_t r : rows) {
+    if (r != 0) s.times.push_back(t[r]);
+    position[r] = s.times.size() - 1;
+  }
+  for (const MeasuredChannel& ch : channels) {
+    std::vector<size_t> idx;
+    for (size_t r : ch.rows) idx.push_back(position[r]);
+    s.residuals += idx.size();
+    s.index.push_back(std::move(idx));
+  }
+  return s;
 }
 
 std::optional<std::string> AssignChannelNoise(MeasuredChannel& ch,

@@ -54,6 +54,16 @@ RingTraceData LoadRingTrace(const std::string& path);
 //   σ₀ = 1.4826 · median|d|, then σ̂ = RMS(d over |d| <= 4 σ₀) / √70.
 double EstimateNoise(const std::vector<double>& values);
 
+// Output times of a trace — its first row (where the model starts), then every row where some
+// channel is sampled — and, per channel, the index of each of its samples among those times.
+struct TraceSchedule {
+  std::vector<double> times;
+  std::vector<std::vector<size_t>> index;  // index[c][k]
+  size_t residuals = 0;
+};
+TraceSchedule MakeSchedule(const std::vector<double>& t,
+                           const std::vector<MeasuredChannel>& channels);
+
 // Sets ch.sigma to the user's --noise value for its channel, or else estimates it from the data
 // (EstimateNoise, floored at 1e-6 of the channel's rms for noise-free data) and returns a note
 // saying so, with `caveat` appended. Used by the ring and the tuned-LC fits alike.
