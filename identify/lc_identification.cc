@@ -202,25 +202,7 @@ LcTraceData LoadLcTrace(const std::string& path) {
   if (!ec)
     throw InputError(path + ": no column 'e': the tuned_lc identification is driven by the "
                      "measured supply voltage e = E(t) sin(wt)");
-  for (const RingChannelInfo& info : LcChannels()) {
-    const auto column = table.Find(info.name);
-    if (!column) continue;
-    MeasuredChannel ch;
-    ch.info = info;
-    for (size_t r = 0; r < table.rows(); ++r) {
-      if (!table.present[*column][r]) continue;
-      ch.rows.push_back(r);
-      ch.values.push_back(table.columns[*column][r]);
-    }
-    if (ch.rows.size() < kMinChannelSamples) {
-      std::ostringstream os;
-      os << path << ": column '" << info.name << "' has " << ch.rows.size()
-         << " samples, too few to fit and to estimate its noise (need at least "
-         << kMinChannelSamples << ")";
-      throw InputError(os.str());
-    }
-    trace.channels.push_back(std::move(ch));
-  }
+  trace.channels = ReadChannels(table, LcChannels());
   if (trace.channels.empty()) throw InputError(path + ": no measured channel (i or x) to fit");
   auto w = std::make_shared<Waveform>();
   w->source = path;

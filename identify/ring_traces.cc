@@ -36,25 +36,7 @@ RingTraceData LoadRingTrace(const std::string& path) {
       trace.notes.push_back(path + ": column '" + name + "' is not a measured channel of the "
                             "ring model; ignored");
   }
-  for (const RingChannelInfo& info : RingChannels()) {
-    const auto column = table.Find(info.name);
-    if (!column) continue;
-    MeasuredChannel ch;
-    ch.info = info;
-    for (size_t r = 0; r < table.rows(); ++r) {
-      if (!table.present[*column][r]) continue;
-      ch.rows.push_back(r);
-      ch.values.push_back(table.columns[*column][r]);
-    }
-    if (ch.rows.size() < kMinChannelSamples) {
-      std::ostringstream os;
-      os << path << ": column '" << info.name << "' has " << ch.rows.size()
-         << " samples, too few to fit and to estimate its noise (need at least "
-         << kMinChannelSamples << ")";
-      throw InputError(os.str());
-    }
-    trace.channels.push_back(std::move(ch));
-  }
+  trace.channels = ReadChannels(table, RingChannels());
   if (trace.channels.empty())
     throw InputError(path + ": no measured channel (i1, i2 or z) to fit");
   if (table.Find("v")) {
@@ -98,6 +80,31 @@ double EstimateNoise(const std::vector<double>& y) {
     }
   if (used == 0 || !(robust > 0.0)) return robust / std::sqrt(70.0);
   return std::sqrt(sum / static_cast<double>(used) / 70.0);
+}
+
+std::vector<MeasuredChannel> ReadChannels(const CsvTable& table,
+                                          const std::vector<RingChannelInfo>& model_channels) {
+  std::vector<MeasuredChannel> channels;
+  for (const RingChannelInfo& info : model_channels) {
+    const auto column = table.Find(info.name);
+    if (!column) continue;
+    MeasuredChannel ch;
+    ch.info = info;
+    for (size_t r = 0; r < table.rows(); ++r) {
+      if (!table.present[*column][r]) continue;
+      ch.rows.push_back(r);
+      ch.values.push_back(table.columns[*column][r]);
+    }
+    if (ch.rows.size() < kMinChannelSamples) {
+      std::ostringstream os;
+      os << table.file << ": column '" << info.name << "' has " << ch.rows.size()
+         << " samples, too few to fit and to estimate its noise (need at least "
+         << kMinChannelSamples << ")";
+      throw InputError(os.str());
+    }
+    channels.push_back(std::move(ch));
+  }
+  return channels;
 }
 
 TraceSchedule MakeSchedule(const std::vector<double>& t,

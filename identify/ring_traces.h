@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "io/csv.h"
 #include "ring/ring_model.h"
 
 namespace maglev::identify {
@@ -53,6 +54,11 @@ RingTraceData LoadRingTrace(const std::string& path);
 // absolute difference makes it robust to the few samples around lift-off:
 //   σ₀ = 1.4826 · median|d|, then σ̂ = RMS(d over |d| <= 4 σ₀) / √70.
 double EstimateNoise(const std::vector<double>& values);
+
+// The columns of `table` that are channels of the model, with their sampled rows. InputError
+// (naming the file) for a channel with fewer than kMinChannelSamples samples.
+std::vector<MeasuredChannel> ReadChannels(const CsvTable& table,
+                                          const std::vector<RingChannelInfo>& model_channels);
 
 // Output times of a trace — its first row (where the model starts), then every row where some
 // channel is sampled — and, per channel, the index of each of its samples among those times.

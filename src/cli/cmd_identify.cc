@@ -83,6 +83,14 @@ std::string CommandLine(const IdentifyCliOptions& o) {
 }
 
 // A tuned_lc model (identify/lc_identification.h): traces with t, e, i and/or x.
+// Records the command and inputs of the run in its report and prints its summary.
+void RecordAndPrint(const IdentifyCliOptions& o, identify::FitReport& report) {
+  report.command = CommandLine(o);
+  report.inputs.push_back(o.model);
+  report.inputs.insert(report.inputs.end(), o.traces.begin(), o.traces.end());
+  std::cout << report.Summary() << "wall time " << report.seconds << " s\n";
+}
+
 void RunIdentifyTunedLc(const IdentifyCliOptions& o) {
   if (!o.V_rms_per_trace.empty() || o.loss != "none" || o.starts > 1)
     throw InputError(o.model + ": --V-rms-per-trace, --loss and --starts apply to thomson_ring "
@@ -102,10 +110,7 @@ void RunIdentifyTunedLc(const IdentifyCliOptions& o) {
   if (o.rtol) io.rtol = *o.rtol;
   identify::LcIdentifyResult r = identify::IdentifyTunedLc(model, std::move(traces), io);
   identify::FitReport& report = r.report;
-  report.command = CommandLine(o);
-  report.inputs.push_back(o.model);
-  report.inputs.insert(report.inputs.end(), o.traces.begin(), o.traces.end());
-  std::cout << report.Summary() << "wall time " << report.seconds << " s\n";
+  RecordAndPrint(o, report);
   if (!o.json.empty()) {
     WriteFileAtomically(o.json, identify::ToJson(report).dump(2) + "\n");
     std::cout << "results written to " << o.json << "\n";
@@ -144,10 +149,7 @@ void RunIdentify(const IdentifyCliOptions& o) {
 
   identify::RingIdentifyResult r = identify::IdentifyRing(model, std::move(traces), io);
   identify::FitReport& report = r.report;
-  report.command = CommandLine(o);
-  report.inputs.push_back(o.model);
-  report.inputs.insert(report.inputs.end(), o.traces.begin(), o.traces.end());
-  std::cout << report.Summary() << "wall time " << report.seconds << " s\n";
+  RecordAndPrint(o, report);
   if (!o.json.empty()) {
     nlohmann::json j = identify::ToJson(report);
     nlohmann::json starts = nlohmann::json::array();
