@@ -14,6 +14,7 @@
 #include "common/errors.h"
 #include "identify/lc_sensitivity.h"
 #include "identify/parameter_bounds.h"
+#include "identify/trace_least_squares.h"
 #include "identify/uncertainty.h"
 #include "io/csv.h"
 #include "tuned_lc/dynamics.h"
@@ -60,8 +61,9 @@ TunedLcParameters WithFree(const TunedLcParameters& base, const std::vector<int>
 class LcTraceCost final : public ceres::CostFunction {
  public:
   LcTraceCost(const TunedLcParameters& base, const LcTraceData& trace,
-              const std::vector<int>& slots, const LcIdentifyOptions& options)
-      : base_(base), trace_(trace), slots_(slots), options_(options),
+              const std::vector<int>& slots, const RobustResidual& robust,
+              const LcIdentifyOptions& options)
+      : base_(base), trace_(trace), slots_(slots), robust_(robust), options_(options),
         schedule_(MakeSchedule(trace.t, trace.channels)) {
     ode_.rtol = options.rtol;
     set_num_residuals(static_cast<int>(schedule_.residuals));
@@ -106,9 +108,10 @@ class LcTraceCost final : public ceres::CostFunction {
       const size_t out = static_cast<size_t>(ch.info.state);
       for (size_t k = 0; k < ch.values.size(); ++k, ++row) {
         const size_t at = kNumLcOutputs * schedule_.index[c][k] + out;
-        residuals_[row] = (sim.outputs[at] - ch.values[k]) / ch.sigma;
+        double slope = 1.0;
+        residuals_[row] = robust_.Apply((sim.outputs[at] - ch.values[k]) / ch.sigma, &slope);
         for (size_t j = 0; j < P; ++j)
-          jacobian_[row * P + j] = sim.sensitivities[at * P + j] / ch.sigma;
+          jacobian_[row * P + j] = slope * sim.sensitivities[at * P + j] / ch.sigma;
       }
     }
     return true;
@@ -117,6 +120,7 @@ class LcTraceCost final : public ceres::CostFunction {
   const TunedLcParameters& base_;
   const LcTraceData& trace_;
   const std::vector<int>& slots_;
+  const RobustResidual& robust_;
   const LcIdentifyOptions& options_;
   TraceSchedule schedule_;
   OdeOptions ode_;
@@ -169,17 +173,6 @@ void AssignNoise(std::vector<LcTraceData>& traces, const LcIdentifyOptions& o,
       if (auto note = AssignChannelNoise(ch, o.noise, trace.file, caveat)) notes->push_back(*note);
 }
 
-std::string TerminationName(ceres::TerminationType t) {
-  switch (t) {
-    case ceres::CONVERGENCE: return "CONVERGENCE";
-    case ceres::NO_CONVERGENCE: return "NO_CONVERGENCE";
-    case ceres::USER_SUCCESS: return "USER_SUCCESS";
-    case ceres::USER_FAILURE: return "USER_FAILURE";
-    case ceres::FAILURE: break;
-  }
-  return "FAILURE";
-}
-
 }  // namespace
 
 LcTraceData LoadLcTrace(const std::string& path) {
@@ -228,10 +221,8 @@ LcTraceData LoadLcTrace(const std::string& path) {
 }
 
 std::string LcIdentifyOptions::Validate() const {
+  if (std::string why = LeastSquaresOptions::Validate(); !why.empty()) return why;
   if (!std::isfinite(initial_gap_offset)) return "the initial gap offset must be finite";
-  if (max_iterations < 1) return "max_iterations must be >= 1";
-  if (!(function_tolerance > 0.0) || !(parameter_tolerance > 0.0) || !(gradient_tolerance > 0.0))
-    return "tolerances must be > 0";
   if (!(rtol > 0.0 && rtol < 1e-3)) return "rtol must be in (0, 1e-3)";
   return "";
 }
@@ -279,54 +270,43 @@ LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceD
     throw InputError("the traces hold " + std::to_string(residuals) + " samples, too few for " +
                      std::to_string(P) + " free parameters");
 
-  std::vector<double> theta;
-  for (const FreeParameter& f : free) theta.push_back(std::log(f.start));
-  ceres::Problem problem;
-  for (const LcTraceData& trace : traces)
-    problem.AddResidualBlock(new LcTraceCost(model.nominal, trace, slots, options), nullptr,
-                             theta.data());
-  for (size_t j = 0; j < P; ++j) {
-    problem.SetParameterLowerBound(theta.data(), static_cast<int>(j), std::log(free[j].lower));
-    problem.SetParameterUpperBound(theta.data(), static_cast<int>(j), std::log(free[j].upper));
-  }
-  {  // The model must run at the model file's values; a failure there is the user's to fix.
-    double cost = 0.0;
-    if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
-      throw SolverError("the model cannot be simulated at its starting values (" + model.file +
-                        ")");
-  }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = options.function_tolerance;
-  so.parameter_tolerance = options.parameter_tolerance;
-  so.gradient_tolerance = options.gradient_tolerance;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  report.termination = TerminationName(summary.termination_type);
-  report.message = summary.message;
-  report.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  report.initial_cost = summary.initial_cost;
-  report.final_cost = summary.final_cost;
-  if (summary.termination_type != ceres::CONVERGENCE) {
-    std::ostringstream os;
-    os << "the identification did not converge: " << report.termination << " after "
-       << report.iterations << " iterations, cost " << summary.initial_cost << " -> "
-       << summary.final_cost << " (" << summary.message << ")";
-    throw SolverError(os.str());
-  }
-  report.converged = true;
-
-  std::vector<double> fitted(P);
-  for (size_t j = 0; j < P; ++j) fitted[j] = std::exp(theta[j]);
+  const RobustResidual robust(options.loss, options.loss_scale);
+  auto build = [&](double* theta) {
+    auto problem = std::make_unique<ceres::Problem>();
+    for (const LcTraceData& trace : traces)
+      problem->AddResidualBlock(new LcTraceCost(model.nominal, trace, slots, robust, options),
+                                nullptr, theta);
+    for (size_t j = 0; j < P; ++j) {
+      problem->SetParameterLowerBound(theta, static_cast<int>(j), std::log(free[j].lower));
+      problem->SetParameterUpperBound(theta, static_cast<int>(j), std::log(free[j].upper));
+    }
+    return problem;
+  };
+  std::vector<LogBox> boxes;
+  for (const FreeParameter& f : free) boxes.push_back({f.start, f.lower, f.upper});
+  MultiStartResult search = SolveFromStarts(
+      build, boxes, options, std::min(options.threads, static_cast<int>(traces.size())),
+      "the model cannot be simulated at its starting values (" + model.file + ")", &report);
+  result.starts = search.starts;
+  const std::vector<double>& fitted = result.starts[search.best].final;
   result.fitted = model;
+  TunedLcParameters nominal = model.nominal;  // the start (Slot needs a mutable one)
   result.fitted.nominal = WithFree(model.nominal, slots, fitted.data());
+  // A robust set overrides some keys of the nominal parameters (k1 and L_inf as scale factors,
+  // docs/tuned_lc.md §8); everywhere else it follows the fitted values.
+  for (TunedLcRobustSet& set : result.fitted.robust_sets) {
+    for (size_t j = 0; j < P; ++j) {
+      double& v = Slot(set.parameters, slots[j]);
+      const double before = Slot(nominal, slots[j]);
+      if (slots[j] == kLcK1 || slots[j] == kLcLinf)
+        v = before != 0.0 ? v / before * fitted[j] : fitted[j];
+      else if (v == before)
+        v = fitted[j];
+    }
+  }
   for (size_t j = 0; j < P; ++j)
     report.parameters.push_back({free[j].info.name, free[j].info.unit, fitted[j], free[j].start,
                                  std::nullopt, false, true});
-  TunedLcParameters nominal = model.nominal;
   for (const LcParameterInfo& info : LcParameters()) {
     if (std::find(slots.begin(), slots.end(), info.slot) != slots.end()) continue;
     if (info.slot == kLcKs && model.nominal.restoring != TunedLcRestoring::kSpring) continue;
@@ -334,7 +314,7 @@ LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceD
     report.parameters.push_back({info.name, info.unit, v, v, std::nullopt, true, true});
   }
 
-  // Per-channel statistics at the optimum (the cost functions hold the residuals).
+  // The fitted model at every row, and per-channel statistics at the optimum.
   for (const LcTraceData& trace : traces) {
     LcSensitivityResult sim;
     const Waveform& e = *trace.e;
@@ -345,45 +325,28 @@ LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceD
                                     o.rtol = options.rtol;
                                     return o;
                                   }(), false);
-    for (const MeasuredChannel& ch : trace.channels) {
-      ChannelStatistics st;
-      st.source = trace.file;
-      st.channel = ch.info.name;
-      st.unit = ch.info.unit;
-      st.samples = ch.values.size();
-      st.sigma = ch.sigma;
-      st.sigma_estimated = ch.sigma_estimated;
-      double sse = 0.0, sy = 0.0;
-      for (size_t k = 0; k < ch.values.size(); ++k) {
-        const double d = sim.outputs[kNumLcOutputs * ch.rows[k] + static_cast<size_t>(ch.info.state)] - ch.values[k];
-        sse += d * d;
-        sy += ch.values[k] * ch.values[k];
-      }
-      st.rms_residual = std::sqrt(sse / static_cast<double>(st.samples));
-      st.chi2_per_sample = sse / (ch.sigma * ch.sigma * static_cast<double>(st.samples));
-      st.relative_l2 = sy > 0.0 ? std::sqrt(sse / sy) : NAN;
-      report.channels.push_back(st);
+    for (const MeasuredChannel& ch : trace.channels)
+      report.channels.push_back(ChannelFitStatistics(trace.file, ch, [&](size_t k) {
+        return sim.outputs[kNumLcOutputs * ch.rows[k] + static_cast<size_t>(ch.info.state)];
+      }));
+    LcIdentifyResult::Trace& fitted_trace = result.fitted_traces.emplace_back();
+    fitted_trace.t = trace.t;
+    for (size_t r = 0; r < trace.t.size(); ++r) {
+      fitted_trace.e.push_back(e.Evaluate(trace.t[r]));
+      fitted_trace.i.push_back(sim.outputs[kNumLcOutputs * r + kLcOutI]);
+      fitted_trace.x.push_back(sim.outputs[kNumLcOutputs * r + kLcOutX]);
     }
   }
 
-  std::vector<std::string> missing;
-  for (const RingChannelInfo& info : LcChannels()) {
-    bool measured = false;
-    for (const LcTraceData& trace : traces)
-      for (const MeasuredChannel& ch : trace.channels) measured |= ch.info.name == std::string(info.name);
-    if (!measured) missing.push_back(info.name);
-  }
+  const std::vector<std::string> missing = UnmeasuredChannels(traces, LcChannels());
   const RemedyFn remedy = [&](const std::vector<int>& involved) {
-    std::string names;
-    for (int j : involved) names += (names.empty() ? "" : ", ") + report.parameters[static_cast<size_t>(j)].name;
-    std::string text = "fix " + std::string(involved.size() > 1 ? "one of " : "") + names +
-                       " at an independently measured value (leave it out of --free)";
+    std::string text = FixAtMeasuredValue(report, involved);
     if (!missing.empty()) text += "; or also measure " + missing.front();
     text += "; or record a longer trace with a larger gap excursion (--gap-offset) so that the "
             "body's motion carries more information";
     return text;
   };
-  ComputeUncertainty(&problem, theta.data(), std::vector<bool>(P, true), remedy,
+  ComputeUncertainty(search.problem.get(), search.theta.data(), std::vector<bool>(P, true), remedy,
                      UncertaintyOptions(), &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return result;

@@ -15,6 +15,7 @@
 
 #include "identify/fit_report.h"
 #include "identify/ring_traces.h"
+#include "identify/trace_least_squares.h"
 #include "ring/ring_model.h"
 #include "tuned_lc/model.h"
 
@@ -43,7 +44,7 @@ struct LcTraceData {
 // channel, a channel sampled outside the span of e. Other columns are ignored with a note.
 LcTraceData LoadLcTrace(const std::string& path);
 
-struct LcIdentifyOptions {
+struct LcIdentifyOptions : LeastSquaresOptions {
   std::vector<std::string> free;  // any of R, C, L_inf, k1, k2, m, K_s (K_s: spring rigs)
   // Bounds on the physical values, by name; default [start / 100, start · 100].
   std::map<std::string, std::pair<double, double>> bounds;
@@ -51,19 +52,25 @@ struct LcIdentifyOptions {
   // Each trace starts on the equilibrium orbit at its first row, at rest with the gap at
   // x_e + initial_gap_offset (as `maglev simulate --gap-offset` starts).
   double initial_gap_offset = 1e-6;  // [m]
-  int max_iterations = 50;
-  // Ceres: |Δcost| < function_tolerance · cost, |Δθ| < parameter_tolerance (|θ| + tol), or
-  // max|projected gradient| < gradient_tolerance.
-  double function_tolerance = 1e-8;
-  double parameter_tolerance = 1e-10;
-  double gradient_tolerance = 1e-12;
   double rtol = 1e-8;  // CVODES relative tolerance of states and sensitivities
+  // Stopping tolerances: tighter than the ring's defaults (an LC fit is cheap).
+  LcIdentifyOptions() {
+    function_tolerance = 1e-8;
+    parameter_tolerance = 1e-10;
+    gradient_tolerance = 1e-12;
+  }
   std::string Validate() const;  // reason, or "" if usable
 };
 
 struct LcIdentifyResult {
   FitReport report;     // converged == true (else IdentifyTunedLc throws)
   TunedLcModel fitted;  // the model with the fitted values in `nominal`
+  std::vector<StartOutcome> starts;
+  // The fitted model at every row of each trace: columns t, e, i, x (s, V, A, m).
+  struct Trace {
+    std::vector<double> t, e, i, x;
+  };
+  std::vector<Trace> fitted_traces;
 };
 
 // InputError: unknown or repeated names in free, bounds or noise; K_s free on a gravity rig;

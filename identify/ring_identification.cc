@@ -10,7 +10,6 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
-#include <random>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -19,6 +18,7 @@
 #include "identify/parameter_bounds.h"
 #include "identify/ring_sensitivity.h"
 #include "identify/signal_smoothing.h"
+#include "identify/trace_least_squares.h"
 #include "identify/uncertainty.h"
 #include "ring/ring_dynamics.h"
 
@@ -35,31 +35,6 @@ RingModel TraceModel(const RingModel& base, const RingTraceData& trace,
   if (!trace.v) m.supply.V_rms = *trace.V_rms;
   return m;
 }
-
-// ρ(r²) of the robust loss, applied to each weighted residual r by the square-root trick:
-// ψ(r) = sign(r) √ρ(r²), dψ/dr = ρ'(r²) |r| / √ρ(r²), so that ½ Σ ψ² = ½ Σ ρ(r²).
-class RobustResidual {
- public:
-  RobustResidual(const std::string& loss, double scale) {
-    if (loss == "huber") loss_ = std::make_unique<ceres::HuberLoss>(scale);
-    else if (loss == "cauchy") loss_ = std::make_unique<ceres::CauchyLoss>(scale);
-  }
-  // Returns ψ(r) and sets *slope = dψ/dr.
-  double Apply(double r, double* slope) const {
-    if (!loss_) {
-      *slope = 1.0;
-      return r;
-    }
-    double rho[3];
-    loss_->Evaluate(r * r, rho);
-    const double root = std::sqrt(std::max(rho[0], 0.0));
-    *slope = root > 0.0 ? rho[1] * std::fabs(r) / root : std::sqrt(rho[1]);
-    return r >= 0.0 ? root : -root;
-  }
-
- private:
-  std::unique_ptr<ceres::LossFunction> loss_;
-};
 
 // One trace's residuals (x_c(t_k) − y_k)/σ_c, robustified, and their Jacobian from the
 // sensitivities. Every evaluation integrates the sensitivities and caches the result: Ceres
@@ -219,31 +194,19 @@ void SmoothSupply(std::vector<RingTraceData>& traces, double supply_f, double ha
   }
 }
 
-std::string TerminationName(ceres::TerminationType t) {
-  switch (t) {
-    case ceres::CONVERGENCE: return "CONVERGENCE";
-    case ceres::NO_CONVERGENCE: return "NO_CONVERGENCE";
-    case ceres::USER_SUCCESS: return "USER_SUCCESS";
-    case ceres::USER_FAILURE: return "USER_FAILURE";
-    case ceres::FAILURE: break;
-  }
-  return "FAILURE";
-}
-
 struct Setup {
   const RingModel& model;
   const std::vector<RingTraceData>& traces;
   const std::vector<int>& slots;
   const std::vector<FreeParameter>& free;
   const RobustResidual& robust;
-  const RingIdentifyOptions& options;
+  const OdeOptions& ode;
 
   // The problem over θ (log p) with one residual block per trace, and the bounds.
   std::unique_ptr<ceres::Problem> Build(double* theta) const {
     auto problem = std::make_unique<ceres::Problem>();
     for (const RingTraceData& trace : traces)
-      problem->AddResidualBlock(new TraceCost(model, trace, slots, robust, options.ode), nullptr,
-                                theta);
+      problem->AddResidualBlock(new TraceCost(model, trace, slots, robust, ode), nullptr, theta);
     for (size_t j = 0; j < free.size(); ++j) {
       problem->SetParameterLowerBound(theta, static_cast<int>(j), std::log(free[j].lower));
       problem->SetParameterUpperBound(theta, static_cast<int>(j), std::log(free[j].upper));
@@ -252,54 +215,10 @@ struct Setup {
   }
 };
 
-// One start: its outcome, and the problem and θ it ended at (for the uncertainty, whose
-// evaluations at the optimum then hit the cost functions' caches).
-struct StartRun {
-  RingStartOutcome outcome;
-  std::vector<double> theta;
-  std::unique_ptr<ceres::Problem> problem;
-};
-
-StartRun RunStart(const Setup& setup, std::vector<double> theta_start, int ceres_threads) {
-  StartRun run;
-  run.theta = std::move(theta_start);
-  std::vector<double>& theta = run.theta;
-  RingStartOutcome& out = run.outcome;
-  for (double t : theta) out.start.push_back(std::exp(t));
-  run.problem = setup.Build(theta.data());
-  ceres::Problem* problem = run.problem.get();
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = setup.options.max_iterations;
-  so.function_tolerance = setup.options.function_tolerance;
-  so.parameter_tolerance = setup.options.parameter_tolerance;
-  so.gradient_tolerance = setup.options.gradient_tolerance;
-  so.num_threads = ceres_threads;
-  so.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, problem, &summary);
-  out.initial_cost = summary.initial_cost;
-  out.final_cost = summary.final_cost;
-  out.converged = summary.termination_type == ceres::CONVERGENCE;
-  out.termination = TerminationName(summary.termination_type);
-  out.message = summary.message;
-  out.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  for (double t : theta) out.final.push_back(std::exp(t));
-  return run;
-}
-
 }  // namespace
 
 std::string RingIdentifyOptions::Validate() const {
-  if (loss != "none" && loss != "huber" && loss != "cauchy")
-    return "loss must be none, huber or cauchy";
-  if (!(loss_scale > 0.0)) return "loss scale must be > 0";
-  if (starts < 1) return "starts must be >= 1";
-  if (threads < 1) return "threads must be >= 1";
-  if (!(start_spread >= 0.0)) return "start spread must be >= 0";
-  if (max_iterations < 1) return "max_iterations must be >= 1";
-  if (!(function_tolerance > 0.0) || !(parameter_tolerance > 0.0) || !(gradient_tolerance > 0.0))
-    return "tolerances must be > 0";
+  if (std::string why = LeastSquaresOptions::Validate(); !why.empty()) return why;
   return ode.Validate(kRingStates);
 }
 
@@ -357,78 +276,17 @@ RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceDat
   }
 
   const RobustResidual robust(options.loss, options.loss_scale);
-  const Setup setup{model, traces, slots, free, robust, tuned};
-
-  // Starts: the model file's values, then seeded log-normal perturbations kept in bounds.
-  std::vector<std::vector<double>> starts(static_cast<size_t>(options.starts));
-  std::mt19937_64 rng(options.seed);
-  std::normal_distribution<double> normal(0.0, options.start_spread);
-  for (size_t s = 0; s < starts.size(); ++s) {
-    for (const FreeParameter& f : free) {
-      double theta = std::log(f.start);
-      if (s > 0) theta += normal(rng);
-      starts[s].push_back(std::clamp(theta, std::log(f.lower), std::log(f.upper)));
-    }
-  }
-  // The model must run at the model file's values; a failure there is the user's to fix.
-  {
-    const std::unique_ptr<ceres::Problem> probe = setup.Build(starts[0].data());
-    double cost = 0.0;
-    if (!probe->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
-      throw SolverError("the model cannot be simulated at its starting values (" + model.file +
-                        "): " + CheckRingModel(model));
-  }
-  result.starts.resize(starts.size());
-  std::vector<StartRun> runs(starts.size());
-  const int workers = std::min(options.threads, options.starts);
-  const int ceres_threads = options.starts == 1 ? std::min(options.threads, static_cast<int>(traces.size())) : 1;
-  std::atomic<size_t> next{0};
-  std::mutex error_mutex;
-  std::string worker_error;
-  auto work = [&] {
-    for (size_t s = next++; s < starts.size(); s = next++) {
-      try {
-        runs[s] = RunStart(setup, starts[s], ceres_threads);
-        result.starts[s] = runs[s].outcome;
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        result.starts[s].message = e.what();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
-  work();
-  for (std::thread& th : pool) th.join();
-
-  // The best converged start.
-  size_t best = starts.size();
-  for (size_t s = 0; s < starts.size(); ++s)
-    if (result.starts[s].converged &&
-        (best == starts.size() || result.starts[s].final_cost < result.starts[best].final_cost))
-      best = s;
-  std::ostringstream all;
-  for (size_t s = 0; s < starts.size(); ++s) {
-    const RingStartOutcome& o = result.starts[s];
-    all << "start " << s << ": " << o.termination << " after " << o.iterations
-        << " iterations, cost " << o.initial_cost << " -> " << o.final_cost << " (" << o.message
-        << ")\n";
-  }
-  if (best == starts.size())
-    throw SolverError("the identification did not converge from any start:\n" + all.str());
-  const RingStartOutcome& won = result.starts[best];
-  for (size_t s = 0; s < starts.size(); ++s) {
-    if (s != best && !result.starts[s].converged && result.starts[s].final_cost < won.final_cost)
-      report.notes.push_back("start " + std::to_string(s) +
-                             " did not converge but reached a lower cost; raise --max-iterations");
-  }
-
-  report.converged = true;
-  report.termination = won.termination;
-  report.message = won.message;
-  report.iterations = won.iterations;
-  report.initial_cost = result.starts[0].initial_cost;
-  report.final_cost = won.final_cost;
+  const Setup setup{model, traces, slots, free, robust, tuned.ode};
+  std::vector<LogBox> boxes;
+  for (const FreeParameter& f : free) boxes.push_back({f.start, f.lower, f.upper});
+  MultiStartResult search = SolveFromStarts(
+      [&setup](double* theta) { return setup.Build(theta); }, boxes, options,
+      std::min(options.threads, static_cast<int>(traces.size())),
+      "the model cannot be simulated at its starting values (" + model.file + "): " +
+          CheckRingModel(model),
+      &report);
+  result.starts = search.starts;
+  const StartOutcome& won = result.starts[search.best];
   result.fitted = model;
   for (size_t j = 0; j < P; ++j) {
     result.fitted.parameters[static_cast<size_t>(slots[j])] = won.final[j];
@@ -440,17 +298,10 @@ RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceDat
     const double v = model.parameters[static_cast<size_t>(info.slot)];
     report.parameters.push_back({info.name, info.unit, v, v, std::nullopt, true, true});
   }
-  if (starts.size() > 1) report.notes.push_back("multi-start (seed " + std::to_string(options.seed) + "), best start " + std::to_string(best) + ":\n" + all.str());
 
   // The fitted model at every row of every trace, with sensitivities for the unmeasured
   // channels' identifiability check; per-channel statistics.
-  std::vector<std::string> missing;
-  for (const RingChannelInfo& info : RingChannels()) {
-    bool measured = false;
-    for (const RingTraceData& trace : traces)
-      for (const MeasuredChannel& ch : trace.channels) measured |= ch.info.name == std::string(info.name);
-    if (!measured) missing.push_back(info.name);
-  }
+  const std::vector<std::string> missing = UnmeasuredChannels(traces, RingChannels());
   // Weighted Jacobian rows, row-major, of the measured and of each missing channel.
   std::vector<double> rows_measured;
   std::vector<std::vector<double>> rows_missing(missing.size());
@@ -492,26 +343,12 @@ RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceDat
       fitted.zdot.push_back(x[kZdot]);
     }
     for (const MeasuredChannel& ch : trace.channels) {
-      ChannelStatistics st;
-      st.source = trace.file;
-      st.channel = ch.info.name;
-      st.unit = ch.info.unit;
-      st.samples = ch.values.size();
-      st.sigma = ch.sigma;
-      st.sigma_estimated = ch.sigma_estimated;
-      double sse = 0.0, sy = 0.0;
-      for (size_t k = 0; k < ch.values.size(); ++k) {
-        const size_t at = kRingStates * ch.rows[k] + static_cast<size_t>(ch.info.state);
-        const double e = sim.states[at] - ch.values[k];
-        sse += e * e;
-        sy += ch.values[k] * ch.values[k];
-        if (P > 0 && (ch.rows.size() < 4000 || k % 4 == 0))  // a thinned copy suffices for rank
-          append(rows_measured, &sim.sensitivities[at * P], 1.0 / ch.sigma);
-      }
-      st.rms_residual = std::sqrt(sse / static_cast<double>(st.samples));
-      st.chi2_per_sample = sse / (ch.sigma * ch.sigma * static_cast<double>(st.samples));
-      st.relative_l2 = sy > 0.0 ? std::sqrt(sse / sy) : NAN;
-      report.channels.push_back(st);
+      auto at = [&](size_t k) { return kRingStates * ch.rows[k] + static_cast<size_t>(ch.info.state); };
+      report.channels.push_back(
+          ChannelFitStatistics(trace.file, ch, [&](size_t k) { return sim.states[at(k)]; }));
+      for (size_t k = 0; P > 0 && k < ch.values.size(); ++k)
+        if (ch.rows.size() < 4000 || k % 4 == 0)  // a thinned copy suffices for rank
+          append(rows_measured, &sim.sensitivities[at(k) * P], 1.0 / ch.sigma);
     }
     for (size_t c = 0; c < missing.size(); ++c) {
       const auto info = std::find_if(RingChannels().begin(), RingChannels().end(),
@@ -537,10 +374,7 @@ RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceDat
       resolving.push_back(missing[c]);
   }
   const RemedyFn remedy = [&](const std::vector<int>& involved) {
-    std::string names;
-    for (int j : involved) names += (names.empty() ? "" : ", ") + report.parameters[static_cast<size_t>(j)].name;
-    std::string text = "fix " + std::string(involved.size() > 1 ? "one of " : "") + names +
-                       " at an independently measured value (leave it out of --free)";
+    std::string text = FixAtMeasuredValue(report, involved);
     if (!resolving.empty()) {
       std::string ch;
       for (const std::string& c : resolving) ch += (ch.empty() ? "" : " or ") + c;
@@ -554,8 +388,8 @@ RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceDat
     if (traces.size() < 2) text += "; or add a trace at another supply voltage";
     return text;
   };
-  ComputeUncertainty(runs[best].problem.get(), runs[best].theta.data(), std::vector<bool>(P, true),
-                     remedy, uopt, &report);
+  ComputeUncertainty(search.problem.get(), search.theta.data(), std::vector<bool>(P, true), remedy,
+                     uopt, &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return result;
 }

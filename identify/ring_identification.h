@@ -6,7 +6,6 @@
 // optionally from seeded random perturbations of them, in parallel).
 #pragma once
 
-#include <cstdint>
 #include <map>
 #include <string>
 #include <utility>
@@ -14,34 +13,23 @@
 
 #include "identify/fit_report.h"
 #include "identify/ring_traces.h"
+#include "identify/trace_least_squares.h"
 #include "ring/ring_model.h"
 #include "ring/ring_simulation.h"
 #include "sim/ode_integrator.h"
 
 namespace maglev::identify {
 
-struct RingIdentifyOptions {
+struct RingIdentifyOptions : LeastSquaresOptions {
   std::vector<std::string> free;  // parameter names (RingParameterInfo of the model's M(z))
   // Bounds on the physical values, by name; default [start / 100, start · 100].
   std::map<std::string, std::pair<double, double>> bounds;
   // Noise standard deviation per channel (i1, i2 [A], z [m]); absent: estimated per trace.
   std::map<std::string, double> noise;
-  std::string loss = "none";  // none | huber | cauchy, on the weighted residuals
-  double loss_scale = 3.0;    // where the robust loss departs from quadratic, in units of σ
-  int starts = 1;             // start 0 is the model file; the others perturb it
-  uint64_t seed = 1;
-  double start_spread = 0.3;  // sd of the log-normal perturbation of the extra starts
-  int threads = 2;            // worker threads (starts, or traces when there is one start)
   // The measured supply v is smoothed (signal_smoothing.h) with its half-power point at
   // v_cutoff_harmonic × the supply frequency (attenuation 1e-8 at f for 10 and 5 kHz
   // sampling); 0 drives the model with the raw samples.
   double v_cutoff_harmonic = 10.0;
-  int max_iterations = 50;
-  // Ceres: |Δcost| < function_tolerance · cost, or |Δθ| < parameter_tolerance (|θ| + tol),
-  // or max|projected gradient| < gradient_tolerance.
-  double function_tolerance = 1e-6;
-  double parameter_tolerance = 1e-8;
-  double gradient_tolerance = 1e-10;
   OdeOptions ode = DefaultOde();
   std::string Validate() const;  // reason, or "" if usable
 
@@ -54,19 +42,10 @@ struct RingIdentifyOptions {
   }
 };
 
-struct RingStartOutcome {
-  std::vector<double> start, final;  // physical values of the free parameters
-  double initial_cost = 0.0, final_cost = 0.0;
-  bool converged = false;
-  std::string termination = "FAILURE";
-  std::string message = "not run";
-  int iterations = 0;
-};
-
 struct RingIdentifyResult {
   FitReport report;                       // converged == true (else IdentifyRing throws)
   RingModel fitted;                       // the model file's model with the fitted values
-  std::vector<RingStartOutcome> starts;
+  std::vector<StartOutcome> starts;
   std::vector<RingTrace> fitted_traces;   // the fitted model at every row of each trace
 };
 

@@ -152,4 +152,26 @@ std::optional<std::string> AssignChannelNoise(MeasuredChannel& ch,
   return os.str();
 }
 
+ChannelStatistics ChannelFitStatistics(const std::string& file, const MeasuredChannel& ch,
+                                       const std::function<double(size_t k)>& predicted) {
+  ChannelStatistics st;
+  st.source = file;
+  st.channel = ch.info.name;
+  st.unit = ch.info.unit;
+  st.samples = ch.values.size();
+  st.sigma = ch.sigma;
+  st.sigma_estimated = ch.sigma_estimated;
+  double sse = 0.0, sy = 0.0;
+  for (size_t k = 0; k < ch.values.size(); ++k) {
+    const double d = predicted(k) - ch.values[k];
+    sse += d * d;
+    sy += ch.values[k] * ch.values[k];
+  }
+  const auto n = static_cast<double>(st.samples);
+  st.rms_residual = std::sqrt(sse / n);
+  st.chi2_per_sample = sse / (ch.sigma * ch.sigma * n);
+  st.relative_l2 = sy > 0.0 ? std::sqrt(sse / sy) : NAN;
+  return st;
+}
+
 }  // namespace maglev::identify

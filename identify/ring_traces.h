@@ -3,12 +3,14 @@
 // channels the model predicts, each with its sample rows and noise level.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "identify/fit_report.h"
 #include "io/csv.h"
 #include "ring/ring_model.h"
 
@@ -77,5 +79,25 @@ std::optional<std::string> AssignChannelNoise(MeasuredChannel& ch,
                                               const std::map<std::string, double>& given,
                                               const std::string& file,
                                               const std::string& caveat = "");
+
+// Fit statistics of channel `ch` of trace `file`: predicted(k) is the model at its k-th sample.
+ChannelStatistics ChannelFitStatistics(const std::string& file, const MeasuredChannel& ch,
+                                       const std::function<double(size_t k)>& predicted);
+
+// The names of the model's channels that no trace measures, in `model_channels` order.
+// Trace: any type with a `channels` vector of MeasuredChannel (RingTraceData, LcTraceData).
+template <typename Trace>
+std::vector<std::string> UnmeasuredChannels(const std::vector<Trace>& traces,
+                                            const std::vector<RingChannelInfo>& model_channels) {
+  std::vector<std::string> missing;
+  for (const RingChannelInfo& info : model_channels) {
+    bool measured = false;
+    for (const Trace& trace : traces)
+      for (const MeasuredChannel& ch : trace.channels)
+        measured |= ch.info.name == std::string(info.name);
+    if (!measured) missing.push_back(info.name);
+  }
+  return missing;
+}
 
 }  // namespace maglev::identify

@@ -52,6 +52,14 @@ std::string JoinNames(const std::vector<std::string>& names) {
 
 }  // namespace
 
+std::string FixAtMeasuredValue(const FitReport& report, const std::vector<int>& involved) {
+  std::string names;
+  for (int j : involved)
+    names += (names.empty() ? "" : ", ") + report.parameters[static_cast<size_t>(j)].name;
+  return "fix " + std::string(involved.size() > 1 ? "one of " : "") + names +
+         " at an independently measured value (leave it out of --free)";
+}
+
 std::vector<Eigen::VectorXd> NullDirections(const Eigen::MatrixXd& jacobian,
                                             double rank_tolerance) {
   const ScaledSvd a = AnalyseJacobian(jacobian);

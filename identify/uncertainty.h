@@ -37,6 +37,10 @@ struct UncertaintyOptions {
 // report's first P parameters); supplied by the caller, who knows the measurements.
 using RemedyFn = std::function<std::string(const std::vector<int>& involved)>;
 
+// The first remedy of every trace fit: "fix [one of] R1, l1 at an independently measured value
+// (leave it out of --free)", naming report.parameters[involved].
+std::string FixAtMeasuredValue(const FitReport& report, const std::vector<int>& involved);
+
 // Fills, for the P free parameters report->parameters[0..P-1] held in the parameter block
 // `theta` of `problem`: std_error and identifiable, correlation_names / correlation,
 // residual_variance, and the identifiability warnings. log_coordinate[j]: θ_j = log p_j

@@ -15,6 +15,7 @@ using nlohmann::json;
 
 constexpr size_t kMaxDrawn = 1500;       // markers per series
 constexpr double kCurrentWindow = 0.1;   // s of a current trace drawn (residuals: all of it)
+constexpr double kCarrierWindow = 0.02;  // s of a tuned-LC current (8 periods at 400 Hz)
 
 // The fitted trace of `measured`: listed in the results under "fitted_traces" (by measured
 // file name), else <stem>_fit.csv beside the results file, in its fitted/ folder, or beside
@@ -50,7 +51,7 @@ void TraceFigures(ReportContext& ctx, const ResultFile& r, const RecordedInput& 
     return;
   }
   const CsvTable measured = ReadCsv(in.resolved), fitted = ReadCsv(fitted_path);
-  for (const std::string channel : {"i1", "i2", "z"}) {
+  for (const std::string channel : {"i1", "i2", "z", "i", "x"}) {  // thomson_ring, tuned_lc
     if (!measured.Find(channel) || !fitted.Find(channel)) continue;
     const std::string unit = ChannelUnit(channel);
     Series data{"measured " + channel, {}, {}, SeriesStyle::kPoints};
@@ -70,14 +71,16 @@ void TraceFigures(ReportContext& ctx, const ResultFile& r, const RecordedInput& 
     // A supply-frequency current over seconds is a solid band: show its switch-on instead.
     std::string window;
     if (unit == std::string("A") && !data.x.empty()) {
-      const double end = data.x.front() + kCurrentWindow;
+      // The ring's 60 Hz over kCurrentWindow, or 8 periods of the tuned-LC 400 Hz carrier.
+      const double shown = channel == "i" ? kCarrierWindow : kCurrentWindow;
+      const double end = data.x.front() + shown;
       for (Series* s : {&data, &model}) {
         size_t keep = 0;
         while (keep < s->x.size() && s->x[keep] <= end) ++keep;
         s->x.resize(keep);
         s->y.resize(keep);
       }
-      window = ", first " + FormatNumber(kCurrentWindow) + " s";
+      window = ", first " + FormatNumber(shown) + " s";
     }
     const size_t stride = Thin(&data, kMaxDrawn);
     Thin(&residual, kMaxDrawn);

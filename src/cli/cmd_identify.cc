@@ -91,13 +91,58 @@ void RecordAndPrint(const IdentifyCliOptions& o, identify::FitReport& report) {
   std::cout << report.Summary() << "wall time " << report.seconds << " s\n";
 }
 
+// The search options both rigs share (identify/trace_least_squares.h).
+void SetSearch(const IdentifyCliOptions& o, identify::LeastSquaresOptions* s) {
+  s->loss = o.loss;
+  s->loss_scale = o.loss_scale;
+  s->starts = o.starts;
+  s->seed = o.seed;
+  s->threads = o.threads;
+  s->max_iterations = o.max_iterations;
+}
+
+// Writes the results JSON with every start's outcome under "starts".
+void WriteResults(const IdentifyCliOptions& o, const identify::FitReport& report,
+                  const std::vector<identify::StartOutcome>& starts) {
+  if (o.json.empty()) return;
+  nlohmann::json j = identify::ToJson(report);
+  nlohmann::json list = nlohmann::json::array();
+  for (const identify::StartOutcome& s : starts)
+    list.push_back({{"start", s.start},
+                    {"final", s.final},
+                    {"initial_cost", s.initial_cost},
+                    {"final_cost", s.final_cost},
+                    {"termination", s.termination},
+                    {"iterations", s.iterations}});
+  j["starts"] = list;
+  WriteFileAtomically(o.json, j.dump(2) + "\n");
+  std::cout << "results written to " << o.json << "\n";
+}
+
+// Writes the fitted model file to --out-model.
+void WriteFittedModel(const IdentifyCliOptions& o, const std::string& text) {
+  WriteFileAtomically(o.out_model, text);
+  std::cout << "fitted model written to " << o.out_model << "\n";
+}
+
+// Writes <trace stem>_fit.csv of each trace's fitted model into --fitted-traces.
+void WriteFittedTraces(const IdentifyCliOptions& o, const std::string& command,
+                       const std::vector<std::string>& names,
+                       const std::vector<std::vector<std::vector<double>>>& columns) {
+  if (o.fitted_traces.empty()) return;
+  std::filesystem::create_directories(o.fitted_traces);
+  for (size_t k = 0; k < o.traces.size(); ++k) {
+    const std::string stem = std::filesystem::path(o.traces[k]).stem().string();
+    const std::string out = (std::filesystem::path(o.fitted_traces) / (stem + "_fit.csv")).string();
+    WriteCsv(out, names, columns[k], {"fitted model at the rows of " + o.traces[k], command});
+    std::cout << "fitted trace written to " << out << "\n";
+  }
+}
+
 void RunIdentifyTunedLc(const IdentifyCliOptions& o) {
-  if (!o.V_rms_per_trace.empty() || o.loss != "none" || o.starts > 1)
-    throw InputError(o.model + ": --V-rms-per-trace, --loss and --starts apply to thomson_ring "
-                     "models only (a tuned_lc trace is driven by its measured e)");
-  if (!o.out_model.empty() || !o.fitted_traces.empty())
-    throw InputError(o.model + ": --out-model and --fitted-traces are not available for "
-                     "tuned_lc models yet");
+  if (!o.V_rms_per_trace.empty())
+    throw InputError(o.model + ": --V-rms-per-trace applies to thomson_ring models only (a "
+                     "tuned_lc trace is driven by its measured e)");
   const TunedLcModel model = LoadTunedLcModel(o.model);
   std::vector<identify::LcTraceData> traces;
   for (const std::string& path : o.traces) traces.push_back(identify::LoadLcTrace(path));
@@ -106,15 +151,16 @@ void RunIdentifyTunedLc(const IdentifyCliOptions& o) {
   if (!o.bounds.empty()) io.bounds = ParseBounds(o.bounds);
   if (!o.noise.empty()) io.noise = identify::ParseChannelValues(o.noise, "--noise");
   if (o.gap_offset) io.initial_gap_offset = *o.gap_offset;
-  io.max_iterations = o.max_iterations;
+  SetSearch(o, &io);
   if (o.rtol) io.rtol = *o.rtol;
   identify::LcIdentifyResult r = identify::IdentifyTunedLc(model, std::move(traces), io);
   identify::FitReport& report = r.report;
   RecordAndPrint(o, report);
-  if (!o.json.empty()) {
-    WriteFileAtomically(o.json, identify::ToJson(report).dump(2) + "\n");
-    std::cout << "results written to " << o.json << "\n";
-  }
+  WriteResults(o, report, r.starts);
+  if (!o.out_model.empty()) WriteFittedModel(o, FormatTunedLcModel(r.fitted, {"fitted by " + report.command}));
+  std::vector<std::vector<std::vector<double>>> columns;
+  for (const auto& f : r.fitted_traces) columns.push_back({f.t, f.e, f.i, f.x});
+  WriteFittedTraces(o, report.command, {"t", "e", "i", "x"}, columns);
 }
 
 void RunIdentify(const IdentifyCliOptions& o) {
@@ -138,47 +184,18 @@ void RunIdentify(const IdentifyCliOptions& o) {
   io.free = SplitList(o.free);
   if (!o.bounds.empty()) io.bounds = ParseBounds(o.bounds);
   if (!o.noise.empty()) io.noise = identify::ParseChannelValues(o.noise, "--noise");
-  io.loss = o.loss;
-  io.loss_scale = o.loss_scale;
-  io.starts = o.starts;
-  io.seed = o.seed;
-  io.threads = o.threads;
-  io.max_iterations = o.max_iterations;
+  SetSearch(o, &io);
   io.ode.rtol = o.rtol.value_or(1e-6);
   io.v_cutoff_harmonic = o.v_smoothing;
 
   identify::RingIdentifyResult r = identify::IdentifyRing(model, std::move(traces), io);
   identify::FitReport& report = r.report;
   RecordAndPrint(o, report);
-  if (!o.json.empty()) {
-    nlohmann::json j = identify::ToJson(report);
-    nlohmann::json starts = nlohmann::json::array();
-    for (const identify::RingStartOutcome& s : r.starts)
-      starts.push_back({{"start", s.start},
-                        {"final", s.final},
-                        {"initial_cost", s.initial_cost},
-                        {"final_cost", s.final_cost},
-                        {"termination", s.termination},
-                        {"iterations", s.iterations}});
-    j["starts"] = starts;
-    WriteFileAtomically(o.json, j.dump(2) + "\n");
-    std::cout << "results written to " << o.json << "\n";
-  }
-  if (!o.out_model.empty()) {
-    WriteFileAtomically(o.out_model, FormatRingModel(r.fitted, {"fitted by " + report.command}));
-    std::cout << "fitted model written to " << o.out_model << "\n";
-  }
-  if (!o.fitted_traces.empty()) {
-    std::filesystem::create_directories(o.fitted_traces);
-    for (size_t k = 0; k < o.traces.size(); ++k) {
-      const RingTrace& f = r.fitted_traces[k];
-      const std::string stem = std::filesystem::path(o.traces[k]).stem().string();
-      const std::string out = (std::filesystem::path(o.fitted_traces) / (stem + "_fit.csv")).string();
-      WriteCsv(out, {"t", "v", "i1", "i2", "z", "zdot"}, {f.t, f.v, f.i1, f.i2, f.z, f.zdot},
-               {"fitted model at the rows of " + o.traces[k], report.command});
-      std::cout << "fitted trace written to " << out << "\n";
-    }
-  }
+  WriteResults(o, report, r.starts);
+  if (!o.out_model.empty()) WriteFittedModel(o, FormatRingModel(r.fitted, {"fitted by " + report.command}));
+  std::vector<std::vector<std::vector<double>>> columns;
+  for (const RingTrace& f : r.fitted_traces) columns.push_back({f.t, f.v, f.i1, f.i2, f.z, f.zdot});
+  WriteFittedTraces(o, report.command, {"t", "v", "i1", "i2", "z", "zdot"}, columns);
 }
 
 }  // namespace
@@ -236,7 +253,9 @@ void RegisterIdentify(CLI::App& app) {
       ->check(CLI::Range(0.0, 1e4))->capture_default_str();
   cmd->add_option("--json", o->json, "write the results JSON here (atomically)");
   cmd->add_option("--out-model", o->out_model, "write the fitted model file here");
-  cmd->add_option("--fitted-traces", o->fitted_traces, "write <trace>_fit.csv of the fitted model into this directory");
+  cmd->add_option("--fitted-traces", o->fitted_traces,
+                  "write <trace>_fit.csv of the fitted model at every row of each trace into this\n"
+                  "directory (thomson_ring: t,v,i1,i2,z,zdot; tuned_lc: t,e,i,x)");
   cmd->callback([o] { RunIdentify(*o); });
 }
 

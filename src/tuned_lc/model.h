@@ -87,4 +87,11 @@ struct TunedLcModel {
 // non-physical values are InputErrors naming the file, the key and the reason.
 TunedLcModel LoadTunedLcModel(const std::string& path);
 
+// The model file text for `model` (used by `maglev identify --out-model`): every section that
+// LoadTunedLcModel reads, with the inductance written as L_inf, k1, k2; `header` lines become
+// comments. LoadTunedLcModel of the text gives back `model` (values to 17 digits). Robust sets
+// are written as overrides of the nominal keys they change (k1 and L_inf as scale factors), so
+// they may differ from `nominal` only where a robust set can.
+std::string FormatTunedLcModel(const TunedLcModel& model, const std::vector<std::string>& header = {});
+
 }  // namespace maglev

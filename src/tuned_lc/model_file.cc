@@ -191,4 +191,77 @@ TunedLcModel LoadTunedLcModel(const std::string& path) {
   return model;
 }
 
+namespace {
+
+// The factor s written for a robust set's k1_scale or L_inf_scale: from * s == to if one ulp of
+// s away from to / from gets there.
+double Scale(double from, double to) {
+  double s = to / from;
+  for (double t : {std::nextafter(s, 0.0), std::nextafter(s, INFINITY)})
+    if (from * s != to && from * t == to) s = t;
+  return s;
+}
+
+}  // namespace
+
+std::string FormatTunedLcModel(const TunedLcModel& model, const std::vector<std::string>& header) {
+  const TunedLcParameters& p = model.nominal;
+  const bool gravity = p.restoring == TunedLcRestoring::kGravity;
+  std::ostringstream os;
+  os.precision(17);
+  for (const auto& line : header) os << "# " << line << "\n";
+  os << "system = \"tuned_lc\"\n\n";
+  os << "[circuit]\nC = " << p.C << "  # capacitance, F\nR = " << p.R << "  # coil resistance, Ohm\n";
+  if (gravity) os << "# E (supply amplitude at equilibrium) follows from F_e = m g, eqs 10-11\n";
+  else os << "E = " << p.E << "  # supply amplitude at equilibrium E_e, V\n";
+  os << "f = " << p.f << "  # supply frequency, Hz\n\n";
+  os << "[inductance]  # L(x) = L_inf + k1/(x + k2), eq 5\nL_inf = " << p.inductance.L_inf
+     << "  # H\nk1 = " << p.inductance.k1 << "  # H m\nk2 = " << p.inductance.k2
+     << "  # m\nx_e = " << p.x_e << "  # equilibrium gap, m\n\n";
+  os << "[mechanics]\nm = " << p.m << "  # suspended mass, kg\n";
+  if (gravity) os << "restoring = \"gravity\"\ng = " << p.g << "  # m/s^2\n\n";
+  else os << "restoring = \"spring\"\nK_s = " << p.K_s << "  # spring stiffness, N/m\n\n";
+  const TunedLcGains& c = model.gains;
+  os << "[controller]  # E = E_e + sign * E_c, eqs 12-14\nKp = " << c.Kp << "  # V/A^2\nT = "
+     << c.T << "  # s\nn = " << c.n << "\nsign = " << c.sign << "\n";
+
+  // [design] and robust sets: only the keys that differ from the defaults (from nominal).
+  std::ostringstream keys;
+  keys.precision(17);
+  auto key = [&keys](const char* name, auto value, auto other, const char* unit) {
+    if (value == other) return;
+    keys << name << " = " << value;
+    if (*unit) keys << "  # " << unit;
+    keys << "\n";
+  };
+  const TunedLcDesignBounds& b = model.design;
+  const TunedLcDesignBounds d;
+  key("Kp_min", b.Kp_min, d.Kp_min, "V/A^2");
+  key("Kp_max", b.Kp_max, d.Kp_max, "V/A^2");
+  key("T_min", b.T_min, d.T_min, "s");
+  key("T_max", b.T_max, d.T_max, "s");
+  key("n_min", b.n_min, d.n_min, "");
+  key("n_max", b.n_max, d.n_max, "");
+  key("min_damping", b.min_damping, d.min_damping, "");
+  if (b.max_gain) key("max_gain", *b.max_gain, 0.0, "K_p + n ceiling, V/A^2");
+  if (!keys.str().empty()) os << "\n[design]\n" << keys.str();
+
+  for (size_t k = 0; k < model.robust_sets.size(); ++k) {
+    const TunedLcParameters& r = model.robust_sets[k].parameters;
+    keys.str("");
+    key("C", r.C, p.C, "F");
+    key("R", r.R, p.R, "Ohm");
+    if (!gravity) key("E", r.E, p.E, "V");
+    key("f", r.f, p.f, "Hz");
+    key("m", r.m, p.m, "kg");
+    key("K_s", r.K_s, p.K_s, "N/m");
+    key("x_e", r.x_e, p.x_e, "m");
+    key("k1_scale", Scale(p.inductance.k1, r.inductance.k1), 1.0, "times nominal k1");
+    if (p.inductance.L_inf != 0.0)
+      key("L_inf_scale", Scale(p.inductance.L_inf, r.inductance.L_inf), 1.0, "times nominal L_inf");
+    os << "\n[robust.sets." << k + 1 << "]\n" << keys.str();
+  }
+  return os.str();
+}
+
 }  // namespace maglev

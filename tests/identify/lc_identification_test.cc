@@ -166,6 +166,92 @@ TEST(LcIdentification, RecoversRCAndMassWithinFourSigma) {
   EXPECT_TRUE(rep.Parameter("k1").fixed);
 }
 
+TEST(LcIdentification, CauchyLossRejectsOutliersThatBiasPlainLeastSquares) {
+  // 5 % of the current samples 30 % too large (gain glitches: up to 70 sigma). Plain least
+  // squares fits a larger current, i.e. a smaller impedance, and moves R by many standard
+  // errors; the Cauchy loss (scale 3 sigma) caps each outlier's pull, so R comes back within
+  // 4 standard errors of the truth (the expectation: the simulated truth).
+  TempDir dir;
+  const TunedLcModel start = LoadTunedLcModel(kLcModel);
+  TunedLcModel truth = start;
+  truth.nominal.R = 17.1;
+  const double sigma_i = 0.01, sigma_x = 2e-8;
+  const std::string clean = WriteLcTrace(truth, sigma_i, sigma_x, dir.File("clean.csv"));
+  CsvTable t = ReadCsv(clean);
+  std::vector<double>& i = t.columns[*t.Find("i")];
+  std::mt19937_64 rng(3);  // at random rows, hence at every phase of the carrier
+  std::bernoulli_distribution glitch(0.05);
+  for (double& v : i)
+    if (glitch(rng)) v *= 1.3;
+  const std::string spiked = dir.File("spiked.csv");  // without x, which would pin R by itself
+  WriteCsv(spiked, {"t", "e", "i"}, {t.columns[*t.Find("t")], t.columns[*t.Find("e")], i});
+  LcIdentifyOptions o;
+  o.free = {"R"};
+  o.noise = {{"i", sigma_i}, {"x", sigma_x}};
+  o.initial_gap_offset = 2e-6;
+  const FitReport plain = IdentifyTunedLc(start, {LoadLcTrace(spiked)}, o).report;
+  o.loss = "cauchy";
+  const FitReport robust = IdentifyTunedLc(start, {LoadLcTrace(spiked)}, o).report;
+  const FitParameter& rp = plain.Parameter("R");
+  const FitParameter& rr = robust.Parameter("R");
+  ASSERT_TRUE(rp.std_error && rr.std_error);
+  EXPECT_GT(std::fabs(rp.value - 17.1), 4.0 * *rp.std_error) << plain.Summary();
+  EXPECT_LT(std::fabs(rr.value - 17.1), 4.0 * *rr.std_error) << robust.Summary();
+}
+
+TEST(LcIdentification, MultiStartIsSeededAndEveryStartFindsTheOptimum) {
+  // R alone is a one-dimensional, well-posed fit: every converged start from the seeded
+  // perturbations (sd 0.3 in log R) ends at start 0's optimum (to the solver's tolerance),
+  // and the same seed gives the same starts.
+  TempDir dir;
+  const TunedLcModel start = LoadTunedLcModel(kLcModel);
+  TunedLcModel truth = start;
+  truth.nominal.R = 17.1;
+  const std::string trace = WriteLcTrace(truth, 0.01, 2e-8, dir.File("lc.csv"));
+  LcIdentifyOptions o;
+  o.free = {"R"};
+  o.noise = {{"i", 0.01}, {"x", 2e-8}};
+  o.initial_gap_offset = 2e-6;
+  o.starts = 3;
+  o.seed = 11;
+  const LcIdentifyResult a = IdentifyTunedLc(start, {LoadLcTrace(trace)}, o);
+  const LcIdentifyResult b = IdentifyTunedLc(start, {LoadLcTrace(trace)}, o);
+  ASSERT_EQ(a.starts.size(), 3u);
+  EXPECT_NEAR(a.starts[0].start[0], 16.4, 1e-12 * 16.4);  // start 0: the model file (Table I)
+  for (size_t s = 0; s < 3; ++s) {
+    EXPECT_EQ(a.starts[s].start, b.starts[s].start) << s;
+    if (s > 0) {
+      EXPECT_GT(std::fabs(a.starts[s].start[0] - 16.4), 1e-3) << s;
+    }
+    ASSERT_TRUE(a.starts[s].converged) << a.starts[s].message;
+    EXPECT_NEAR(a.starts[s].final[0], a.starts[0].final[0], 1e-6 * 17.1) << s;
+  }
+}
+
+TEST(LcIdentification, RobustSetsFollowTheFitWhereTheyDoNotOverride) {
+  // A set overriding m and scaling k1 by 1.1 (docs/tuned_lc.md section 8): after fitting R and
+  // k1 the set keeps m = 1.2, takes the fitted R, and keeps k1 at 1.1 times the fitted k1.
+  TempDir dir;
+  const std::string path = dir.File(
+      "robust.toml", ReadFile(kLcModel) + "\n[robust.sets.1]\nm = 1.2\nk1_scale = 1.1\n");
+  const TunedLcModel start = LoadTunedLcModel(path);
+  TunedLcModel truth = start;
+  truth.nominal.R = 17.1;
+  const std::string trace = WriteLcTrace(truth, 0.01, 2e-8, dir.File("lc.csv"));
+  LcIdentifyOptions o;
+  o.free = {"R", "k1"};
+  o.noise = {{"i", 0.01}, {"x", 2e-8}};
+  o.initial_gap_offset = 2e-6;
+  const LcIdentifyResult r = IdentifyTunedLc(start, {LoadLcTrace(trace)}, o);
+  ASSERT_EQ(r.fitted.robust_sets.size(), 1u);
+  const TunedLcParameters& set = r.fitted.robust_sets[0].parameters;
+  const TunedLcParameters& fit = r.fitted.nominal;
+  EXPECT_NE(fit.R, start.nominal.R);
+  EXPECT_EQ(set.R, fit.R);
+  EXPECT_EQ(set.m, 1.2);
+  EXPECT_NEAR(set.inductance.k1, 1.1 * fit.inductance.k1, 1e-15 * fit.inductance.k1);
+}
+
 TEST(LcIdentification, RejectsRingParametersAndChannels) {
   TempDir dir;
   const TunedLcModel model = LoadTunedLcModel(kLcModel);
@@ -214,6 +300,38 @@ TEST(LcCli, SimulateWritesTEIXAndIdentifyRunsOnIt) {
   EXPECT_NEAR(j["parameters"]["R"]["value"].get<double>(), 16.4, 1e-3 * 16.4);  // Table I
   EXPECT_FALSE(j["parameters"]["R"]["std_error"].is_null());
   EXPECT_TRUE(j["parameters"]["m"]["fixed"].get<bool>());
+}
+
+TEST(LcCli, IdentifyWritesTheFittedModelAndTraces) {
+  // The files are checked against the results JSON of the same run: the written model holds
+  // the fitted R, and the rms of (fitted i - measured i) recomputed from the two CSVs is the
+  // reported rms residual of i.
+  TempDir dir;
+  const std::string trace = dir.File("lc.csv");
+  ASSERT_EQ(RunMaglev("simulate --model " + kLcModel + " --duration 0.05 --out " + trace).status, 0);
+  CsvTable measured = ReadCsv(trace);
+  std::vector<double>& i = measured.columns[*measured.Find("i")];
+  for (size_t k = 0; k < i.size(); ++k) i[k] *= 1.0 + 0.002 * std::sin(0.37 * static_cast<double>(k));
+  WriteCsv(trace, measured.names, measured.columns);
+  const std::string json = dir.File("r.json"), model = dir.File("fitted.toml"),
+                    fitted = dir.File("fitted");
+  const auto id = RunMaglev("identify --model " + kLcModel + " --trace " + trace +
+                            " --free R --noise i=0.001,x=1e-9 --starts 2 --json " + json +
+                            " --out-model " + model + " --fitted-traces " + fitted);
+  ASSERT_EQ(id.status, 0) << id.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_EQ(j["starts"].size(), 2u);
+  const double R = j["parameters"]["R"]["value"].get<double>();
+  EXPECT_NEAR(LoadTunedLcModel(model).nominal.R, R, 1e-12 * R);
+  const CsvTable f = ReadCsv(fitted + "/lc_fit.csv");
+  EXPECT_EQ(f.names, (std::vector<std::string>{"t", "e", "i", "x"}));
+  ASSERT_EQ(f.rows(), measured.rows());
+  double sse = 0.0;
+  for (size_t k = 0; k < i.size(); ++k) sse += std::pow(f.columns[*f.Find("i")][k] - i[k], 2);
+  double reported = -1.0;
+  for (const auto& c : j["statistics"]["channels"])
+    if (c["channel"] == "i") reported = c["rms_residual"].get<double>();
+  EXPECT_NEAR(std::sqrt(sse / static_cast<double>(i.size())), reported, 1e-9 * reported);
 }
 
 TEST(LcCli, BadInputExitsWithStatusTwo) {

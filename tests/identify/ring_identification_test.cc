@@ -180,7 +180,7 @@ TEST_F(RingIdentification, MultiStartIsSeededAndKeepsTheBestStart) {
       EXPECT_NE(a.starts[s].start[0], a.starts[0].start[0]);
     }
   }
-  for (const RingStartOutcome& s : a.starts)
+  for (const StartOutcome& s : a.starts)
     if (s.converged) {
       EXPECT_LE(a.report.final_cost, s.final_cost);
     }

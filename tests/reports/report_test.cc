@@ -104,6 +104,28 @@ TEST(Report, SectionsFiguresAndSelfContainment) {
   EXPECT_NE(html.find(*fit.inputs[0].recorded_hash), std::string::npos);
 }
 
+TEST(Report, TunedLcIdentificationShowsItsChannels) {
+  // A tuned_lc identify run with --fitted-traces: the trace section draws each measured
+  // channel (i, x) and its residual, i.e. 4 figures, from the t,e,i,x files.
+  TempDir dir;
+  const std::string model = SourcePath("datasets/tuned_lc/jin_higuchi1996.toml");
+  const std::string trace = dir.path() + "/lc.csv", json = dir.path() + "/r.json";
+  ASSERT_EQ(maglev::testing::RunMaglev("simulate --model " + model + " --duration 0.05 --out " + trace).status, 0);
+  const auto id = maglev::testing::RunMaglev("identify --model " + model + " --trace " + trace +
+                                     " --free R --noise i=0.001,x=1e-9 --json " + json +
+                                     " --fitted-traces " + dir.path() + "/fitted");
+  ASSERT_EQ(id.status, 0) << id.output;
+  ReportOptions o;
+  o.results = {json};
+  o.out = dir.path() + "/r.html";
+  o.progress = false;
+  EXPECT_EQ(WriteReport(o).figures, 4u);
+  const std::string html = ReadFile(o.out);
+  EXPECT_NE(html.find("Measured i of"), std::string::npos);
+  EXPECT_NE(html.find("Measured x of"), std::string::npos);
+  EXPECT_NE(html.find("first 0.02 s"), std::string::npos);  // 8 periods of the 400 Hz carrier
+}
+
 TEST(Report, ChangedInputIsFlagged) {
   TempDir dir;
   // A copy of the fixture whose data file has changed since the (recorded) run.

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "common/errors.h"
+#include "test_support.h"
 #include "tests/tuned_lc/test_util.h"
 #include "tuned_lc/static_state.h"
 
@@ -108,6 +109,91 @@ TEST(TunedLcModel, RobustSetsOverrideNominal) {
   EXPECT_EQ(m.robust_sets[0].parameters.m, 1.2);      // overridden exactly as written
   EXPECT_EQ(m.robust_sets[0].parameters.C, 9.54e-6);  // others inherited
   EXPECT_EQ(m.robust_sets[1].parameters.C, 9.4e-6);
+}
+
+// Every parameter of `got` equals `want` to 1e-15 relative (17 printed digits read back).
+void ExpectSameParameters(const TunedLcParameters& got, const TunedLcParameters& want) {
+  auto near = [](double a, double b) { EXPECT_NEAR(a, b, 1e-15 * std::abs(b)); };
+  near(got.C, want.C);
+  near(got.R, want.R);
+  near(got.E, want.E);
+  near(got.f, want.f);
+  near(got.inductance.L_inf, want.inductance.L_inf);
+  near(got.inductance.k1, want.inductance.k1);
+  near(got.inductance.k2, want.inductance.k2);
+  near(got.x_e, want.x_e);
+  near(got.m, want.m);
+  EXPECT_EQ(got.restoring, want.restoring);
+  near(got.K_s, want.K_s);
+  near(got.g, want.g);
+}
+
+// Format -> file -> Load gives back `want` (the loaded original), and formatting again gives
+// the same text.
+void ExpectRoundTrip(const TunedLcModel& want) {
+  const testing::TempDir dir;
+  const std::string text = FormatTunedLcModel(want);
+  const TunedLcModel got = LoadTunedLcModel(dir.File("model.toml", text));
+  ExpectSameParameters(got.nominal, want.nominal);
+  EXPECT_NEAR(got.gains.Kp, want.gains.Kp, 1e-15 * want.gains.Kp);
+  EXPECT_NEAR(got.gains.T, want.gains.T, 1e-15 * want.gains.T);
+  EXPECT_EQ(got.gains.n, want.gains.n);
+  EXPECT_EQ(got.gains.sign, want.gains.sign);
+  const TunedLcDesignBounds& b = got.design;
+  const TunedLcDesignBounds& w = want.design;
+  EXPECT_EQ(b.Kp_min, w.Kp_min);
+  EXPECT_EQ(b.Kp_max, w.Kp_max);
+  EXPECT_EQ(b.T_min, w.T_min);
+  EXPECT_EQ(b.T_max, w.T_max);
+  EXPECT_EQ(b.n_min, w.n_min);
+  EXPECT_EQ(b.n_max, w.n_max);
+  EXPECT_EQ(b.min_damping, w.min_damping);
+  EXPECT_EQ(b.max_gain, w.max_gain);
+  ASSERT_EQ(got.robust_sets.size(), want.robust_sets.size());
+  for (size_t k = 0; k < want.robust_sets.size(); ++k) {
+    EXPECT_EQ(got.robust_sets[k].name, want.robust_sets[k].name);
+    ExpectSameParameters(got.robust_sets[k].parameters, want.robust_sets[k].parameters);
+  }
+  EXPECT_EQ(FormatTunedLcModel(got), text);
+}
+
+TEST(TunedLcModelFormat, JinHiguchiRoundTrips) {
+  // Expectation: the loaded original file (given by L_e, K_x, K_2x; written as L_inf, k1, k2).
+  const TunedLcModel original = testing::JinHiguchi();
+  ExpectRoundTrip(original);
+  const std::string text = FormatTunedLcModel(original);
+  EXPECT_NE(text.find("[inductance]"), std::string::npos);
+  EXPECT_EQ(text.find("L_e"), std::string::npos);
+  EXPECT_EQ(text.find("[design]"), std::string::npos);  // all bounds at their defaults
+  EXPECT_EQ(text.find("[robust"), std::string::npos);
+}
+
+TEST(TunedLcModelFormat, GravityModelWithDesignAndRobustSetsRoundTrips) {
+  // Gravity restoring (E derived, so not written), non-default design bounds, and robust sets
+  // using every override kind, including an empty set equal to nominal.
+  const std::string text = Replace(Replace(Replace(kValid, "E = 42.4\n", ""),
+      "L_e = 19.2e-3\nK_x = -5.75\nK_2x = 5000.0", "L_inf = 5.975e-3\nk1 = 3.04175e-5\nk2 = 0.9e-3"),
+      "restoring = \"spring\"\nK_s = 13435.0", "restoring = \"gravity\"\ng = 9.81") +
+      "[design]\nKp_max = 5.0\nn_min = 3\nmin_damping = 0.1\nmax_gain = 12.5\n"
+      "[robust.sets.1]\nm = 1.2\nk1_scale = 1.1\n"
+      "[robust.sets.2]\nC = 9.4e-6\nR = 17.0\nf = 410.0\nx_e = 1.5e-3\nL_inf_scale = 0.95\n"
+      "[robust.sets.3]\n";
+  const testing::TempDir dir;
+  const TunedLcModel original = LoadTunedLcModel(dir.File("gravity.toml", text));
+  ASSERT_EQ(original.nominal.restoring, TunedLcRestoring::kGravity);
+  ASSERT_EQ(original.robust_sets.size(), 3u);
+  ExpectRoundTrip(original);
+  const std::string out = FormatTunedLcModel(original);
+  EXPECT_EQ(out.find("\nE = "), std::string::npos);  // gravity: E follows from F_e = m g
+  EXPECT_NE(out.find("[design]\nKp_max = 5"), std::string::npos);
+  EXPECT_EQ(out.find("T_min"), std::string::npos);  // default bounds are left out
+  EXPECT_NE(out.find("[robust.sets.3]\n"), std::string::npos);
+}
+
+TEST(TunedLcModelFormat, HeaderLinesBecomeLeadingComments) {
+  const std::string text =
+      FormatTunedLcModel(testing::JinHiguchi(), {"identified from run 7", "second line"});
+  EXPECT_EQ(text.rfind("# identified from run 7\n# second line\nsystem = \"tuned_lc\"\n", 0), 0u);
 }
 
 }  // namespace

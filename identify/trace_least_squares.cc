@@ -1,0 +1,179 @@
+#include "identify/trace_least_squares.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "common/errors.h"
+#include "identify/fit_report.h"
+
+namespace maglev::identify {
+namespace {
+
+std::string TerminationName(ceres::TerminationType t) {
+  switch (t) {
+    case ceres::CONVERGENCE: return "CONVERGENCE";
+    case ceres::NO_CONVERGENCE: return "NO_CONVERGENCE";
+    case ceres::USER_SUCCESS: return "USER_SUCCESS";
+    case ceres::USER_FAILURE: return "USER_FAILURE";
+    case ceres::FAILURE: break;
+  }
+  return "FAILURE";
+}
+
+struct StartRun {
+  StartOutcome outcome;
+  std::vector<double> theta;
+  std::unique_ptr<ceres::Problem> problem;
+};
+
+StartRun RunStart(const ProblemBuilder& build, std::vector<double> theta_start,
+                  const LeastSquaresOptions& o, int ceres_threads) {
+  StartRun run;
+  run.theta = std::move(theta_start);
+  StartOutcome& out = run.outcome;
+  for (double t : run.theta) out.start.push_back(std::exp(t));
+  run.problem = build(run.theta.data());
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = o.function_tolerance;
+  so.parameter_tolerance = o.parameter_tolerance;
+  so.gradient_tolerance = o.gradient_tolerance;
+  so.num_threads = ceres_threads;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, run.problem.get(), &summary);
+  out.initial_cost = summary.initial_cost;
+  out.final_cost = summary.final_cost;
+  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  out.termination = TerminationName(summary.termination_type);
+  out.message = summary.message;
+  out.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  for (double t : run.theta) out.final.push_back(std::exp(t));
+  return run;
+}
+
+}  // namespace
+
+std::string LeastSquaresOptions::Validate() const {
+  if (loss != "none" && loss != "huber" && loss != "cauchy")
+    return "loss must be none, huber or cauchy";
+  if (!(loss_scale > 0.0)) return "loss scale must be > 0";
+  if (starts < 1) return "starts must be >= 1";
+  if (threads < 1) return "threads must be >= 1";
+  if (!(start_spread >= 0.0)) return "start spread must be >= 0";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (!(function_tolerance > 0.0) || !(parameter_tolerance > 0.0) || !(gradient_tolerance > 0.0))
+    return "tolerances must be > 0";
+  return "";
+}
+
+RobustResidual::RobustResidual(const std::string& loss, double scale) {
+  if (loss == "huber") loss_ = std::make_unique<ceres::HuberLoss>(scale);
+  else if (loss == "cauchy") loss_ = std::make_unique<ceres::CauchyLoss>(scale);
+}
+
+RobustResidual::~RobustResidual() = default;
+
+double RobustResidual::Apply(double r, double* slope) const {
+  if (!loss_) {
+    *slope = 1.0;
+    return r;
+  }
+  double rho[3];
+  loss_->Evaluate(r * r, rho);
+  const double root = std::sqrt(std::max(rho[0], 0.0));
+  *slope = root > 0.0 ? rho[1] * std::fabs(r) / root : std::sqrt(rho[1]);
+  return r >= 0.0 ? root : -root;
+}
+
+MultiStartResult::MultiStartResult() = default;
+MultiStartResult::MultiStartResult(MultiStartResult&&) noexcept = default;
+MultiStartResult::~MultiStartResult() = default;
+
+MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<LogBox>& boxes,
+                                 const LeastSquaresOptions& options, int threads_per_start,
+                                 const std::string& start_failure, FitReport* report) {
+  std::vector<std::vector<double>> starts(static_cast<size_t>(options.starts));
+  std::mt19937_64 rng(options.seed);
+  std::normal_distribution<double> normal(0.0, options.start_spread);
+  for (size_t s = 0; s < starts.size(); ++s) {
+    for (const LogBox& box : boxes) {
+      double theta = std::log(box.start);
+      if (s > 0) theta += normal(rng);
+      starts[s].push_back(std::clamp(theta, std::log(box.lower), std::log(box.upper)));
+    }
+  }
+  {  // The model must run at the model file's values; a failure there is the user's to fix.
+    const std::unique_ptr<ceres::Problem> probe = build(starts[0].data());
+    double cost = 0.0;
+    if (!probe->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
+      throw SolverError(start_failure);
+  }
+
+  MultiStartResult result;
+  result.starts.resize(starts.size());
+  std::vector<StartRun> runs(starts.size());
+  const int workers = std::min(options.threads, options.starts);
+  const int ceres_threads = options.starts == 1 ? threads_per_start : 1;
+  std::atomic<size_t> next{0};
+  std::mutex error_mutex;
+  auto work = [&] {
+    for (size_t s = next++; s < starts.size(); s = next++) {
+      try {
+        runs[s] = RunStart(build, starts[s], options, ceres_threads);
+        result.starts[s] = runs[s].outcome;
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        result.starts[s].message = e.what();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& th : pool) th.join();
+
+  size_t best = starts.size();
+  for (size_t s = 0; s < starts.size(); ++s)
+    if (result.starts[s].converged &&
+        (best == starts.size() || result.starts[s].final_cost < result.starts[best].final_cost))
+      best = s;
+  std::ostringstream all;
+  for (size_t s = 0; s < starts.size(); ++s) {
+    const StartOutcome& o = result.starts[s];
+    all << "start " << s << ": " << o.termination << " after " << o.iterations
+        << " iterations, cost " << o.initial_cost << " -> " << o.final_cost << " (" << o.message
+        << ")\n";
+  }
+  if (best == starts.size())
+    throw SolverError("the identification did not converge from any start:\n" + all.str());
+  const StartOutcome& won = result.starts[best];
+  for (size_t s = 0; s < starts.size(); ++s) {
+    if (s != best && !result.starts[s].converged && result.starts[s].final_cost < won.final_cost)
+      report->notes.push_back("start " + std::to_string(s) +
+                              " did not converge but reached a lower cost; raise --max-iterations");
+  }
+  report->converged = true;
+  report->termination = won.termination;
+  report->message = won.message;
+  report->iterations = won.iterations;
+  report->initial_cost = result.starts[0].initial_cost;
+  report->final_cost = won.final_cost;
+  if (starts.size() > 1)
+    report->notes.push_back("multi-start (seed " + std::to_string(options.seed) + "), best start " +
+                            std::to_string(best) + ":\n" + all.str());
+  result.best = best;
+  result.theta = std::move(runs[best].theta);
+  result.problem = std::move(runs[best].problem);
+  return result;
+}
+
+}  // namespace maglev::identify

@@ -1,0 +1,89 @@
+// The least-squares machinery shared by the jumping-ring and the tuned-LC trace fits: the
+// search options, the robust residual, and the seeded parallel multi-start of Ceres'
+// Levenberg–Marquardt over θ = log p within bounds (formulation in docs/identification.md).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ceres {
+class LossFunction;
+class Problem;
+}  // namespace ceres
+
+namespace maglev::identify {
+
+struct FitReport;
+
+// How a trace fit searches. RingIdentifyOptions and LcIdentifyOptions extend it.
+struct LeastSquaresOptions {
+  std::string loss = "none";  // none | huber | cauchy, on the weighted residuals
+  double loss_scale = 3.0;    // where the robust loss departs from quadratic, in units of σ
+  int starts = 1;             // start 0 is the model file; the others perturb it
+  uint64_t seed = 1;
+  double start_spread = 0.3;  // sd of the log-normal perturbation of the extra starts
+  int threads = 2;            // worker threads (starts, or traces when there is one start)
+  int max_iterations = 50;    // Levenberg–Marquardt iterations per start
+  // Ceres: |Δcost| < function_tolerance · cost, or |Δθ| < parameter_tolerance (|θ| + tol),
+  // or max|projected gradient| < gradient_tolerance.
+  double function_tolerance = 1e-6;
+  double parameter_tolerance = 1e-8;
+  double gradient_tolerance = 1e-10;
+  std::string Validate() const;  // reason, or "" if usable
+};
+
+// ρ(r²) of the robust loss, applied to each weighted residual r by the square-root trick:
+// ψ(r) = sign(r) √ρ(r²), dψ/dr = ρ'(r²) |r| / √ρ(r²), so that ½ Σ ψ² = ½ Σ ρ(r²).
+class RobustResidual {
+ public:
+  RobustResidual(const std::string& loss, double scale);  // loss: none | huber | cauchy
+  ~RobustResidual();
+  // Returns ψ(r) and sets *slope = dψ/dr.
+  double Apply(double r, double* slope) const;
+
+ private:
+  std::unique_ptr<ceres::LossFunction> loss_;
+};
+
+// One start of a multi-start fit.
+struct StartOutcome {
+  std::vector<double> start, final;  // physical values of the free parameters
+  double initial_cost = 0.0, final_cost = 0.0;
+  bool converged = false;
+  std::string termination = "FAILURE";
+  std::string message = "not run";
+  int iterations = 0;
+};
+
+// A free parameter's start and bounds, physical values (> 0; θ = log p).
+struct LogBox {
+  double start = 0.0, lower = 0.0, upper = 0.0;
+};
+
+// Builds the problem over the parameter block θ, bounds included; called once per start.
+using ProblemBuilder = std::function<std::unique_ptr<ceres::Problem>(double* theta)>;
+
+struct MultiStartResult {
+  std::vector<StartOutcome> starts;
+  size_t best = 0;                          // the best converged start
+  std::vector<double> theta;                // its final θ
+  std::unique_ptr<ceres::Problem> problem;  // its problem: the costs hold the optimum
+  MultiStartResult();
+  MultiStartResult(MultiStartResult&&) noexcept;
+  ~MultiStartResult();
+};
+
+// Start 0 at the boxes' start values, starts 1… at seeded log-normal perturbations of them
+// (clamped to the bounds), `threads` at a time; a single start gives Ceres
+// `threads_per_start` threads. First checks that the problem evaluates at start 0, else
+// SolverError(start_failure). Fills report->converged, termination, message, iterations,
+// initial_cost (start 0), final_cost, and notes on the starts. SolverError listing every
+// start when none converges.
+MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<LogBox>& boxes,
+                                 const LeastSquaresOptions& options, int threads_per_start,
+                                 const std::string& start_failure, FitReport* report);
+
+}  // namespace maglev::identify
