@@ -21,13 +21,6 @@
 
 namespace maglev::identify {
 
-const std::vector<LcParameterInfo>& LcParameters() {
-  static const std::vector<LcParameterInfo> all = {
-      {kLcR, "R", "Ohm"},  {kLcC, "C", "F"},    {kLcLinf, "L_inf", "H"}, {kLcK1, "k1", "H m"},
-      {kLcK2, "k2", "m"}, {kLcMass, "m", "kg"}, {kLcKs, "K_s", "N/m"}};
-  return all;
-}
-
 namespace {
 
 const std::vector<RingChannelInfo>& LcChannels() {
@@ -35,22 +28,10 @@ const std::vector<RingChannelInfo>& LcChannels() {
   return channels;
 }
 
-double& Slot(TunedLcParameters& p, int slot) {
-  switch (slot) {
-    case kLcR: return p.R;
-    case kLcC: return p.C;
-    case kLcLinf: return p.inductance.L_inf;
-    case kLcK1: return p.inductance.k1;
-    case kLcK2: return p.inductance.k2;
-    case kLcMass: return p.m;
-    default: return p.K_s;
-  }
-}
-
 TunedLcParameters WithFree(const TunedLcParameters& base, const std::vector<int>& slots,
                            const double* values) {
   TunedLcParameters p = base;
-  for (size_t j = 0; j < slots.size(); ++j) Slot(p, slots[j]) = values[j];
+  for (size_t j = 0; j < slots.size(); ++j) TunedLcSlotValue(p, slots[j]) = values[j];
   return p;
 }
 
@@ -137,20 +118,20 @@ struct FreeParameter {
 std::vector<FreeParameter> ResolveFree(const TunedLcModel& model, const LcIdentifyOptions& o) {
   const bool spring = model.nominal.restoring == TunedLcRestoring::kSpring;
   std::string known;
-  for (const LcParameterInfo& i : LcParameters())
+  for (const LcParameterInfo& i : kTunedLcSlots)
     if (spring || i.slot != kLcKs) known += (known.empty() ? "" : ", ") + std::string(i.name);
   if (o.free.empty()) throw InputError("--free: name at least one parameter to fit (" + known + ")");
   std::vector<FreeParameter> out;
   std::set<std::string> seen;
   TunedLcParameters start = model.nominal;
   for (const std::string& name : o.free) {
-    const auto it = std::find_if(LcParameters().begin(), LcParameters().end(),
+    const auto it = std::find_if(kTunedLcSlots.begin(), kTunedLcSlots.end(),
                                  [&](const LcParameterInfo& i) { return name == i.name; });
-    if (it == LcParameters().end() || (!spring && it->slot == kLcKs))
+    if (it == kTunedLcSlots.end() || (!spring && it->slot == kLcKs))
       throw InputError("--free: unknown parameter '" + name + "' for this tuned_lc model; known: " +
                        known);
     if (!seen.insert(name).second) throw InputError("--free: '" + name + "' is given twice");
-    const double value = Slot(start, it->slot);
+    const double value = TunedLcSlotValue(start, it->slot);
     const ParameterBox box = FreeParameterBox(name, value, o.bounds, model.file);
     out.push_back(FreeParameter{*it, value, box.lower, box.upper});
   }
@@ -290,14 +271,14 @@ LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceD
   result.starts = search.starts;
   const std::vector<double>& fitted = result.starts[search.best].final;
   result.fitted = model;
-  TunedLcParameters nominal = model.nominal;  // the start (Slot needs a mutable one)
+  TunedLcParameters nominal = model.nominal;  // the start (TunedLcSlotValue needs a mutable one)
   result.fitted.nominal = WithFree(model.nominal, slots, fitted.data());
   // A robust set overrides some keys of the nominal parameters (k1 and L_inf as scale factors,
   // docs/tuned_lc.md §8); everywhere else it follows the fitted values.
   for (TunedLcRobustSet& set : result.fitted.robust_sets) {
     for (size_t j = 0; j < P; ++j) {
-      double& v = Slot(set.parameters, slots[j]);
-      const double before = Slot(nominal, slots[j]);
+      double& v = TunedLcSlotValue(set.parameters, slots[j]);
+      const double before = TunedLcSlotValue(nominal, slots[j]);
       if (slots[j] == kLcK1 || slots[j] == kLcLinf)
         v = before != 0.0 ? v / before * fitted[j] : fitted[j];
       else if (v == before)
@@ -307,10 +288,10 @@ LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceD
   for (size_t j = 0; j < P; ++j)
     report.parameters.push_back({free[j].info.name, free[j].info.unit, fitted[j], free[j].start,
                                  std::nullopt, false, true});
-  for (const LcParameterInfo& info : LcParameters()) {
+  for (const LcParameterInfo& info : kTunedLcSlots) {
     if (std::find(slots.begin(), slots.end(), info.slot) != slots.end()) continue;
     if (info.slot == kLcKs && model.nominal.restoring != TunedLcRestoring::kSpring) continue;
-    const double v = Slot(nominal, info.slot);
+    const double v = TunedLcSlotValue(nominal, info.slot);
     report.parameters.push_back({info.name, info.unit, v, v, std::nullopt, true, true});
   }
 

@@ -17,18 +17,14 @@
 #include "identify/ring_traces.h"
 #include "identify/trace_least_squares.h"
 #include "ring/ring_model.h"
+#include "tuned_lc/dynamics.h"
 #include "tuned_lc/model.h"
 
 namespace maglev::identify {
 
-// Name and SI unit of each fittable parameter, in TunedLcSlot order (src/tuned_lc/dynamics.h):
-// R, C, L_inf, k1, k2, m, K_s.
-struct LcParameterInfo {
-  int slot;
-  const char* name;
-  const char* unit;
-};
-const std::vector<LcParameterInfo>& LcParameters();
+// The fittable parameters: R, C, L_inf, k1, k2, m, K_s (kTunedLcSlots of
+// src/tuned_lc/dynamics.h, which also gives their units).
+using LcParameterInfo = TunedLcSlotInfo;
 
 struct LcTraceData {
   std::string file;

@@ -8,9 +8,11 @@
 #include "cli/commands.h"
 #include "common/errors.h"
 #include "design/gain_design.h"
+#include "design/identified_sets.h"
 #include "design/verify.h"
 #include "io/atomic_file.h"
 #include "io/provenance.h"
+#include "tuned_lc/dynamics.h"
 #include "tuned_lc/model.h"
 
 namespace maglev::cli {
@@ -24,6 +26,8 @@ struct DesignCliOptions {
   uint64_t seed = 1;
   bool verify = false;
   std::string json;
+  std::string robust_from;  // results JSON of `maglev identify` on this model
+  int robust_samples = 16;
 };
 
 std::pair<double, double> ParseRange(const std::string& option, const std::string& text) {
@@ -55,6 +59,8 @@ std::string DesignCommandLine(const DesignCliOptions& o) {
   if (!o.sign.empty()) os << " --sign " << o.sign;
   os << " --seed " << o.seed;
   if (o.verify) os << " --verify";
+  if (!o.robust_from.empty())
+    os << " --robust-from " << o.robust_from << " --robust-samples " << o.robust_samples;
   os << " --json " << o.json;
   return os.str();
 }
@@ -82,11 +88,28 @@ void RunDesign(const DesignCliOptions& o) {
 
   std::vector<TunedLcParameters> sets = {model.nominal};
   for (const auto& s : model.robust_sets) sets.push_back(s.parameters);
+  nlohmann::json drawn = nlohmann::json::array();
+  if (!o.robust_from.empty()) {
+    const design::IdentifiedUncertainty u =
+        design::ReadIdentifiedUncertainty(o.robust_from, model.nominal);
+    for (TunedLcParameters p : design::DrawParameterSets(model.nominal, u, o.robust_samples, o.seed)) {
+      sets.push_back(p);
+      nlohmann::json values;
+      for (size_t k = 0; k < u.slots.size(); ++k)
+        values[u.names[k]] = TunedLcSlotValue(p, u.slots[k]);
+      drawn.push_back(values);
+    }
+  }
   const design::GainDesignResult result = design::DesignGains(sets, opt);
 
   nlohmann::json j = design::ToJson(result);
   j["model"] = o.model;
-  j.update(Provenance(DesignCommandLine(o), {o.model}));
+  std::vector<std::string> inputs = {o.model};
+  if (!o.robust_from.empty()) {
+    inputs.push_back(o.robust_from);
+    j["robust_from"] = {{"results", o.robust_from}, {"samples", o.robust_samples}, {"sets", drawn}};
+  }
+  j.update(Provenance(DesignCommandLine(o), inputs));
   j["seed"] = o.seed;
   j["nominal_gains"] = ToJson(AnalyseModes(model.nominal, model.gains), model.gains);
   j["nominal_gains"]["Kp"] = model.gains.Kp;
@@ -147,6 +170,13 @@ void RegisterDesign(CLI::App& app) {
       ->check(CLI::IsMember({"-1", "1", "both"}));
   cmd->add_option("--seed", o->seed, "seed of the search (reproducible)");
   cmd->add_flag("--verify", o->verify, "run the nonlinear simulation with the designed gains");
+  cmd->add_option("--robust-from", o->robust_from,
+                  "results JSON of maglev identify on this model: also be robust against\n"
+                  "--robust-samples seeded draws from its fitted uncertainty (the model must hold\n"
+                  "the fitted values: maglev identify --out-model)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--robust-samples", o->robust_samples, "parameter sets drawn for --robust-from")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--json", o->json, "output JSON file (written atomically)")->required();
   cmd->callback([o] { RunDesign(*o); });
 }

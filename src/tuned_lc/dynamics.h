@@ -15,6 +15,29 @@ namespace maglev {
 // The parameters the right-hand side and the equilibrium orbit depend on, by slot.
 enum TunedLcSlot { kLcR, kLcC, kLcLinf, kLcK1, kLcK2, kLcMass, kLcKs, kNumLcSlots };
 
+// Each slot's name (as in the model file and `maglev identify --free`) and SI unit.
+struct TunedLcSlotInfo {
+  int slot;
+  const char* name;
+  const char* unit;
+};
+inline constexpr std::array<TunedLcSlotInfo, kNumLcSlots> kTunedLcSlots = {{
+    {kLcR, "R", "Ohm"}, {kLcC, "C", "F"}, {kLcLinf, "L_inf", "H"}, {kLcK1, "k1", "H m"},
+    {kLcK2, "k2", "m"}, {kLcMass, "m", "kg"}, {kLcKs, "K_s", "N/m"}}};
+
+// The parameter of `p` in `slot`.
+inline double& TunedLcSlotValue(TunedLcParameters& p, int slot) {
+  switch (slot) {
+    case kLcR: return p.R;
+    case kLcC: return p.C;
+    case kLcLinf: return p.inductance.L_inf;
+    case kLcK1: return p.inductance.k1;
+    case kLcK2: return p.inductance.k2;
+    case kLcMass: return p.m;
+    default: return p.K_s;
+  }
+}
+
 template <typename T>
 struct TunedLcDynamics {
   std::array<T, kNumLcSlots> p{};  // R [ohm], C [F], L_inf [H], k1 [H m], k2 [m], m [kg], K_s [N/m]

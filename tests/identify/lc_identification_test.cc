@@ -81,19 +81,8 @@ TEST(LcSensitivity, MatchesCentralDifferences) {
   const double scale[2] = {3.0, p.x_e};  // |i| <= 2.4 A; x ~ x_e
   for (size_t j = 0; j < P; ++j) {
     TunedLcParameters plus = p, minus = p;
-    auto at = [](TunedLcParameters& q, int slot) -> double& {
-      switch (slot) {
-        case kLcR: return q.R;
-        case kLcC: return q.C;
-        case kLcLinf: return q.inductance.L_inf;
-        case kLcK1: return q.inductance.k1;
-        case kLcK2: return q.inductance.k2;
-        case kLcMass: return q.m;
-        default: return q.K_s;
-      }
-    };
-    at(plus, kAllSlots[j]) *= std::exp(h);
-    at(minus, kAllSlots[j]) *= std::exp(-h);
+    TunedLcSlotValue(plus, kAllSlots[j]) *= std::exp(h);
+    TunedLcSlotValue(minus, kAllSlots[j]) *= std::exp(-h);
     const LcSensitivityResult a = SimulateLcSensitivities(plus, kAllSlots, Sinusoid(p), offset, times, tight, false);
     const LcSensitivityResult b = SimulateLcSensitivities(minus, kAllSlots, Sinusoid(p), offset, times, tight, false);
     for (size_t c = 0; c < 2; ++c) {
