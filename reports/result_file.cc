@@ -16,6 +16,15 @@ bool StartsWith(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
 }
 
+// `maglev equilibrium --json` on a ring: {command, ..., equilibria: [...]}, or the bare array
+// of maglev before 2026-12-12.
+const nlohmann::json& Equilibria(const nlohmann::json& j) {
+  static const nlohmann::json none;
+  if (j.is_array()) return j;
+  if (j.is_object() && j.contains("equilibria")) return j["equilibria"];
+  return none;
+}
+
 bool IsEquilibriumArray(const nlohmann::json& j) {
   if (!j.is_array() || j.empty()) return false;
   for (const auto& e : j)
@@ -32,7 +41,7 @@ bool HasParameterTable(const nlohmann::json& j) {
 }
 
 ResultKind Classify(const std::string& path, const nlohmann::json& j) {
-  if (IsEquilibriumArray(j)) return ResultKind::kRingEquilibrium;
+  if (IsEquilibriumArray(Equilibria(j))) return ResultKind::kRingEquilibrium;
   if (!j.is_object())
     throw InputError(path + ": unknown result kind: expected a JSON object or the array of "
                             "`maglev equilibrium --json`");
@@ -150,6 +159,7 @@ ResultFile LoadResultFile(const std::string& path) {
     r.version = r.json.value("version", std::string());
   }
   r.inputs = ReadInputs(path, r.json);
+  if (r.kind == ResultKind::kRingEquilibrium) r.json = nlohmann::json(Equilibria(r.json));  // the array
   return r;
 }
 

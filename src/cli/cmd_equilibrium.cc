@@ -10,6 +10,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/model_system.h"
+#include "io/provenance.h"
 #include "ring/ring_equilibrium.h"
 #include "ring/ring_model.h"
 #include "tuned_lc/static_state.h"
@@ -40,17 +41,31 @@ void PrintRingEquilibrium(const RingEquilibrium& eq, std::ostream& os) {
   if (eq.z0_periodic) os << "  height ripple (2f) amplitude " << eq.ripple_amplitude << " m\n";
 }
 
+// The command as the user could retype it (recorded in the JSON with the model's hash).
+std::string CommandLine(const EquilibriumOptions& o) {
+  std::ostringstream os;
+  os << "maglev equilibrium --model " << o.model;
+  if (!o.V_rms.empty()) os << " --V-rms";
+  for (double v : o.V_rms) os << " " << v;
+  if (!o.waveform.empty()) os << " --waveform " << o.waveform;
+  os << " --json " << o.json;
+  return os.str();
+}
+
+// Writes `j` with the provenance keys (io/provenance.h) to stdout ("-") or a file.
+void WriteJson(const EquilibriumOptions& o, nlohmann::json j) {
+  j["model"] = o.model;
+  j.update(Provenance(CommandLine(o), {o.model}));
+  if (o.json == "-") std::cout << j.dump(2) << "\n";
+  else WriteFileAtomically(o.json, j.dump(2) + "\n");
+}
+
 void RunEquilibrium(const EquilibriumOptions& o) {
   if (ReadModelSystem(o.model) == "tuned_lc") {
     if (!o.V_rms.empty() || !o.waveform.empty())
       throw InputError("--V-rms and --waveform apply to thomson_ring models only");
-    if (o.json.empty() || o.json == "-") {
-      PrintTunedLcEquilibrium(o.model, o.json == "-", std::cout);
-    } else {
-      std::ostringstream os;
-      PrintTunedLcEquilibrium(o.model, true, os);
-      WriteFileAtomically(o.json, os.str());
-    }
+    if (o.json.empty()) PrintTunedLcEquilibrium(o.model, std::cout);
+    else WriteJson(o, ToJson(ComputeTunedLcStatic(LoadTunedLcModel(o.model).nominal)));
     return;
   }
   RingModel model = LoadRingModel(o.model);
@@ -71,8 +86,7 @@ void RunEquilibrium(const EquilibriumOptions& o) {
       if (o.json != "-") std::cout << "waveform written to " << o.waveform << "\n";
     }
   }
-  if (o.json == "-") std::cout << all.dump(2) << "\n";
-  else if (!o.json.empty()) WriteFileAtomically(o.json, all.dump(2) + "\n");
+  if (!o.json.empty()) WriteJson(o, {{"equilibria", all}});
 }
 
 }  // namespace
@@ -90,8 +104,10 @@ void RegisterEquilibrium(CLI::App& app) {
   cmd->add_option("--V-rms", o->V_rms, "Supply RMS voltage(s), V (default: the model file's)")
       ->check(CLI::Range(0.0, 1e5))->expected(1, -1);
   cmd->add_option("--json", o->json,
-                  "Write a JSON array of objects (keys z0_perturbation, z0_periodic, i1_rms, i2_rms,\n"
-                  "i1_rms_exact, i2_rms_exact, mean_force, ...) to FILE, or to stdout if FILE is '-'")
+                  "Write JSON to FILE, or to stdout if FILE is '-': command, version, inputs (hashed)\n"
+                  "and, thomson_ring, `equilibria`: one object per V_rms (keys z0_perturbation,\n"
+                  "z0_periodic, i1_rms, i2_rms, i1_rms_exact, i2_rms_exact, mean_force, ...);\n"
+                  "tuned_lc: A_e, B_e, rho, F_e, ... with their units")
       ->expected(0, 1)->default_str("-");
   cmd->add_option("--waveform", o->waveform,
                   "Write one supply period of the perturbation solution (eqs 47-49) beside the\n"

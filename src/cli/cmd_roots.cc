@@ -4,8 +4,10 @@
 #include <iomanip>
 #include <iostream>
 #include <optional>
+#include <sstream>
 
 #include "cli/commands.h"
+#include "io/provenance.h"
 #include "tuned_lc/characteristic.h"
 #include "tuned_lc/model.h"
 
@@ -38,6 +40,15 @@ void RunRoots(const RootsOptions& o) {
     j["gains"] = nullptr;
   }
   if (o.json) {
+    std::ostringstream command;
+    command << "maglev roots --model " << o.model;
+    if (o.uncontrolled) command << " --uncontrolled";
+    if (gains)
+      command << " --Kp " << gains->Kp << " --T " << gains->T << " --n " << gains->n << " --sign "
+              << gains->sign;
+    command << " --json";
+    j["model"] = o.model;
+    j.update(Provenance(command.str(), {o.model}));
     std::cout << j.dump(2) << "\n";
     return;
   }

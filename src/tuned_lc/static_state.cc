@@ -38,15 +38,9 @@ nlohmann::json ToJson(const TunedLcStatic& s) {
                                          {"K_2x", "H/m^2"}, {"x_0", "m"}}}};
 }
 
-void PrintTunedLcEquilibrium(const std::string& model_path, bool json, std::ostream& out) {
+void PrintTunedLcEquilibrium(const std::string& model_path, std::ostream& out) {
   const TunedLcModel model = LoadTunedLcModel(model_path);
   const TunedLcStatic s = ComputeTunedLcStatic(model.nominal);
-  if (json) {
-    nlohmann::json j = ToJson(s);
-    j["model"] = model_path;
-    out << j.dump(2) << "\n";
-    return;
-  }
   out << std::setprecision(6) << "tuned-LC static state (eqs 7-11), " << model_path << "\n"
       << "  A_e = " << s.A_e << " A   (coefficient of sin wt)\n"
       << "  B_e = " << s.B_e << " A   (coefficient of cos wt)\n"

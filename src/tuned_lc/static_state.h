@@ -25,8 +25,8 @@ struct TunedLcStatic {
 TunedLcStatic ComputeTunedLcStatic(const TunedLcParameters& p);
 nlohmann::json ToJson(const TunedLcStatic& s);
 
-// `maglev equilibrium` for a tuned_lc model: prints A_e, B_e, rho and F_e (JSON keys A_e, B_e,
-// rho, F_e, plus the derived quantities) to `out`.
-void PrintTunedLcEquilibrium(const std::string& model_path, bool json, std::ostream& out);
+// `maglev equilibrium` for a tuned_lc model: prints A_e, B_e, rho and F_e (and the spring's
+// relaxed gap) to `out`; the --json form is ToJson.
+void PrintTunedLcEquilibrium(const std::string& model_path, std::ostream& out);
 
 }  // namespace maglev

@@ -54,7 +54,13 @@ TEST(Cli, SimulateWritesTheTraceAndSummary) {
 TEST(Cli, EquilibriumJsonHasTheDocumentedKeys) {
   const auto r = RunMaglev("equilibrium --model " + kModel + " --V-rms 120 170 --json");
   ASSERT_EQ(r.status, 0) << r.output;
-  const auto j = nlohmann::json::parse(r.output);
+  const auto all = nlohmann::json::parse(r.output);
+  // What was run: the command and the model file with its hash (io/provenance.h).
+  EXPECT_EQ(all["command"].get<std::string>().rfind("maglev equilibrium --model", 0), 0u);
+  ASSERT_EQ(all["inputs"].size(), 1u);
+  EXPECT_EQ(all["inputs"][0]["path"], kModel);
+  EXPECT_EQ(all["inputs"][0]["fnv1a64"].get<std::string>().size(), 16u);
+  const auto& j = all["equilibria"];
   ASSERT_EQ(j.size(), 2u);
   for (const char* key : {"z0_perturbation", "z0_periodic", "i1_rms", "i2_rms", "i1_rms_exact",
                           "i2_rms_exact", "mean_force", "mean_force_exact"})

@@ -36,6 +36,11 @@ TEST(TunedLcCli, RootsJson) {
   EXPECT_TRUE(j["spurious_roots"].empty());
   EXPECT_GT(j["spectral_abscissa"].get<double>(), 0.0);
   EXPECT_TRUE(j.contains("dominant_pair"));
+  // What was run (io/provenance.h): the command and the model file with its hash.
+  EXPECT_EQ(j["command"].get<std::string>().rfind("maglev roots --model", 0), 0u);
+  ASSERT_EQ(j["inputs"].size(), 1u);
+  EXPECT_EQ(j["inputs"][0]["path"], testing::JinHiguchiPath());
+  EXPECT_EQ(j["inputs"][0]["fnv1a64"].get<std::string>().size(), 16u);
 }
 
 TEST(TunedLcCli, BadInputExitsWithStatusTwo) {
