@@ -33,50 +33,64 @@ std::map<std::string, double> ParseChannelValues(const std::string& spec, const 
   return out;
 }
 
-MeasuredColumns Measure(const RingTrace& trace, const MeasurementOptions& o) {
-  const std::vector<std::string> names = {"v", "i1", "i2", "z", "zdot"};
-  const std::vector<const std::vector<double>*> data = {&trace.v, &trace.i1, &trace.i2, &trace.z,
-                                                        &trace.zdot};
+namespace {
+
+// The columns of one rig's simulated trace: `camera` ones are decimated to --z-rate.
+struct TraceColumns {
+  const char* rig;  // for messages: "a ring trace"
+  const std::vector<double>& t;
+  std::vector<std::string> names;
+  std::vector<const std::vector<double>*> data;
+  std::vector<std::string> camera;
+};
+
+MeasuredColumns MeasureColumns(const TraceColumns& trace, const MeasurementOptions& o) {
+  const std::vector<std::string>& names = trace.names;
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
   auto known = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
   for (const auto& [name, sd] : o.noise) {
     if (!known(name))
-      throw InputError("--noise: a ring trace has no channel '" + name + "' (v, i1, i2, z, zdot)");
+      throw InputError("--noise: " + std::string(trace.rig) + " has no channel '" + name + "' (" + list + ")");
     if (!(sd >= 0.0)) throw InputError("--noise " + name + ": the standard deviation must be >= 0");
   }
   for (const std::string& name : o.channels)
     if (!known(name))
-      throw InputError("--channels: a ring trace has no channel '" + name + "' (v, i1, i2, z, zdot)");
-  const size_t n = trace.t.size();
+      throw InputError("--channels: " + std::string(trace.rig) + " has no channel '" + name + "' (" + list + ")");
+  const std::vector<double>& t = trace.t;
+  const size_t n = t.size();
   if (!(o.z_rate >= 0.0)) throw InputError("--z-rate must be >= 0");
+  if (o.z_rate > 0.0 && trace.camera.empty())
+    throw InputError("--z-rate: " + std::string(trace.rig) + " has no camera channel");
   if (o.z_rate > 0.0 && n > 1) {
-    const double rate = static_cast<double>(n - 1) / (trace.t.back() - trace.t.front());
+    const double rate = static_cast<double>(n - 1) / (t.back() - t.front());
     if (o.z_rate > rate * (1.0 + 1e-9))
       throw InputError("--z-rate exceeds the trace's sample rate (--rate)");
   }
   // Camera frames: the row nearest each frame time k / z_rate.
   std::vector<uint8_t> frame(n, o.z_rate > 0.0 ? 0 : 1);
   if (o.z_rate > 0.0) {
-    for (double tf = trace.t.front(); tf <= trace.t.back() + 1e-12; tf += 1.0 / o.z_rate) {
-      const auto it = std::lower_bound(trace.t.begin(), trace.t.end(), tf);
-      size_t r = static_cast<size_t>(it - trace.t.begin());
-      if (r == n || (r > 0 && tf - trace.t[r - 1] < trace.t[r] - tf)) --r;
+    for (double tf = t.front(); tf <= t.back() + 1e-12; tf += 1.0 / o.z_rate) {
+      const auto it = std::lower_bound(t.begin(), t.end(), tf);
+      size_t r = static_cast<size_t>(it - t.begin());
+      if (r == n || (r > 0 && tf - t[r - 1] < t[r] - tf)) --r;
       frame[r] = 1;
     }
   }
   MeasuredColumns out;
   out.names.push_back("t");
-  out.columns.push_back(trace.t);
+  out.columns.push_back(t);
   std::mt19937_64 rng(o.seed);
   for (size_t c = 0; c < names.size(); ++c) {
     const bool keep = o.channels.empty() ||
                       std::find(o.channels.begin(), o.channels.end(), names[c]) != o.channels.end();
-    std::vector<double> col = *data[c];
+    std::vector<double> col = *trace.data[c];
     const auto it = o.noise.find(names[c]);
     if (it != o.noise.end() && it->second > 0.0) {
       std::normal_distribution<double> noise(0.0, it->second);
       for (double& x : col) x += noise(rng);  // drawn for every row: decimation keeps the draws
     }
-    if (names[c] == "z" || names[c] == "zdot")
+    if (std::find(trace.camera.begin(), trace.camera.end(), names[c]) != trace.camera.end())
       for (size_t r = 0; r < n; ++r)
         if (!frame[r]) col[r] = NAN;
     if (!keep) continue;
@@ -84,6 +98,18 @@ MeasuredColumns Measure(const RingTrace& trace, const MeasurementOptions& o) {
     out.columns.push_back(std::move(col));
   }
   return out;
+}
+
+}  // namespace
+
+MeasuredColumns Measure(const RingTrace& trace, const MeasurementOptions& o) {
+  return MeasureColumns({"a ring trace", trace.t, {"v", "i1", "i2", "z", "zdot"},
+                         {&trace.v, &trace.i1, &trace.i2, &trace.z, &trace.zdot}, {"z", "zdot"}},
+                        o);
+}
+
+MeasuredColumns Measure(const TunedLcTrace& trace, const MeasurementOptions& o) {
+  return MeasureColumns({"a tuned_lc trace", trace.t, {"e", "i", "x"}, {&trace.e, &trace.i, &trace.x}, {}}, o);
 }
 
 }  // namespace maglev::identify

@@ -1,5 +1,5 @@
-// Synthetic measurements from a simulated ring trace (`maglev simulate --noise`): seeded
-// Gaussian noise per channel, a camera channel z decimated to its frame rate (the other rows
+// Synthetic measurements from a simulated trace (`maglev simulate --noise`): seeded Gaussian
+// noise per channel, the ring's camera channel z decimated to its frame rate (the other rows
 // left empty, "not sampled"), and a choice of recorded columns.
 #pragma once
 
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ring/ring_simulation.h"
+#include "tuned_lc/simulation.h"
 
 namespace maglev::identify {
 
@@ -17,9 +18,11 @@ namespace maglev::identify {
 std::map<std::string, double> ParseChannelValues(const std::string& spec, const std::string& option);
 
 struct MeasurementOptions {
-  std::map<std::string, double> noise;  // channel → standard deviation (v [V], i1, i2 [A], z [m], zdot [m/s])
+  // channel → standard deviation: ring v [V], i1, i2 [A], z [m], zdot [m/s]; tuned_lc e [V],
+  // i [A], x [m]
+  std::map<std::string, double> noise;
   uint64_t seed = 1;                    // std::mt19937_64 seed; same seed, same noise
-  double z_rate = 0.0;                  // camera frame rate for z and zdot, Hz; 0: every row
+  double z_rate = 0.0;                  // ring: camera frame rate for z and zdot, Hz; 0: every row
   std::vector<std::string> channels;    // columns to write besides t; empty: all of them
 };
 
@@ -28,7 +31,9 @@ struct MeasuredColumns {
   std::vector<std::vector<double>> columns;  // NaN = not sampled (written as an empty cell)
 };
 
-// InputError for unknown channel names, negative noise or a z_rate above the trace's rate.
+// InputError for unknown channel names, negative noise or a z_rate above the trace's rate
+// (or any z_rate for a tuned_lc trace, which has no camera channel).
 MeasuredColumns Measure(const RingTrace& trace, const MeasurementOptions& options);
+MeasuredColumns Measure(const TunedLcTrace& trace, const MeasurementOptions& options);
 
 }  // namespace maglev::identify

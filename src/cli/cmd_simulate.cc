@@ -41,13 +41,38 @@ struct SimulateOptions {
   bool uncontrolled = false;
 };
 
+bool Measured(const SimulateOptions& o) {
+  return !o.noise.empty() || !o.channels.empty() || o.z_rate > 0.0;
+}
+
+// The synthetic-measurement options (identify/measurement_noise.h) of --noise, --seed,
+// --z-rate and --channels.
+identify::MeasurementOptions MeasurementFromCli(const SimulateOptions& o) {
+  identify::MeasurementOptions mo;
+  if (!o.noise.empty()) mo.noise = identify::ParseChannelValues(o.noise, "--noise");
+  mo.seed = o.seed;
+  mo.z_rate = o.z_rate;
+  std::stringstream ss(o.channels);
+  for (std::string c; std::getline(ss, c, ',');)
+    if (!c.empty()) mo.channels.push_back(c);
+  return mo;
+}
+
+// Writes the measured columns with the run's description and the measurement's as comments.
+void WriteMeasured(const SimulateOptions& o, const identify::MeasuredColumns& m,
+                   const std::string& what) {
+  WriteCsv(o.out, m.names, m.columns,
+           {what, "synthetic measurement: --noise " + (o.noise.empty() ? std::string("none") : o.noise) +
+                      " --seed " + std::to_string(o.seed) + " --z-rate " + std::to_string(o.z_rate) +
+                      " Hz (empty cell = not sampled)"});
+}
+
 // `maglev simulate` for a tuned_lc model: SimulateTunedLc sampled at --rate (an integer
 // multiple of f, at least 10 f so the carrier is resolved), columns t, e, i, x.
 void RunSimulateTunedLc(const SimulateOptions& o) {
-  if (o.V_rms || !o.supply_trace.empty() || !o.noise.empty() || !o.channels.empty() ||
-      o.z_rate > 0.0)
-    throw InputError(o.model + ": --V-rms, --supply-trace, --noise, --channels and --z-rate "
-                     "apply to thomson_ring models only");
+  if (o.V_rms || !o.supply_trace.empty())
+    throw InputError(o.model + ": --V-rms and --supply-trace apply to thomson_ring models only");
+  const identify::MeasurementOptions measurement = MeasurementFromCli(o);
   const TunedLcModel model = LoadTunedLcModel(o.model);
   const double f = model.nominal.f;
   const double rate = o.rate.value_or(40.0 * f);
@@ -76,7 +101,9 @@ void RunSimulateTunedLc(const SimulateOptions& o) {
   what << "maglev simulate --model " << o.model << " (tuned_lc, "
        << (o.uncontrolled ? "uncontrolled" : "controller of the model file") << ", gap offset "
        << sim.initial_gap_offset << " m, " << rate << " Hz)";
-  if (!o.out.empty()) WriteCsv(o.out, {"t", "e", "i", "x"}, {t.t, t.e, t.i, t.x}, {what.str()});
+  if (!o.out.empty() && !Measured(o))
+    WriteCsv(o.out, {"t", "e", "i", "x"}, {t.t, t.e, t.i, t.x}, {what.str()});
+  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(t, measurement), what.str());
   double peak = 0.0;
   for (double x : t.x) peak = std::max(peak, std::fabs(x - model.nominal.x_e));
   std::cout << what.str() << "\n  duration " << sim.duration << " s, " << t.t.size()
@@ -102,29 +129,13 @@ void RunSimulate(const SimulateOptions& o) {
   sim.ode.method = o.method == "bdf" ? OdeMethod::kBdf : OdeMethod::kAdams;
   Progress progress("simulate");
   const RingSimulationResult r = SimulateRing(model, sim, &progress);
-  const bool measured = !o.noise.empty() || !o.channels.empty() || o.z_rate > 0.0;
-  if (!o.out.empty() && !measured) {
+  const std::string what = "maglev simulate --model " + o.model + " (V_rms = " +
+                           std::to_string(model.supply.V_rms) + " V, rtol = " + std::to_string(o.rtol) + ")";
+  if (!o.out.empty() && !Measured(o)) {
     const RingTrace& t = r.trace;
-    WriteCsv(o.out, {"t", "v", "i1", "i2", "z", "zdot"}, {t.t, t.v, t.i1, t.i2, t.z, t.zdot},
-             {"maglev simulate --model " + o.model + " (V_rms = " + std::to_string(model.supply.V_rms) +
-              " V, rtol = " + std::to_string(o.rtol) + ")"});
+    WriteCsv(o.out, {"t", "v", "i1", "i2", "z", "zdot"}, {t.t, t.v, t.i1, t.i2, t.z, t.zdot}, {what});
   }
-  if (!o.out.empty() && measured) {
-    identify::MeasurementOptions mo;
-    if (!o.noise.empty()) mo.noise = identify::ParseChannelValues(o.noise, "--noise");
-    mo.seed = o.seed;
-    mo.z_rate = o.z_rate;
-    std::stringstream ss(o.channels);
-    for (std::string c; std::getline(ss, c, ',');)
-      if (!c.empty()) mo.channels.push_back(c);
-    const identify::MeasuredColumns m = identify::Measure(r.trace, mo);
-    WriteCsv(o.out, m.names, m.columns,
-             {"maglev simulate --model " + o.model + " (V_rms = " + std::to_string(model.supply.V_rms) +
-                  " V, rtol = " + std::to_string(o.rtol) + ")",
-              "synthetic measurement: --noise " + (o.noise.empty() ? std::string("none") : o.noise) +
-                  " --seed " + std::to_string(o.seed) + " --z-rate " + std::to_string(o.z_rate) +
-                  " Hz (empty cell = not sampled)"});
-  }
+  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(r.trace, MeasurementFromCli(o)), what);
   std::cout << "model " << o.model << ", V_rms = " << model.supply.V_rms << " V, f = "
             << model.supply.f << " Hz, M(z) " << MzKindName(model.mutual_inductance.kind) << "\n"
             << r.Summary();
@@ -168,13 +179,14 @@ void RegisterSimulate(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--noise", o->noise,
                   "add seeded Gaussian noise to the written trace, sd per channel, e.g.\n"
-                  "i1=0.05,v=0.2,z=0.001 (V, A, m, m/s)");
+                  "i1=0.05,v=0.2,z=0.001 (V, A, m, m/s); tuned_lc: e, i, x (V, A, m)");
   cmd->add_option("--seed", o->seed, "seed of --noise (std::mt19937_64)")->capture_default_str();
   cmd->add_option("--z-rate", o->z_rate,
-                  "camera frame rate of z and zdot, Hz (e.g. 120): other rows are left empty")
+                  "thomson_ring: camera frame rate of z and zdot, Hz (e.g. 120): other rows are left\n"
+                  "empty")
       ->check(CLI::Range(0.0, 1e7));
   cmd->add_option("--channels", o->channels,
-                  "columns to write besides t, e.g. v,i1,z (default: v,i1,i2,z,zdot)");
+                  "columns to write besides t, e.g. v,i1,z (default: v,i1,i2,z,zdot; tuned_lc: e,i,x)");
   cmd->add_option("--gap-offset", o->gap_offset,
                   "tuned_lc: initial gap x(0) - x_e, m (default 1e-6); the circuit starts on its\n"
                   "equilibrium orbit")

@@ -323,6 +323,31 @@ TEST(LcCli, IdentifyWritesTheFittedModelAndTraces) {
   EXPECT_NEAR(std::sqrt(sse / static_cast<double>(i.size())), reported, 1e-9 * reported);
 }
 
+TEST(LcCli, SimulateNoiseIsSeededWithTheGivenSpread) {
+  // The noisy trace minus the noise-free one is the added noise: same seed, same draws; its sd
+  // is the requested 0.01 A within 4 standard errors of a sample sd (sd/sqrt(2N)), and x, not
+  // listed in --noise, is untouched.
+  TempDir dir;
+  const std::string clean = dir.File("clean.csv"), a = dir.File("a.csv"), b = dir.File("b.csv");
+  const std::string run = "simulate --model " + kLcModel + " --duration 0.05 --out ";
+  ASSERT_EQ(RunMaglev(run + clean).status, 0);
+  ASSERT_EQ(RunMaglev(run + a + " --noise i=0.01 --seed 3").status, 0);
+  ASSERT_EQ(RunMaglev(run + b + " --noise i=0.01 --seed 3").status, 0);
+  const CsvTable c = ReadCsv(clean), na = ReadCsv(a), nb = ReadCsv(b);
+  ASSERT_EQ(na.rows(), c.rows());
+  const std::vector<double>&ic = c.columns[*c.Find("i")], &ia = na.columns[*na.Find("i")];
+  EXPECT_EQ(ia, nb.columns[*nb.Find("i")]);
+  EXPECT_EQ(c.columns[*c.Find("x")], na.columns[*na.Find("x")]);
+  double sum2 = 0.0;
+  for (size_t k = 0; k < ic.size(); ++k) sum2 += (ia[k] - ic[k]) * (ia[k] - ic[k]);
+  const double n = static_cast<double>(ic.size());
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.01, 4.0 * 0.01 / std::sqrt(2.0 * n));
+  // The ring's camera channel does not exist here (Measure in identify/measurement_noise.cc).
+  const auto bad = RunMaglev(run + a + " --noise z=0.001");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("a tuned_lc trace has no channel 'z'"), std::string::npos) << bad.output;
+}
+
 TEST(LcCli, BadInputExitsWithStatusTwo) {
   TempDir dir;
   const std::string out = dir.File("lc.csv");
