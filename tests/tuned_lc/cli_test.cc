@@ -1,36 +1,21 @@
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
-#include <sys/wait.h>
 
+#include "test_support.h"
 #include "tests/tuned_lc/test_util.h"
 
 namespace maglev {
 namespace {
 
-struct CliRun {
-  int status;
-  std::string out;
-};
-
-CliRun RunCli(const std::string& args) {
-  const auto out = std::filesystem::temp_directory_path() / "maglev_lc_cli.out";
-  const std::string cmd = std::string(MAGLEV_CLI) + " " + args + " > " + out.string() + " 2>&1";
-  const int raw = std::system(cmd.c_str());
-  std::ifstream in(out);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
-}
+using testing::RunMaglev;
 
 TEST(TunedLcCli, RootsJson) {
-  const CliRun r = RunCli("roots --model " + testing::JinHiguchiPath() + " --uncontrolled --json");
-  ASSERT_EQ(r.status, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto r = RunMaglev("roots --model " + testing::JinHiguchiPath() + " --uncontrolled --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
   // Uncontrolled: 6 envelope/body modes, no spurious root, unstable (Fig. 4).
   EXPECT_EQ(j["roots"].size(), 6u);
   EXPECT_TRUE(j["spurious_roots"].empty());
@@ -51,21 +36,21 @@ TEST(TunedLcCli, BadInputExitsWithStatusTwo) {
   std::string text = ss.str();
   text.replace(text.find("R = 16.4"), 8, "R = -1.0");
   std::ofstream(path) << text;
-  const CliRun r = RunCli("roots --model " + path.string());
+  const auto r = RunMaglev("roots --model " + path.string());
   // design.md: exit status 2 for bad input, with a message naming the key.
-  EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_NE(r.out.find("circuit.R"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("circuit.R"), std::string::npos) << r.output;
   // A malformed range is bad usage too.
-  const CliRun d = RunCli("design --model " + testing::JinHiguchiPath() + " --Kp 5 --json /tmp/x.json");
-  EXPECT_EQ(d.status, 2) << d.out;
+  const auto d = RunMaglev("design --model " + testing::JinHiguchiPath() + " --Kp 5 --json /tmp/x.json");
+  EXPECT_EQ(d.status, 2) << d.output;
 }
 
 TEST(TunedLcCli, DesignPaperSignFailsWithStatusOne) {
   const auto out = std::filesystem::temp_directory_path() / "maglev_lc_design.json";
-  const CliRun r = RunCli("design --model " + testing::JinHiguchiPath() + " --sign -1 --json " + out.string());
+  const auto r = RunMaglev("design --model " + testing::JinHiguchiPath() + " --sign -1 --json " + out.string());
   // No stabilising gains with sign -1 (see PaperSignAloneCannotStabilise): exit 1, plainly.
-  EXPECT_EQ(r.status, 1) << r.out;
-  EXPECT_NE(r.out.find("no gains within the bounds stabilise"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("no gains within the bounds stabilise"), std::string::npos) << r.output;
   std::ifstream in(out);
   const auto j = nlohmann::json::parse(in);
   EXPECT_FALSE(j["feasible"].get<bool>());
@@ -73,9 +58,9 @@ TEST(TunedLcCli, DesignPaperSignFailsWithStatusOne) {
 
 TEST(TunedLcCli, DesignBothSignsVerifies) {
   const auto out = std::filesystem::temp_directory_path() / "maglev_lc_design2.json";
-  const CliRun r = RunCli("design --model " + testing::JinHiguchiPath() +
+  const auto r = RunMaglev("design --model " + testing::JinHiguchiPath() +
                        " --sign both --verify --seed 3 --json " + out.string());
-  ASSERT_EQ(r.status, 0) << r.out;
+  ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(out);
   const auto j = nlohmann::json::parse(in);
   EXPECT_TRUE(j["feasible"].get<bool>());
