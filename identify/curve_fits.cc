@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "identify/solver_options.h"
 #include "identify/uncertainty.h"
 
 namespace maglev::identify {
@@ -63,13 +64,8 @@ double Physical(const Spec& s, const std::vector<double>& theta, size_t j) {
 
 ceres::Solver::Summary Minimise(ceres::Problem* problem, const CurveFitOptions& o,
                                 const std::string& what) {
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.function_tolerance = o.function_tolerance;
-  so.parameter_tolerance = o.parameter_tolerance;
-  so.gradient_tolerance = o.gradient_tolerance;
-  so.logging_type = ceres::SILENT;
+  const ceres::Solver::Options so = DenseLevenbergMarquardt(
+      o.max_iterations, o.function_tolerance, o.parameter_tolerance, o.gradient_tolerance);
   ceres::Solver::Summary summary;
   ceres::Solve(so, problem, &summary);
   if (summary.termination_type != ceres::CONVERGENCE)

@@ -12,6 +12,7 @@
 
 #include "common/errors.h"
 #include "identify/fit_report.h"
+#include "identify/solver_options.h"
 
 namespace maglev::identify {
 namespace {
@@ -40,14 +41,9 @@ StartRun RunStart(const ProblemBuilder& build, std::vector<double> theta_start,
   StartOutcome& out = run.outcome;
   for (double t : run.theta) out.start.push_back(std::exp(t));
   run.problem = build(run.theta.data());
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.function_tolerance = o.function_tolerance;
-  so.parameter_tolerance = o.parameter_tolerance;
-  so.gradient_tolerance = o.gradient_tolerance;
-  so.num_threads = ceres_threads;
-  so.logging_type = ceres::SILENT;
+  const ceres::Solver::Options so =
+      DenseLevenbergMarquardt(o.max_iterations, o.function_tolerance, o.parameter_tolerance,
+                              o.gradient_tolerance, ceres_threads);
   ceres::Solver::Summary summary;
   ceres::Solve(so, run.problem.get(), &summary);
   out.initial_cost = summary.initial_cost;

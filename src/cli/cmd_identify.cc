@@ -1,6 +1,7 @@
 // maglev identify: fit the parameters of a jumping-ring or tuned-LC model jointly to measured traces.
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -91,51 +92,55 @@ void RecordAndPrint(const IdentifyCliOptions& o, identify::FitReport& report) {
   std::cout << report.Summary() << "wall time " << report.seconds << " s\n";
 }
 
-// The search options both rigs share (identify/trace_least_squares.h).
-void SetSearch(const IdentifyCliOptions& o, identify::LeastSquaresOptions* s) {
-  s->loss = o.loss;
-  s->loss_scale = o.loss_scale;
-  s->starts = o.starts;
-  s->seed = o.seed;
-  s->threads = o.threads;
-  s->max_iterations = o.max_iterations;
+// The options both rigs' fits share: the free parameters, bounds, noise and the search
+// (identify/trace_least_squares.h). Options: RingIdentifyOptions or LcIdentifyOptions.
+template <typename Options>
+void SetShared(const IdentifyCliOptions& o, Options* io) {
+  io->free = SplitList(o.free);
+  if (!o.bounds.empty()) io->bounds = ParseBounds(o.bounds);
+  if (!o.noise.empty()) io->noise = identify::ParseChannelValues(o.noise, "--noise");
+  io->loss = o.loss;
+  io->loss_scale = o.loss_scale;
+  io->starts = o.starts;
+  io->seed = o.seed;
+  io->threads = o.threads;
+  io->max_iterations = o.max_iterations;
 }
 
-// Writes the results JSON with every start's outcome under "starts".
-void WriteResults(const IdentifyCliOptions& o, const identify::FitReport& report,
-                  const std::vector<identify::StartOutcome>& starts) {
-  if (o.json.empty()) return;
-  nlohmann::json j = identify::ToJson(report);
-  nlohmann::json list = nlohmann::json::array();
-  for (const identify::StartOutcome& s : starts)
-    list.push_back({{"start", s.start},
-                    {"final", s.final},
-                    {"initial_cost", s.initial_cost},
-                    {"final_cost", s.final_cost},
-                    {"termination", s.termination},
-                    {"iterations", s.iterations}});
-  j["starts"] = list;
-  WriteFileAtomically(o.json, j.dump(2) + "\n");
-  std::cout << "results written to " << o.json << "\n";
-}
-
-// Writes the fitted model file to --out-model.
-void WriteFittedModel(const IdentifyCliOptions& o, const std::string& text) {
-  WriteFileAtomically(o.out_model, text);
-  std::cout << "fitted model written to " << o.out_model << "\n";
-}
-
-// Writes <trace stem>_fit.csv of each trace's fitted model into --fitted-traces.
-void WriteFittedTraces(const IdentifyCliOptions& o, const std::string& command,
-                       const std::vector<std::string>& names,
-                       const std::vector<std::vector<std::vector<double>>>& columns) {
-  if (o.fitted_traces.empty()) return;
-  std::filesystem::create_directories(o.fitted_traces);
-  for (size_t k = 0; k < o.traces.size(); ++k) {
-    const std::string stem = std::filesystem::path(o.traces[k]).stem().string();
-    const std::string out = (std::filesystem::path(o.fitted_traces) / (stem + "_fit.csv")).string();
-    WriteCsv(out, names, columns[k], {"fitted model at the rows of " + o.traces[k], command});
-    std::cout << "fitted trace written to " << out << "\n";
+// Writes what was asked for: the results JSON (--json) with every start's outcome under
+// "starts", the fitted model file (--out-model, from `model_text`), and <trace stem>_fit.csv of
+// each trace's fitted model (--fitted-traces DIR; `columns[k]` for trace k, named `names`).
+void WriteOutputs(const IdentifyCliOptions& o, const identify::FitReport& report,
+                  const std::vector<identify::StartOutcome>& starts,
+                  const std::function<std::string()>& model_text,
+                  const std::vector<std::string>& names,
+                  const std::vector<std::vector<std::vector<double>>>& columns) {
+  if (!o.json.empty()) {
+    nlohmann::json j = identify::ToJson(report);
+    nlohmann::json list = nlohmann::json::array();
+    for (const identify::StartOutcome& s : starts)
+      list.push_back({{"start", s.start},
+                      {"final", s.final},
+                      {"initial_cost", s.initial_cost},
+                      {"final_cost", s.final_cost},
+                      {"termination", s.termination},
+                      {"iterations", s.iterations}});
+    j["starts"] = list;
+    WriteFileAtomically(o.json, j.dump(2) + "\n");
+    std::cout << "results written to " << o.json << "\n";
+  }
+  if (!o.out_model.empty()) {
+    WriteFileAtomically(o.out_model, model_text());
+    std::cout << "fitted model written to " << o.out_model << "\n";
+  }
+  if (!o.fitted_traces.empty()) {
+    std::filesystem::create_directories(o.fitted_traces);
+    for (size_t k = 0; k < o.traces.size(); ++k) {
+      const std::string stem = std::filesystem::path(o.traces[k]).stem().string();
+      const std::string out = (std::filesystem::path(o.fitted_traces) / (stem + "_fit.csv")).string();
+      WriteCsv(out, names, columns[k], {"fitted model at the rows of " + o.traces[k], report.command});
+      std::cout << "fitted trace written to " << out << "\n";
+    }
   }
 }
 
@@ -147,20 +152,15 @@ void RunIdentifyTunedLc(const IdentifyCliOptions& o) {
   std::vector<identify::LcTraceData> traces;
   for (const std::string& path : o.traces) traces.push_back(identify::LoadLcTrace(path));
   identify::LcIdentifyOptions io;
-  io.free = SplitList(o.free);
-  if (!o.bounds.empty()) io.bounds = ParseBounds(o.bounds);
-  if (!o.noise.empty()) io.noise = identify::ParseChannelValues(o.noise, "--noise");
+  SetShared(o, &io);
   if (o.gap_offset) io.initial_gap_offset = *o.gap_offset;
-  SetSearch(o, &io);
   if (o.rtol) io.rtol = *o.rtol;
   identify::LcIdentifyResult r = identify::IdentifyTunedLc(model, std::move(traces), io);
-  identify::FitReport& report = r.report;
-  RecordAndPrint(o, report);
-  WriteResults(o, report, r.starts);
-  if (!o.out_model.empty()) WriteFittedModel(o, FormatTunedLcModel(r.fitted, {"fitted by " + report.command}));
+  RecordAndPrint(o, r.report);
   std::vector<std::vector<std::vector<double>>> columns;
   for (const auto& f : r.fitted_traces) columns.push_back({f.t, f.e, f.i, f.x});
-  WriteFittedTraces(o, report.command, {"t", "e", "i", "x"}, columns);
+  WriteOutputs(o, r.report, r.starts, [&] { return FormatTunedLcModel(r.fitted, {"fitted by " + r.report.command}); },
+               {"t", "e", "i", "x"}, columns);
 }
 
 void RunIdentify(const IdentifyCliOptions& o) {
@@ -181,21 +181,15 @@ void RunIdentify(const IdentifyCliOptions& o) {
     traces.push_back(std::move(t));
   }
   identify::RingIdentifyOptions io;
-  io.free = SplitList(o.free);
-  if (!o.bounds.empty()) io.bounds = ParseBounds(o.bounds);
-  if (!o.noise.empty()) io.noise = identify::ParseChannelValues(o.noise, "--noise");
-  SetSearch(o, &io);
+  SetShared(o, &io);
   io.ode.rtol = o.rtol.value_or(1e-6);
   io.v_cutoff_harmonic = o.v_smoothing;
-
   identify::RingIdentifyResult r = identify::IdentifyRing(model, std::move(traces), io);
-  identify::FitReport& report = r.report;
-  RecordAndPrint(o, report);
-  WriteResults(o, report, r.starts);
-  if (!o.out_model.empty()) WriteFittedModel(o, FormatRingModel(r.fitted, {"fitted by " + report.command}));
+  RecordAndPrint(o, r.report);
   std::vector<std::vector<std::vector<double>>> columns;
   for (const RingTrace& f : r.fitted_traces) columns.push_back({f.t, f.v, f.i1, f.i2, f.z, f.zdot});
-  WriteFittedTraces(o, report.command, {"t", "v", "i1", "i2", "z", "zdot"}, columns);
+  WriteOutputs(o, r.report, r.starts, [&] { return FormatRingModel(r.fitted, {"fitted by " + r.report.command}); },
+               {"t", "v", "i1", "i2", "z", "zdot"}, columns);
 }
 
 }  // namespace
