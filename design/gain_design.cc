@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <random>
+#include <string>
+
+#include "common/progress.h"
 
 namespace maglev::design {
 
@@ -101,7 +105,7 @@ void RunNlopt(nlopt::algorithm algorithm, int max_evaluations, double xtol, Sear
 }
 
 SignDesign DesignSign(const std::vector<TunedLcParameters>& sets, const GainDesignOptions& o,
-                      int sign, std::mt19937_64& rng) {
+                      int sign, std::mt19937_64& rng, const std::function<void(const std::string&)>& step) {
   const TunedLcDesignBounds& b = o.bounds;
   SignDesign out;
   out.sign = sign;
@@ -119,6 +123,7 @@ SignDesign DesignSign(const std::vector<TunedLcParameters>& sets, const GainDesi
     RunNlopt(nlopt::GN_DIRECT_L, o.global_evaluations, 0.0, s, {0.5, 0.5});
     out.evaluations += s.evaluations;
     candidates.push_back({n, s});
+    step("sign " + std::to_string(sign) + ": global search n = " + std::to_string(n));
   }
   if (candidates.empty()) return out;
   // Local polish of the three best n by the global phase.
@@ -132,6 +137,7 @@ SignDesign DesignSign(const std::vector<TunedLcParameters>& sets, const GainDesi
     for (int r = 0; r < o.restarts; ++r)
       RunNlopt(nlopt::LN_SBPLX, o.local_evaluations, o.local_xtol, c.search, {unit(rng), unit(rng)});
     out.evaluations += c.search.evaluations - before;
+    step("sign " + std::to_string(sign) + ": local polish n = " + std::to_string(c.n));
   }
   const Candidate& best = *std::min_element(
       candidates.begin(), candidates.end(),
@@ -153,13 +159,21 @@ double DesignObjective(const std::vector<TunedLcParameters>& sets, const TunedLc
 }
 
 GainDesignResult DesignGains(const std::vector<TunedLcParameters>& sets,
-                             const GainDesignOptions& options) {
+                             const GainDesignOptions& options, Progress* progress) {
   const auto start = std::chrono::steady_clock::now();
   GainDesignResult result;
   result.parameter_sets = sets.size();
   nlopt::srand(options.seed);
   std::mt19937_64 rng(options.seed);
-  for (int sign : options.signs) result.by_sign.push_back(DesignSign(sets, options, sign, rng));
+  // Steps: a global search per n and (at most) three local polishes, per sign.
+  const int steps = static_cast<int>(options.signs.size()) *
+                    (options.bounds.n_max - options.bounds.n_min + 1 + 3);
+  int done = 0;
+  auto step = [&](const std::string& what) {
+    if (progress) progress->Update(static_cast<double>(++done) / steps, what);
+  };
+  for (int sign : options.signs) result.by_sign.push_back(DesignSign(sets, options, sign, rng, step));
+  if (progress) progress->Finish();
   for (size_t k = 1; k < result.by_sign.size(); ++k) {
     const SignDesign& c = result.by_sign[k];
     const SignDesign& b = result.by_sign[result.best];

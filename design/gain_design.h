@@ -11,6 +11,10 @@
 #include "tuned_lc/characteristic.h"
 #include "tuned_lc/model.h"
 
+namespace maglev {
+class Progress;
+}  // namespace maglev
+
 namespace maglev::design {
 
 struct GainDesignOptions {
@@ -46,9 +50,10 @@ struct GainDesignResult {
   size_t parameter_sets = 1;
 };
 
-// `sets` holds the parameter sets to be robust against (the nominal first).
+// `sets` holds the parameter sets to be robust against (the nominal first). `progress` (may
+// be null) shows the search's steps.
 GainDesignResult DesignGains(const std::vector<TunedLcParameters>& sets,
-                             const GainDesignOptions& options);
+                             const GainDesignOptions& options, Progress* progress = nullptr);
 
 // The objective the search minimises, exposed for tests and the benchmark: the worst spectral
 // abscissa over `sets`, plus 1e3 [1/s] per unit of damping ratio below `min_damping`.

@@ -209,7 +209,8 @@ std::string LcIdentifyOptions::Validate() const {
 }
 
 LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceData> traces,
-                                 const LcIdentifyOptions& options) {
+                                 const LcIdentifyOptions& options,
+                                 Progress* progress) {
   const auto t_begin = std::chrono::steady_clock::now();
   if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
   if (traces.empty()) throw InputError("give at least one --trace");
@@ -267,7 +268,8 @@ LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceD
   for (const FreeParameter& f : free) boxes.push_back({f.start, f.lower, f.upper});
   MultiStartResult search = SolveFromStarts(
       build, boxes, options, std::min(options.threads, static_cast<int>(traces.size())),
-      "the model cannot be simulated at its starting values (" + model.file + ")", &report);
+      "the model cannot be simulated at its starting values (" + model.file + ")", &report,
+      progress);
   result.starts = search.starts;
   const std::vector<double>& fitted = result.starts[search.best].final;
   result.fitted = model;

@@ -20,6 +20,10 @@
 #include "tuned_lc/dynamics.h"
 #include "tuned_lc/model.h"
 
+namespace maglev {
+class Progress;
+}  // namespace maglev
+
 namespace maglev::identify {
 
 // The fittable parameters: R, C, L_inf, k1, k2, m, K_s (kTunedLcSlots of
@@ -73,6 +77,7 @@ struct LcIdentifyResult {
 // a start outside its bounds; a supply e that does not resolve the carrier (< 10 samples per
 // period); too few residuals. SolverError if the fit does not converge, with the reason.
 LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceData> traces,
-                                 const LcIdentifyOptions& options);
+                                 const LcIdentifyOptions& options,
+                                 Progress* progress = nullptr);
 
 }  // namespace maglev::identify

@@ -223,7 +223,8 @@ std::string RingIdentifyOptions::Validate() const {
 }
 
 RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceData> traces,
-                                const RingIdentifyOptions& options) {
+                                const RingIdentifyOptions& options,
+                                Progress* progress) {
   const auto t_begin = std::chrono::steady_clock::now();
   if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
   if (traces.empty()) throw InputError("give at least one --trace");
@@ -284,7 +285,7 @@ RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceDat
       std::min(options.threads, static_cast<int>(traces.size())),
       "the model cannot be simulated at its starting values (" + model.file + "): " +
           CheckRingModel(model),
-      &report);
+      &report, progress);
   result.starts = search.starts;
   const StartOutcome& won = result.starts[search.best];
   result.fitted = model;

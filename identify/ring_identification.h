@@ -18,6 +18,10 @@
 #include "ring/ring_simulation.h"
 #include "sim/ode_integrator.h"
 
+namespace maglev {
+class Progress;
+}  // namespace maglev
+
 namespace maglev::identify {
 
 struct RingIdentifyOptions : LeastSquaresOptions {
@@ -54,6 +58,7 @@ struct RingIdentifyResult {
 // residuals), fits, and returns the best converged start with its uncertainty. Throws
 // SolverError if no start converges, with each start's reason.
 RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceData> traces,
-                                const RingIdentifyOptions& options);
+                                const RingIdentifyOptions& options,
+                                Progress* progress = nullptr);
 
 }  // namespace maglev::identify

@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <mutex>
 #include <random>
 #include <sstream>
 #include <thread>
 
 #include "common/errors.h"
+#include "common/progress.h"
 #include "identify/fit_report.h"
 #include "identify/solver_options.h"
 
@@ -28,6 +30,20 @@ std::string TerminationName(ceres::TerminationType t) {
   return "FAILURE";
 }
 
+// Reports each Levenberg–Marquardt iteration of one start to `on_iteration`.
+class IterationReporter final : public ceres::IterationCallback {
+ public:
+  explicit IterationReporter(std::function<void(int iteration, double cost)> on_iteration)
+      : on_iteration_(std::move(on_iteration)) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    on_iteration_(s.iteration, s.cost);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  std::function<void(int, double)> on_iteration_;
+};
+
 struct StartRun {
   StartOutcome outcome;
   std::vector<double> theta;
@@ -35,15 +51,18 @@ struct StartRun {
 };
 
 StartRun RunStart(const ProblemBuilder& build, std::vector<double> theta_start,
-                  const LeastSquaresOptions& o, int ceres_threads) {
+                  const LeastSquaresOptions& o, int ceres_threads,
+                  const std::function<void(int, double)>& on_iteration) {
   StartRun run;
   run.theta = std::move(theta_start);
   StartOutcome& out = run.outcome;
   for (double t : run.theta) out.start.push_back(std::exp(t));
   run.problem = build(run.theta.data());
-  const ceres::Solver::Options so =
+  ceres::Solver::Options so =
       DenseLevenbergMarquardt(o.max_iterations, o.function_tolerance, o.parameter_tolerance,
                               o.gradient_tolerance, ceres_threads);
+  IterationReporter reporter(on_iteration);
+  so.callbacks.push_back(&reporter);
   ceres::Solver::Summary summary;
   ceres::Solve(so, run.problem.get(), &summary);
   out.initial_cost = summary.initial_cost;
@@ -96,7 +115,8 @@ MultiStartResult::~MultiStartResult() = default;
 
 MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<LogBox>& boxes,
                                  const LeastSquaresOptions& options, int threads_per_start,
-                                 const std::string& start_failure, FitReport* report) {
+                                 const std::string& start_failure, FitReport* report,
+                                 Progress* progress) {
   std::vector<std::vector<double>> starts(static_cast<size_t>(options.starts));
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal(0.0, options.start_spread);
@@ -120,22 +140,40 @@ MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<
   const int workers = std::min(options.threads, options.starts);
   const int ceres_threads = options.starts == 1 ? threads_per_start : 1;
   std::atomic<size_t> next{0};
-  std::mutex error_mutex;
+  std::mutex mutex;  // guards the error messages and the progress line
+  size_t done = 0;
+  auto show = [&](size_t start, int iteration, double cost) {
+    if (!progress) return;
+    std::lock_guard<std::mutex> lock(mutex);
+    std::ostringstream os;
+    os.precision(6);
+    os << done << "/" << starts.size() << " starts done; start " << start << " iteration "
+       << iteration << ", cost " << cost;
+    // One start: the iterations used of the limit; several: the starts done.
+    const double fraction = starts.size() == 1
+                                ? static_cast<double>(iteration) / options.max_iterations
+                                : static_cast<double>(done) / static_cast<double>(starts.size());
+    progress->Update(fraction, os.str());
+  };
   auto work = [&] {
     for (size_t s = next++; s < starts.size(); s = next++) {
       try {
-        runs[s] = RunStart(build, starts[s], options, ceres_threads);
+        runs[s] = RunStart(build, starts[s], options, ceres_threads,
+                           [&, s](int iteration, double cost) { show(s, iteration, cost); });
         result.starts[s] = runs[s].outcome;
       } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(error_mutex);
+        std::lock_guard<std::mutex> lock(mutex);
         result.starts[s].message = e.what();
       }
+      std::lock_guard<std::mutex> lock(mutex);
+      ++done;
     }
   };
   std::vector<std::thread> pool;
   for (int w = 1; w < workers; ++w) pool.emplace_back(work);
   work();
   for (std::thread& th : pool) th.join();
+  if (progress) progress->Finish();
 
   size_t best = starts.size();
   for (size_t s = 0; s < starts.size(); ++s)

@@ -14,6 +14,10 @@ class LossFunction;
 class Problem;
 }  // namespace ceres
 
+namespace maglev {
+class Progress;
+}  // namespace maglev
+
 namespace maglev::identify {
 
 struct FitReport;
@@ -81,9 +85,11 @@ struct MultiStartResult {
 // `threads_per_start` threads. First checks that the problem evaluates at start 0, else
 // SolverError(start_failure). Fills report->converged, termination, message, iterations,
 // initial_cost (start 0), final_cost, and notes on the starts. SolverError listing every
-// start when none converges.
+// start when none converges. `progress` (may be null) shows the starts done and the latest
+// iteration's cost.
 MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<LogBox>& boxes,
                                  const LeastSquaresOptions& options, int threads_per_start,
-                                 const std::string& start_failure, FitReport* report);
+                                 const std::string& start_failure, FitReport* report,
+                                 Progress* progress = nullptr);
 
 }  // namespace maglev::identify

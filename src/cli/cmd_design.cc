@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "common/errors.h"
+#include "common/progress.h"
 #include "design/gain_design.h"
 #include "design/identified_sets.h"
 #include "design/verify.h"
@@ -100,7 +101,8 @@ void RunDesign(const DesignCliOptions& o) {
       drawn.push_back(values);
     }
   }
-  const design::GainDesignResult result = design::DesignGains(sets, opt);
+  Progress progress("design");
+  const design::GainDesignResult result = design::DesignGains(sets, opt, &progress);
 
   nlohmann::json j = design::ToJson(result);
   j["model"] = o.model;

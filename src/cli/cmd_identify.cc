@@ -10,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "common/errors.h"
+#include "common/progress.h"
 #include "identify/lc_identification.h"
 #include "identify/measurement_noise.h"
 #include "identify/ring_identification.h"
@@ -155,7 +156,8 @@ void RunIdentifyTunedLc(const IdentifyCliOptions& o) {
   SetShared(o, &io);
   if (o.gap_offset) io.initial_gap_offset = *o.gap_offset;
   if (o.rtol) io.rtol = *o.rtol;
-  identify::LcIdentifyResult r = identify::IdentifyTunedLc(model, std::move(traces), io);
+  Progress progress("identify");
+  identify::LcIdentifyResult r = identify::IdentifyTunedLc(model, std::move(traces), io, &progress);
   RecordAndPrint(o, r.report);
   std::vector<std::vector<std::vector<double>>> columns;
   for (const auto& f : r.fitted_traces) columns.push_back({f.t, f.e, f.i, f.x});
@@ -184,7 +186,8 @@ void RunIdentify(const IdentifyCliOptions& o) {
   SetShared(o, &io);
   io.ode.rtol = o.rtol.value_or(1e-6);
   io.v_cutoff_harmonic = o.v_smoothing;
-  identify::RingIdentifyResult r = identify::IdentifyRing(model, std::move(traces), io);
+  Progress progress("identify");
+  identify::RingIdentifyResult r = identify::IdentifyRing(model, std::move(traces), io, &progress);
   RecordAndPrint(o, r.report);
   std::vector<std::vector<std::vector<double>>> columns;
   for (const RingTrace& f : r.fitted_traces) columns.push_back({f.t, f.v, f.i1, f.i2, f.z, f.zdot});
