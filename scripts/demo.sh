@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # The main job on the bundled data: installs what is missing, builds, then
+#   0. simulates the Table 1 ring's switch-on transient at 120 V and solves its equilibrium,
 #   1. identifies the jumping ring's parameters from its two bundled switch-on traces,
 #   2. fits the semi-empirical M(z) (eq 50/52) to the bundled equilibrium heights,
 #   3. designs the tuned-LC rig's feedback gains (both sign conventions, nonlinear check),
@@ -28,6 +29,11 @@ for dataset in $(bash "$pipelines" --list); do
   all+=("${results[@]}")
 done
 echo
+echo "== Switch-on transient of the Table 1 ring at 120 V (maglev simulate) =="
+"$maglev" simulate --model datasets/thomson_ring/maximov2020.toml --V-rms 120 --duration 2.5 \
+  --out "$out/thomson_ring_maximov2020/switch_on_120V.csv"
+echo "== Its equilibrium: first-order theory and exact periodic state (maglev equilibrium) =="
+"$maglev" equilibrium --model datasets/thomson_ring/maximov2020.toml --V-rms 120
 echo "== Ring parameters identified from the switch-on traces (maglev identify) =="
 excerpt() { awk '/^parameters:/{p=1} /^(channels|note):/{p=0} p' "$1"; }
 excerpt "$out/thomson_ring_maximov2020/identify.log"
