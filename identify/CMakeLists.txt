@@ -8,4 +8,4 @@ target_sources(maglev_identify PRIVATE
   fit_report.cc uncertainty.cc curve_fits.cc
   ring_traces.cc ring_sensitivity.cc ring_identification.cc measurement_noise.cc
   lc_sensitivity.cc lc_identification.cc
-  signal_smoothing.cc parameter_bounds.cc trace_least_squares.cc)
+  signal_smoothing.cc parameter_bounds.cc trace_least_squares.cc missing_channels.cc)

@@ -13,6 +13,7 @@
 
 #include "common/errors.h"
 #include "identify/lc_sensitivity.h"
+#include "identify/missing_channels.h"
 #include "identify/parameter_bounds.h"
 #include "identify/trace_least_squares.h"
 #include "identify/uncertainty.h"
@@ -297,40 +298,47 @@ LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceD
     report.parameters.push_back({info.name, info.unit, v, v, std::nullopt, true, true});
   }
 
-  // The fitted model at every row, and per-channel statistics at the optimum.
+  // The fitted model at every row, per-channel statistics, and the sensitivities of the
+  // unmeasured channel for the identifiability check, at the optimum.
+  const std::vector<std::string> missing = UnmeasuredChannels(traces, LcChannels());
+  MissingChannelCheck check(P, missing);
   for (const LcTraceData& trace : traces) {
-    LcSensitivityResult sim;
     const Waveform& e = *trace.e;
-    sim = SimulateLcSensitivities(result.fitted.nominal, slots,
-                                  [&e](double t) { return e.Evaluate(t); },
-                                  options.initial_gap_offset, trace.t, [&] {
-                                    OdeOptions o;
-                                    o.rtol = options.rtol;
-                                    return o;
-                                  }(), false);
-    for (const MeasuredChannel& ch : trace.channels)
-      report.channels.push_back(ChannelFitStatistics(trace.file, ch, [&](size_t k) {
-        return sim.outputs[kNumLcOutputs * ch.rows[k] + static_cast<size_t>(ch.info.state)];
-      }));
+    OdeOptions ode;
+    ode.rtol = options.rtol;
+    const LcSensitivityResult sim =
+        SimulateLcSensitivities(result.fitted.nominal, slots, [&e](double t) { return e.Evaluate(t); },
+                                options.initial_gap_offset, trace.t, ode);
+    auto at = [](size_t row, int output) { return kNumLcOutputs * row + static_cast<size_t>(output); };
+    for (const MeasuredChannel& ch : trace.channels) {
+      report.channels.push_back(ChannelFitStatistics(
+          trace.file, ch, [&](size_t k) { return sim.outputs[at(ch.rows[k], ch.info.state)]; }));
+      check.AddMeasured(ch.values.size(), ch.sigma,
+                        [&](size_t k) { return &sim.sensitivities[at(ch.rows[k], ch.info.state) * P]; });
+    }
+    for (size_t c = 0; c < missing.size(); ++c) {
+      const int output = missing[c] == std::string("i") ? kLcOutI : kLcOutX;
+      check.AddMissing(c, trace.t.size(), [&](size_t r) { return sim.outputs[at(r, output)]; },
+                       [&](size_t r) { return &sim.sensitivities[at(r, output) * P]; });
+    }
     LcIdentifyResult::Trace& fitted_trace = result.fitted_traces.emplace_back();
     fitted_trace.t = trace.t;
     for (size_t r = 0; r < trace.t.size(); ++r) {
       fitted_trace.e.push_back(e.Evaluate(trace.t[r]));
-      fitted_trace.i.push_back(sim.outputs[kNumLcOutputs * r + kLcOutI]);
-      fitted_trace.x.push_back(sim.outputs[kNumLcOutputs * r + kLcOutX]);
+      fitted_trace.i.push_back(sim.outputs[at(r, kLcOutI)]);
+      fitted_trace.x.push_back(sim.outputs[at(r, kLcOutX)]);
     }
   }
 
-  const std::vector<std::string> missing = UnmeasuredChannels(traces, LcChannels());
+  const UncertaintyOptions uopt;
+  const std::vector<std::string> resolving = check.Resolving(uopt.rank_tolerance);
   const RemedyFn remedy = [&](const std::vector<int>& involved) {
-    std::string text = FixAtMeasuredValue(report, involved);
-    if (!missing.empty()) text += "; or also measure " + missing.front();
-    text += "; or record a longer trace with a larger gap excursion (--gap-offset) so that the "
-            "body's motion carries more information";
-    return text;
+    return FixAtMeasuredValue(report, involved) + check.Remedy(resolving) +
+           "; or record a longer trace with a larger gap excursion (--gap-offset) so that the "
+           "body's motion carries more information";
   };
   ComputeUncertainty(search.problem.get(), search.theta.data(), std::vector<bool>(P, true), remedy,
-                     UncertaintyOptions(), &report);
+                     uopt, &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return result;
 }

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/errors.h"
+#include "identify/missing_channels.h"
 #include "identify/parameter_bounds.h"
 #include "identify/ring_sensitivity.h"
 #include "identify/signal_smoothing.h"
@@ -303,17 +304,7 @@ RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceDat
   // The fitted model at every row of every trace, with sensitivities for the unmeasured
   // channels' identifiability check; per-channel statistics.
   const std::vector<std::string> missing = UnmeasuredChannels(traces, RingChannels());
-  // Weighted Jacobian rows, row-major, of the measured and of each missing channel.
-  std::vector<double> rows_measured;
-  std::vector<std::vector<double>> rows_missing(missing.size());
-  auto append = [&](std::vector<double>& rows, const double* s, double weight) {
-    for (size_t j = 0; j < P; ++j) rows.push_back(s[j] * weight);
-  };
-  auto to_matrix = [&](const std::vector<double>& rows) {
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    const auto n = static_cast<Eigen::Index>(P ? rows.size() / P : 0);
-    return Eigen::MatrixXd(Eigen::Map<const RowMajor>(rows.data(), n, static_cast<Eigen::Index>(P)));
-  };
+  MissingChannelCheck check(P, missing);
   RingSensitivityOptions so;
   so.ode = tuned.ode;
   std::vector<RingSensitivityResult> finals(traces.size());
@@ -347,45 +338,24 @@ RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceDat
       auto at = [&](size_t k) { return kRingStates * ch.rows[k] + static_cast<size_t>(ch.info.state); };
       report.channels.push_back(
           ChannelFitStatistics(trace.file, ch, [&](size_t k) { return sim.states[at(k)]; }));
-      for (size_t k = 0; P > 0 && k < ch.values.size(); ++k)
-        if (ch.rows.size() < 4000 || k % 4 == 0)  // a thinned copy suffices for rank
-          append(rows_measured, &sim.sensitivities[at(k) * P], 1.0 / ch.sigma);
+      check.AddMeasured(ch.values.size(), ch.sigma,
+                        [&](size_t k) { return &sim.sensitivities[at(k) * P]; });
     }
     for (size_t c = 0; c < missing.size(); ++c) {
       const auto info = std::find_if(RingChannels().begin(), RingChannels().end(),
                                      [&](const RingChannelInfo& i) { return missing[c] == i.name; });
-      double scale = 0.0;
-      for (size_t r = 0; r < trace.t.size(); ++r)
-        scale = std::max(scale, std::fabs(sim.states[kRingStates * r + static_cast<size_t>(info->state)]));
-      for (size_t r = 0; r < trace.t.size(); r += 8)  // a hypothetical channel, 1 % noise
-        append(rows_missing[c], &sim.sensitivities[(kRingStates * r + static_cast<size_t>(info->state)) * P],
-               scale > 0.0 ? 100.0 / scale : 1.0);
+      auto at = [&](size_t r) { return kRingStates * r + static_cast<size_t>(info->state); };
+      check.AddMissing(c, trace.t.size(), [&](size_t r) { return sim.states[at(r)]; },
+                       [&](size_t r) { return &sim.sensitivities[at(r) * P]; });
     }
     result.fitted_traces.push_back(std::move(fitted));
   }
 
   // Which unmeasured channel would resolve the null directions (a simulated check).
   const UncertaintyOptions uopt;
-  const size_t null_now = NullDirections(to_matrix(rows_measured), uopt.rank_tolerance).size();
-  std::vector<std::string> resolving;
-  for (size_t c = 0; c < missing.size() && null_now > 0; ++c) {
-    std::vector<double> rows = rows_measured;
-    rows.insert(rows.end(), rows_missing[c].begin(), rows_missing[c].end());
-    if (NullDirections(to_matrix(rows), uopt.rank_tolerance).size() < null_now)
-      resolving.push_back(missing[c]);
-  }
+  const std::vector<std::string> resolving = check.Resolving(uopt.rank_tolerance);
   const RemedyFn remedy = [&](const std::vector<int>& involved) {
-    std::string text = FixAtMeasuredValue(report, involved);
-    if (!resolving.empty()) {
-      std::string ch;
-      for (const std::string& c : resolving) ch += (ch.empty() ? "" : " or ") + c;
-      text += "; or also measure " + ch + " (a simulated check at the optimum shows it would "
-              "remove the rank deficiency)";
-    } else if (!missing.empty()) {
-      std::string ch;
-      for (const std::string& c : missing) ch += (ch.empty() ? "" : ", ") + c;
-      text += "; or also measure " + ch;
-    }
+    std::string text = FixAtMeasuredValue(report, involved) + check.Remedy(resolving);
     if (traces.size() < 2) text += "; or add a trace at another supply voltage";
     return text;
   };

@@ -118,6 +118,9 @@ TEST_F(RingIdentification, TransformerScalingIsReportedAsRankDeficient) {
     if (w.kind != "rank_deficient") continue;
     EXPECT_EQ(w.parameters.size(), 4u) << w.message;
     EXPECT_NE(w.remedy.find("i2"), std::string::npos) << w.remedy;
+    // ...as the result of the simulated check (missing_channels.h), which the fit with i2
+    // measured below confirms.
+    EXPECT_NE(w.remedy.find("i2 (a simulated check"), std::string::npos) << w.remedy;
   }
   for (const char* name : {"R2", "l2", "alpha1", "alpha2"}) {
     EXPECT_FALSE(r.report.Parameter(name).identifiable) << name;
