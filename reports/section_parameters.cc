@@ -123,8 +123,13 @@ void DesignTables(ReportContext& ctx, const ResultFile& r) {
   for (const json& d : j["by_sign"]) gains_row("designed, sign " + FormatNumber(Num(d, "sign")), d);
   ctx.html.Table({"loop", "K_p [V/A^2]", "T [s]", "n", "sign", "spectral abscissa [1/s]",
                   "dominant pair [Hz]", "damping ratio", "verdict"}, rows);
-  ctx.html.Paragraph("Designed over " + FormatNumber(Num(j, "parameter_sets")) +
-                     " parameter set(s); the spectral abscissa of a designed loop is the worst over them.");
+  std::string drawn;
+  if (j.contains("robust_from") && j["robust_from"].contains("results"))
+    drawn = ", " + FormatNumber(static_cast<double>(j["robust_from"].value("sets", json::array()).size())) +
+            " of them drawn from the uncertainty reported in " +
+            j["robust_from"]["results"].get<std::string>() + " (maglev design --robust-from)";
+  ctx.html.Paragraph("Designed over " + FormatNumber(Num(j, "parameter_sets")) + " parameter set(s)" +
+                     drawn + "; the spectral abscissa of a designed loop is the worst over them.");
 }
 
 void EquilibriumTable(ReportContext& ctx, const ResultFile& r) {

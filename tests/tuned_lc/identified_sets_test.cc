@@ -139,6 +139,11 @@ TEST(IdentifiedSets, DesignCommandIsRobustAgainstTheSetsItReports) {
   bool listed = false;
   for (const auto& in : j["inputs"]) listed |= in["path"] == results;
   EXPECT_TRUE(listed) << j["inputs"].dump();
+  // The report says where the sets came from (reports/section_parameters.cc).
+  const std::string html = dir.File("r.html");
+  ASSERT_EQ(RunMaglev("report --no-progress --results " + out + " --out " + html).status, 0);
+  EXPECT_NE(ReadFile(html).find("7 parameter set(s), 6 of them drawn from the uncertainty reported in"),
+            std::string::npos);
 }
 
 }  // namespace
