@@ -158,47 +158,17 @@ void AssignNoise(std::vector<LcTraceData>& traces, const LcIdentifyOptions& o,
 }  // namespace
 
 LcTraceData LoadLcTrace(const std::string& path) {
-  const CsvTable table = ReadCsv(path);
-  LcTraceData trace;
-  trace.file = path;
-  const size_t tc = table.Require("t");
-  table.RequireStrictlyIncreasing(tc);
-  trace.t = table.columns[tc];
-  for (const std::string& name : table.names) {
-    if (name == "t" || name == "e" || name == "i" || name == "x") continue;
-    if (name == "v" || name == "i1" || name == "i2" || name == "z")
-      throw InputError(path + ": column '" + name +
-                       "' is a thomson_ring channel; the tuned_lc model has no such channel "
-                       "(it predicts i, x, driven by e)");
-    trace.notes.push_back(path + ": column '" + name +
-                          "' is not a measured channel of the tuned_lc model; ignored");
-  }
-  const auto ec = table.Find("e");
-  if (!ec)
+  TraceColumns columns = ReadTraceColumns(
+      path, {"tuned_lc", "e", LcChannels(), "thomson_ring", {"v", "i1", "i2", "z"}});
+  if (!columns.supply)
     throw InputError(path + ": no column 'e': the tuned_lc identification is driven by the "
                      "measured supply voltage e = E(t) sin(wt)");
-  trace.channels = ReadChannels(table, LcChannels());
-  if (trace.channels.empty()) throw InputError(path + ": no measured channel (i or x) to fit");
-  auto w = std::make_shared<Waveform>();
-  w->source = path;
-  for (size_t r = 0; r < table.rows(); ++r) {
-    if (!table.present[*ec][r]) continue;
-    w->t.push_back(trace.t[r]);
-    w->v.push_back(table.columns[*ec][r]);
-  }
-  if (w->t.size() < 2) throw InputError(path + ": column 'e' has fewer than 2 samples");
-  w->FitCubicSpline();  // linear interpolation would shrink the carrier by (w h)^2/12
-  const double t0 = w->t.front(), t1 = w->t.back();
-  for (const MeasuredChannel& ch : trace.channels)
-    for (size_t r : ch.rows)
-      if (trace.t[r] < t0 || trace.t[r] > t1) {
-        std::ostringstream os;
-        os << path << ":" << table.lines[r] << ": '" << ch.info.name << "' sampled at t = "
-           << trace.t[r] << " s, outside the span of the measured supply e [" << t0 << ", "
-           << t1 << "] s";
-        throw InputError(os.str());
-      }
-  trace.e = w;
+  LcTraceData trace;
+  trace.file = path;
+  trace.t = std::move(columns.t);
+  trace.channels = std::move(columns.channels);
+  trace.e = std::move(columns.supply);
+  trace.notes = std::move(columns.notes);
   return trace;
 }
 

@@ -17,46 +17,66 @@ const std::vector<RingChannelInfo>& RingChannels() {
   return channels;
 }
 
-RingTraceData LoadRingTrace(const std::string& path) {
+TraceColumns ReadTraceColumns(const std::string& path, const TraceLayout& layout) {
   const CsvTable table = ReadCsv(path);
-  RingTraceData trace;
-  trace.file = path;
+  TraceColumns out;
   const size_t tc = table.Require("t");
   table.RequireStrictlyIncreasing(tc);
-  trace.t = table.columns[tc];
+  out.t = table.columns[tc];
+  std::string predicted;
+  for (const RingChannelInfo& c : layout.channels)
+    predicted += (predicted.empty() ? "" : ", ") + std::string(c.name);
   for (const std::string& name : table.names) {
-    if (name == "t" || name == "v") continue;
-    if (name == "e" || name == "i" || name == "x")
-      throw InputError(path + ": column '" + name +
-                       "' is a tuned_lc channel; the thomson_ring model has no such channel "
-                       "(it predicts i1, i2, z, driven by v)");
-    const auto known = std::find_if(RingChannels().begin(), RingChannels().end(),
+    if (name == "t" || name == layout.supply) continue;
+    const auto& other = layout.other_columns;
+    if (std::find(other.begin(), other.end(), name) != other.end())
+      throw InputError(path + ": column '" + name + "' is a " + layout.other_rig + " channel; the " +
+                       layout.rig + " model has no such channel (it predicts " + predicted +
+                       ", driven by " + layout.supply + ")");
+    const auto known = std::find_if(layout.channels.begin(), layout.channels.end(),
                                     [&](const RingChannelInfo& c) { return name == c.name; });
-    if (known == RingChannels().end())
-      trace.notes.push_back(path + ": column '" + name + "' is not a measured channel of the "
-                            "ring model; ignored");
+    if (known == layout.channels.end())
+      out.notes.push_back(path + ": column '" + name + "' is not a measured channel of the " +
+                          layout.rig + " model; ignored");
   }
-  trace.channels = ReadChannels(table, RingChannels());
-  if (trace.channels.empty())
-    throw InputError(path + ": no measured channel (i1, i2 or z) to fit");
-  if (table.Find("v")) {
-    auto w = std::make_shared<Waveform>(*LoadSupplyWaveform(path));
-    w->FitCubicSpline();  // see Waveform: linear interpolation would bias the impedances
-    trace.v = w;
-    const double t0 = trace.v->t.front(), t1 = trace.v->t.back();
-    for (const MeasuredChannel& ch : trace.channels) {
-      for (size_t k = 0; k < ch.rows.size(); ++k) {
-        const double tk = trace.t[ch.rows[k]];
-        if (tk < t0 || tk > t1) {
-          std::ostringstream os;
-          os << path << ":" << table.lines[ch.rows[k]] << ": '" << ch.info.name << "' sampled at t = "
-             << tk << " s, outside the span of the measured supply v [" << t0 << ", " << t1
-             << "] s";
-          throw InputError(os.str());
-        }
+  out.channels = ReadChannels(table, layout.channels);
+  if (out.channels.empty())
+    throw InputError(path + ": no measured channel (" + predicted + ") to fit");
+  const auto sc = table.Find(layout.supply);
+  if (!sc) return out;
+  auto w = std::make_shared<Waveform>();
+  w->source = path;
+  for (size_t r = 0; r < table.rows(); ++r) {
+    if (!table.present[*sc][r]) continue;
+    w->t.push_back(out.t[r]);
+    w->v.push_back(table.columns[*sc][r]);
+  }
+  if (w->t.size() < 2)
+    throw InputError(path + ": column '" + layout.supply + "' has fewer than 2 samples");
+  w->FitCubicSpline();  // see Waveform: linear interpolation would bias the impedances
+  const double t0 = w->t.front(), t1 = w->t.back();
+  for (const MeasuredChannel& ch : out.channels)
+    for (size_t r : ch.rows)
+      if (out.t[r] < t0 || out.t[r] > t1) {
+        std::ostringstream os;
+        os << path << ":" << table.lines[r] << ": '" << ch.info.name << "' sampled at t = "
+           << out.t[r] << " s, outside the span of the measured supply " << layout.supply << " ["
+           << t0 << ", " << t1 << "] s";
+        throw InputError(os.str());
       }
-    }
-  }
+  out.supply = w;
+  return out;
+}
+
+RingTraceData LoadRingTrace(const std::string& path) {
+  TraceColumns columns = ReadTraceColumns(
+      path, {"thomson_ring", "v", RingChannels(), "tuned_lc", {"e", "i", "x"}});
+  RingTraceData trace;
+  trace.file = path;
+  trace.t = std::move(columns.t);
+  trace.channels = std::move(columns.channels);
+  trace.v = std::move(columns.supply);
+  trace.notes = std::move(columns.notes);
   return trace;
 }
 

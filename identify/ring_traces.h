@@ -1,6 +1,8 @@
-// Measured traces of a jumping ring for identification: the CSV of design.md (columns t and
-// any of v, i1, i2, z; an empty cell = not sampled), split into the measured supply v and the
-// channels the model predicts, each with its sample rows and noise level.
+// Measured traces for identification: the CSV of design.md (columns t, the measured supply
+// and the channels the model predicts; an empty cell = not sampled), split into the supply and
+// the channels, each with its sample rows and noise level. The jumping ring's layout (v; i1,
+// i2, z) is here; the tuned-LC one (e; i, x) in lc_identification.h reads through the same
+// ReadTraceColumns, as both fits share the channel, schedule and noise helpers below.
 #pragma once
 
 #include <functional>
@@ -43,6 +45,29 @@ struct RingTraceData {
 
 // Minimum samples per measured channel (the noise estimate needs a few dozen).
 constexpr size_t kMinChannelSamples = 20;
+
+// How a rig's trace CSV is read: the measured supply column that drives the model, the
+// channels the model predicts, and the other rig's columns (an input error naming them).
+struct TraceLayout {
+  const char* rig;                               // "thomson_ring"
+  const char* supply;                            // "v"
+  const std::vector<RingChannelInfo>& channels;  // RingChannels()
+  const char* other_rig;                         // "tuned_lc"
+  std::vector<std::string> other_columns;        // {"e", "i", "x"}
+};
+
+struct TraceColumns {
+  std::vector<double> t;                  // s, every row
+  std::vector<MeasuredChannel> channels;  // at least one
+  std::shared_ptr<Waveform> supply;       // the supply column as a cubic spline; null if absent
+  std::vector<std::string> notes;         // ignored columns
+};
+
+// Reads `path` by `layout`. InputError (naming the file, and the line where there is one) for:
+// no t column or t not strictly increasing, another rig's column, no measured channel, fewer
+// than kMinChannelSamples samples in a channel, fewer than 2 samples of the supply, a channel
+// sampled outside the span of the supply. Unknown columns are ignored with a note.
+TraceColumns ReadTraceColumns(const std::string& path, const TraceLayout& layout);
 
 // Reads a trace. InputError (naming the file, and the line where there is one) for: no t
 // column or t not strictly increasing, a tuned_lc channel (e, i, x), no measured channel,
