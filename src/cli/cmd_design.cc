@@ -170,7 +170,7 @@ void RegisterDesign(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--sign", o->sign, "sign convention E = E_e + sign E_c: -1, 1 or both")
       ->check(CLI::IsMember({"-1", "1", "both"}));
-  cmd->add_option("--seed", o->seed, "seed of the search (reproducible)");
+  cmd->add_option("--seed", o->seed, "seed of the search and of the --robust-from draws (reproducible)");
   cmd->add_flag("--verify", o->verify, "run the nonlinear simulation with the designed gains");
   cmd->add_option("--robust-from", o->robust_from,
                   "results JSON of maglev identify on this model: also be robust against\n"
