@@ -5,6 +5,7 @@
 // height from ∫z dt, carried as a fifth state whose error is not controlled).
 //
 //   cvodes-adams     CVODES Adams–Moulton, fixed-point iteration (maglev's default method)
+//   arkode-verner    ARKODE ERK, Verner 8-5-6 (6th order, 8 stages)
 //   arkode-fehlberg  ARKODE ERK, Fehlberg 13-7-8 (SUNDIALS' only 8th-order explicit table)
 //   arkode-dop853    ARKODE ERK with DOP853's own 12-stage 8th-order tableau (Hairer, Nørsett &
 //                    Wanner, Solving ODEs I, §II.10), read at run time from Debian's SciPy; its
@@ -142,6 +143,8 @@ Run Integrate(const RingModel& model, const std::string& method, ARKodeButcherTa
       Check(ERKStepSetMaxNumSteps(mem, 1000000), "ERKStepSetMaxNumSteps");
       if (method == "arkode-fehlberg") {
         Check(ERKStepSetTableNum(mem, ARKODE_FEHLBERG_13_7_8), "ERKStepSetTableNum");
+      } else if (method == "arkode-verner") {
+        Check(ERKStepSetTableNum(mem, ARKODE_VERNER_8_5_6), "ERKStepSetTableNum");
       } else if (method == "arkode-dop853" && dop853) {
         Check(ERKStepSetTable(mem, dop853), "ERKStepSetTable");
         double no_params[3] = {0.0, 0.0, 0.0};
@@ -234,7 +237,7 @@ int main(int argc, char** argv) {
     RingModel model = LoadRingModel(argv[1]);
     model.supply.V_rms = 120.0;
     ARKodeButcherTable dop853 = argc > 2 ? LoadDop853Table(argv[2]) : nullptr;
-    std::vector<std::string> methods = {"cvodes-adams", "arkode-fehlberg"};
+    std::vector<std::string> methods = {"cvodes-adams", "arkode-verner", "arkode-fehlberg"};
     if (dop853) methods.push_back("arkode-dop853");
     if (argc > 3) methods = {argv[3]};
     const double rhs = argc > 3 ? 0.0 : RhsSeconds(model);  // alone: profile the solver only
