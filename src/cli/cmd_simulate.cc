@@ -195,8 +195,7 @@ void RegisterSimulate(CLI::App& app) {
                 "tuned_lc: constant supply amplitude E_e (no current feedback)");
   cmd->add_option("--out", o->out,
                   "Write the trace as CSV with columns t,v,i1,i2,z,zdot (s, V, A, A, m, m/s); for a\n"
-                  "tuned_lc model t,e,i,x (s, V, A, m), e = E(t) sin(wt) the supply voltage\n"
-                  "(--noise is not available for tuned_lc models)");
+                  "tuned_lc model t,e,i,x (s, V, A, m), e = E(t) sin(wt) the supply voltage");
   cmd->callback([o] { RunSimulate(*o); });
 }
 
