@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 
 #include "common/errors.h"
@@ -34,6 +35,26 @@ TEST(ResultFile, ClassifiesAndResolvesInputs) {
   EXPECT_EQ(r.inputs[0].current_hash, r.inputs[0].recorded_hash);
   // A results file of another tool with a parameters table gets the generic kind.
   EXPECT_EQ(LoadResultFile(SourcePath("tests/reports/fixtures/lab_calibration.json")).kind, ResultKind::kFit);
+}
+
+TEST(ResultFile, ReadsBothEquilibriumForms) {
+  // `maglev equilibrium --json` writes {command, ..., inputs, equilibria: [...]}; maglev before
+  // 2026-12-12 wrote the bare array. Both are ring equilibria with the same entries; only the
+  // new one records its model file (with the hash the file has now).
+  TempDir dir;
+  const std::string model = SourcePath("datasets/thomson_ring/maximov2020.toml");
+  const std::string now = dir.path() + "/now.json", old = dir.path() + "/old.json";
+  ASSERT_EQ(maglev::testing::RunMaglev("equilibrium --model " + model + " --V-rms 120 170 --json " + now).status, 0);
+  std::ofstream(old) << nlohmann::json::parse(ReadFile(now))["equilibria"].dump();
+  const ResultFile a = LoadResultFile(now), b = LoadResultFile(old);
+  EXPECT_EQ(a.kind, ResultKind::kRingEquilibrium);
+  EXPECT_EQ(b.kind, ResultKind::kRingEquilibrium);
+  ASSERT_TRUE(a.json.is_array());
+  EXPECT_EQ(a.json, b.json);
+  ASSERT_EQ(a.inputs.size(), 1u);
+  EXPECT_EQ(a.inputs[0].current_hash, a.inputs[0].recorded_hash);
+  EXPECT_TRUE(b.inputs.empty());
+  EXPECT_EQ(a.command.rfind("maglev equilibrium", 0), 0u);
 }
 
 TEST(Quantities, FitParametersStatisticsAndFlags) {
