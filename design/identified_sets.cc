@@ -41,7 +41,6 @@ IdentifiedUncertainty ReadIdentifiedUncertainty(const std::string& path,
                "parameters)");
   IdentifiedUncertainty u;
   u.source = path;
-  TunedLcParameters fitted = nominal;
   for (const auto& [name, p] : j["parameters"].items()) {
     const auto slot = std::find_if(kTunedLcSlots.begin(), kTunedLcSlots.end(),
                                    [&](const TunedLcSlotInfo& s) { return name == s.name; });
@@ -54,7 +53,7 @@ IdentifiedUncertainty ReadIdentifiedUncertainty(const std::string& path,
       Fail(path, "free parameter '" + name + "' has no standard error (not identifiable); fix it "
                  "in the identification or measure what determines it");
     const double value = p["value"].get<double>();
-    const double model_value = TunedLcSlotValue(fitted, slot->slot);
+    const double model_value = TunedLcSlotValue(nominal, slot->slot);
     if (std::fabs(model_value - value) > 1e-9 * std::fabs(value)) {
       std::ostringstream os;
       os.precision(10);

@@ -124,7 +124,6 @@ std::vector<FreeParameter> ResolveFree(const TunedLcModel& model, const LcIdenti
   if (o.free.empty()) throw InputError("--free: name at least one parameter to fit (" + known + ")");
   std::vector<FreeParameter> out;
   std::set<std::string> seen;
-  TunedLcParameters start = model.nominal;
   for (const std::string& name : o.free) {
     const auto it = std::find_if(kTunedLcSlots.begin(), kTunedLcSlots.end(),
                                  [&](const LcParameterInfo& i) { return name == i.name; });
@@ -132,7 +131,7 @@ std::vector<FreeParameter> ResolveFree(const TunedLcModel& model, const LcIdenti
       throw InputError("--free: unknown parameter '" + name + "' for this tuned_lc model; known: " +
                        known);
     if (!seen.insert(name).second) throw InputError("--free: '" + name + "' is given twice");
-    const double value = TunedLcSlotValue(start, it->slot);
+    const double value = TunedLcSlotValue(model.nominal, it->slot);
     const ParameterBox box = FreeParameterBox(name, value, o.bounds, model.file);
     out.push_back(FreeParameter{*it, value, box.lower, box.upper});
   }
@@ -244,14 +243,13 @@ LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceD
   result.starts = search.starts;
   const std::vector<double>& fitted = result.starts[search.best].final;
   result.fitted = model;
-  TunedLcParameters nominal = model.nominal;  // the start (TunedLcSlotValue needs a mutable one)
   result.fitted.nominal = WithFree(model.nominal, slots, fitted.data());
   // A robust set overrides some keys of the nominal parameters (k1 and L_inf as scale factors,
   // docs/tuned_lc.md §8); everywhere else it follows the fitted values.
   for (TunedLcRobustSet& set : result.fitted.robust_sets) {
     for (size_t j = 0; j < P; ++j) {
       double& v = TunedLcSlotValue(set.parameters, slots[j]);
-      const double before = TunedLcSlotValue(nominal, slots[j]);
+      const double before = TunedLcSlotValue(model.nominal, slots[j]);
       if (slots[j] == kLcK1 || slots[j] == kLcLinf)
         v = before != 0.0 ? v / before * fitted[j] : fitted[j];
       else if (v == before)
@@ -264,21 +262,20 @@ LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceD
   for (const LcParameterInfo& info : kTunedLcSlots) {
     if (std::find(slots.begin(), slots.end(), info.slot) != slots.end()) continue;
     if (info.slot == kLcKs && model.nominal.restoring != TunedLcRestoring::kSpring) continue;
-    const double v = TunedLcSlotValue(nominal, info.slot);
+    const double v = TunedLcSlotValue(model.nominal, info.slot);
     report.parameters.push_back({info.name, info.unit, v, v, std::nullopt, true, true});
   }
 
-  // The fitted model at every row, per-channel statistics, and the sensitivities of the
-  // unmeasured channel for the identifiability check, at the optimum.
-  const std::vector<std::string> missing = UnmeasuredChannels(traces, LcChannels());
-  MissingChannelCheck check(P, missing);
+  // The fitted model at every row, per-channel statistics, and (if a channel is unmeasured)
+  // the sensitivities for the identifiability check, at the optimum.
+  MissingChannelCheck check(P, UnmeasuredChannels(traces, LcChannels()));
   for (const LcTraceData& trace : traces) {
     const Waveform& e = *trace.e;
     OdeOptions ode;
     ode.rtol = options.rtol;
     const LcSensitivityResult sim =
         SimulateLcSensitivities(result.fitted.nominal, slots, [&e](double t) { return e.Evaluate(t); },
-                                options.initial_gap_offset, trace.t, ode);
+                                options.initial_gap_offset, trace.t, ode, check.Needed());
     auto at = [](size_t row, int output) { return kNumLcOutputs * row + static_cast<size_t>(output); };
     for (const MeasuredChannel& ch : trace.channels) {
       report.channels.push_back(ChannelFitStatistics(
@@ -286,8 +283,8 @@ LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceD
       check.AddMeasured(ch.values.size(), ch.sigma,
                         [&](size_t k) { return &sim.sensitivities[at(ch.rows[k], ch.info.state) * P]; });
     }
-    for (size_t c = 0; c < missing.size(); ++c) {
-      const int output = missing[c] == std::string("i") ? kLcOutI : kLcOutX;
+    for (size_t c = 0; c < check.missing().size(); ++c) {
+      const int output = check.missing()[c].state;
       check.AddMissing(c, trace.t.size(), [&](size_t r) { return sim.outputs[at(r, output)]; },
                        [&](size_t r) { return &sim.sensitivities[at(r, output) * P]; });
     }

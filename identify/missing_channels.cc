@@ -17,11 +17,12 @@ Eigen::MatrixXd ToMatrix(const std::vector<double>& rows, size_t P) {
 
 }  // namespace
 
-MissingChannelCheck::MissingChannelCheck(size_t P, std::vector<std::string> missing)
+MissingChannelCheck::MissingChannelCheck(size_t P, std::vector<RingChannelInfo> missing)
     : P_(P), missing_(std::move(missing)), candidate_(missing_.size()) {}
 
 void MissingChannelCheck::AddMeasured(size_t samples, double sigma,
                                       const std::function<const double*(size_t k)>& row) {
+  if (!Needed()) return;
   for (size_t k = 0; P_ > 0 && k < samples; ++k) {
     if (samples >= 4000 && k % 4 != 0) continue;  // a thinned copy suffices for the rank
     const double* s = row(k);
@@ -42,13 +43,14 @@ void MissingChannelCheck::AddMissing(size_t c, size_t rows,
 }
 
 std::vector<std::string> MissingChannelCheck::Resolving(double rank_tolerance) const {
+  if (!Needed()) return {};
   const size_t null_now = NullDirections(ToMatrix(measured_, P_), rank_tolerance).size();
   std::vector<std::string> resolving;
   for (size_t c = 0; c < missing_.size() && null_now > 0; ++c) {
     std::vector<double> rows = measured_;
     rows.insert(rows.end(), candidate_[c].begin(), candidate_[c].end());
     if (NullDirections(ToMatrix(rows, P_), rank_tolerance).size() < null_now)
-      resolving.push_back(missing_[c]);
+      resolving.push_back(missing_[c].name);
   }
   return resolving;
 }
@@ -60,7 +62,7 @@ std::string MissingChannelCheck::Remedy(const std::vector<std::string>& resolvin
     return "; or also measure " + channels +
            " (a simulated check at the optimum shows it would remove the rank deficiency)";
   }
-  for (const std::string& c : missing_) channels += (channels.empty() ? "" : ", ") + c;
+  for (const RingChannelInfo& c : missing_) channels += (channels.empty() ? "" : ", ") + std::string(c.name);
   return missing_.empty() ? "" : "; or also measure " + channels;
 }
 

@@ -9,12 +9,20 @@
 #include <string>
 #include <vector>
 
+#include "identify/ring_traces.h"
+
 namespace maglev::identify {
 
 class MissingChannelCheck {
  public:
-  // P free parameters; `missing`: the model's channels that no trace measures.
-  MissingChannelCheck(size_t P, std::vector<std::string> missing);
+  // P free parameters; `missing`: the model's channels that no trace measures
+  // (UnmeasuredChannels of ring_traces.h).
+  MissingChannelCheck(size_t P, std::vector<RingChannelInfo> missing);
+
+  const std::vector<RingChannelInfo>& missing() const { return missing_; }
+  // Whether there is anything to check (a channel is missing); if not, the Add* calls do
+  // nothing and the caller need not integrate sensitivities for them.
+  bool Needed() const { return !missing_.empty(); }
 
   // A measured channel of `samples` samples with noise sd `sigma`: row(k) points to the P
   // sensitivities of sample k (a thinned copy of long channels suffices for the rank).
@@ -32,7 +40,7 @@ class MissingChannelCheck {
 
  private:
   size_t P_;
-  std::vector<std::string> missing_;
+  std::vector<RingChannelInfo> missing_;
   std::vector<double> measured_;               // row-major, P per row
   std::vector<std::vector<double>> candidate_;  // per missing channel
 };

@@ -303,10 +303,10 @@ RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceDat
 
   // The fitted model at every row of every trace, with sensitivities for the unmeasured
   // channels' identifiability check; per-channel statistics.
-  const std::vector<std::string> missing = UnmeasuredChannels(traces, RingChannels());
-  MissingChannelCheck check(P, missing);
+  MissingChannelCheck check(P, UnmeasuredChannels(traces, RingChannels()));
   RingSensitivityOptions so;
   so.ode = tuned.ode;
+  so.sensitivities = check.Needed();
   std::vector<RingSensitivityResult> finals(traces.size());
   {
     std::atomic<size_t> next_trace{0};
@@ -341,10 +341,9 @@ RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceDat
       check.AddMeasured(ch.values.size(), ch.sigma,
                         [&](size_t k) { return &sim.sensitivities[at(k) * P]; });
     }
-    for (size_t c = 0; c < missing.size(); ++c) {
-      const auto info = std::find_if(RingChannels().begin(), RingChannels().end(),
-                                     [&](const RingChannelInfo& i) { return missing[c] == i.name; });
-      auto at = [&](size_t r) { return kRingStates * r + static_cast<size_t>(info->state); };
+    for (size_t c = 0; c < check.missing().size(); ++c) {
+      const size_t state = static_cast<size_t>(check.missing()[c].state);
+      auto at = [&](size_t r) { return kRingStates * r + state; };
       check.AddMissing(c, trace.t.size(), [&](size_t r) { return sim.states[at(r)]; },
                        [&](size_t r) { return &sim.sensitivities[at(r) * P]; });
     }

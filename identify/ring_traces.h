@@ -109,18 +109,18 @@ std::optional<std::string> AssignChannelNoise(MeasuredChannel& ch,
 ChannelStatistics ChannelFitStatistics(const std::string& file, const MeasuredChannel& ch,
                                        const std::function<double(size_t k)>& predicted);
 
-// The names of the model's channels that no trace measures, in `model_channels` order.
+// The model's channels that no trace measures, in `model_channels` order.
 // Trace: any type with a `channels` vector of MeasuredChannel (RingTraceData, LcTraceData).
 template <typename Trace>
-std::vector<std::string> UnmeasuredChannels(const std::vector<Trace>& traces,
-                                            const std::vector<RingChannelInfo>& model_channels) {
-  std::vector<std::string> missing;
+std::vector<RingChannelInfo> UnmeasuredChannels(const std::vector<Trace>& traces,
+                                                const std::vector<RingChannelInfo>& model_channels) {
+  std::vector<RingChannelInfo> missing;
   for (const RingChannelInfo& info : model_channels) {
     bool measured = false;
     for (const Trace& trace : traces)
       for (const MeasuredChannel& ch : trace.channels)
         measured |= ch.info.name == std::string(info.name);
-    if (!measured) missing.push_back(info.name);
+    if (!measured) missing.push_back(info);
   }
   return missing;
 }

@@ -93,7 +93,7 @@ void RunDesign(const DesignCliOptions& o) {
   if (!o.robust_from.empty()) {
     const design::IdentifiedUncertainty u =
         design::ReadIdentifiedUncertainty(o.robust_from, model.nominal);
-    for (TunedLcParameters p : design::DrawParameterSets(model.nominal, u, o.robust_samples, o.seed)) {
+    for (const TunedLcParameters& p : design::DrawParameterSets(model.nominal, u, o.robust_samples, o.seed)) {
       sets.push_back(p);
       nlohmann::json values;
       for (size_t k = 0; k < u.slots.size(); ++k)

@@ -37,6 +37,9 @@ inline double& TunedLcSlotValue(TunedLcParameters& p, int slot) {
     default: return p.K_s;
   }
 }
+inline double TunedLcSlotValue(const TunedLcParameters& p, int slot) {  // read only
+  return TunedLcSlotValue(const_cast<TunedLcParameters&>(p), slot);
+}
 
 template <typename T>
 struct TunedLcDynamics {
