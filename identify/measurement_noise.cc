@@ -36,7 +36,7 @@ std::map<std::string, double> ParseChannelValues(const std::string& spec, const 
 namespace {
 
 // The columns of one rig's simulated trace: `camera` ones are decimated to --z-rate.
-struct TraceColumns {
+struct SimulatedColumns {
   const char* rig;  // for messages: "a ring trace"
   const std::vector<double>& t;
   std::vector<std::string> names;
@@ -44,7 +44,7 @@ struct TraceColumns {
   std::vector<std::string> camera;
 };
 
-MeasuredColumns MeasureColumns(const TraceColumns& trace, const MeasurementOptions& o) {
+MeasuredColumns MeasureColumns(const SimulatedColumns& trace, const MeasurementOptions& o) {
   const std::vector<std::string>& names = trace.names;
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;

@@ -127,6 +127,7 @@ void RunSimulate(const SimulateOptions& o) {
   sim.ode.rtol = o.rtol;
   sim.ode.atol = {o.atol};
   sim.ode.method = o.method == "bdf" ? OdeMethod::kBdf : OdeMethod::kAdams;
+  const identify::MeasurementOptions measurement = MeasurementFromCli(o);  // bad input before the run
   Progress progress("simulate");
   const RingSimulationResult r = SimulateRing(model, sim, &progress);
   const std::string what = "maglev simulate --model " + o.model + " (V_rms = " +
@@ -135,7 +136,7 @@ void RunSimulate(const SimulateOptions& o) {
     const RingTrace& t = r.trace;
     WriteCsv(o.out, {"t", "v", "i1", "i2", "z", "zdot"}, {t.t, t.v, t.i1, t.i2, t.z, t.zdot}, {what});
   }
-  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(r.trace, MeasurementFromCli(o)), what);
+  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(r.trace, measurement), what);
   std::cout << "model " << o.model << ", V_rms = " << model.supply.V_rms << " V, f = "
             << model.supply.f << " Hz, M(z) " << MzKindName(model.mutual_inductance.kind) << "\n"
             << r.Summary();
