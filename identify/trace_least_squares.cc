@@ -50,14 +50,16 @@ struct StartRun {
   std::unique_ptr<ceres::Problem> problem;
 };
 
+// `built`, if given, is the problem already built over theta_start's buffer (moving the vector
+// keeps that buffer); else the problem is built here.
 StartRun RunStart(const ProblemBuilder& build, std::vector<double> theta_start,
-                  const LeastSquaresOptions& o, int ceres_threads,
-                  const std::function<void(int, double)>& on_iteration) {
+                  std::unique_ptr<ceres::Problem> built, const LeastSquaresOptions& o,
+                  int ceres_threads, const std::function<void(int, double)>& on_iteration) {
   StartRun run;
   run.theta = std::move(theta_start);
   StartOutcome& out = run.outcome;
   for (double t : run.theta) out.start.push_back(std::exp(t));
-  run.problem = build(run.theta.data());
+  run.problem = built ? std::move(built) : build(run.theta.data());
   ceres::Solver::Options so =
       DenseLevenbergMarquardt(o.max_iterations, o.function_tolerance, o.parameter_tolerance,
                               o.gradient_tolerance, ceres_threads);
@@ -127,12 +129,12 @@ MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<
       starts[s].push_back(std::clamp(theta, std::log(box.lower), std::log(box.upper)));
     }
   }
-  {  // The model must run at the model file's values; a failure there is the user's to fix.
-    const std::unique_ptr<ceres::Problem> probe = build(starts[0].data());
-    double cost = 0.0;
-    if (!probe->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
-      throw SolverError(start_failure);
-  }
+  // The model must run at the model file's values; a failure there is the user's to fix. Start 0
+  // then solves this same problem, whose cost functions cache the evaluation.
+  std::unique_ptr<ceres::Problem> probe = build(starts[0].data());
+  double start_cost = 0.0;
+  if (!probe->Evaluate(ceres::Problem::EvaluateOptions(), &start_cost, nullptr, nullptr, nullptr))
+    throw SolverError(start_failure);
 
   MultiStartResult result;
   result.starts.resize(starts.size());
@@ -158,7 +160,8 @@ MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<
   auto work = [&] {
     for (size_t s = next++; s < starts.size(); s = next++) {
       try {
-        runs[s] = RunStart(build, starts[s], options, ceres_threads,
+        runs[s] = RunStart(build, std::move(starts[s]), s == 0 ? std::move(probe) : nullptr,
+                           options, ceres_threads,
                            [&, s](int iteration, double cost) { show(s, iteration, cost); });
         result.starts[s] = runs[s].outcome;
       } catch (const std::exception& e) {
