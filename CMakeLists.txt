@@ -36,7 +36,7 @@ foreach(lib identify design reports)
     add_subdirectory(${lib})
   endif()
 endforeach()
-add_subdirectory(src/cli)
+add_subdirectory(cli)
 
 if(MAGLEV_BUILD_TESTS)
   enable_testing()

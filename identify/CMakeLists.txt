@@ -5,7 +5,7 @@ add_library(maglev::identify ALIAS maglev_identify)
 target_include_directories(maglev_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(maglev_identify PUBLIC maglev::core PRIVATE maglev_warnings Ceres::ceres)
 target_sources(maglev_identify PRIVATE
-  fit_report.cc uncertainty.cc curve_fits.cc
+  uncertainty.cc curve_fits.cc
   ring_traces.cc ring_sensitivity.cc ring_identification.cc measurement_noise.cc
   lc_sensitivity.cc lc_identification.cc
   signal_smoothing.cc parameter_bounds.cc trace_least_squares.cc missing_channels.cc)

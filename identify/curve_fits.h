@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "identify/fit_report.h"
+#include "results/fit_report.h"
 
 namespace maglev::identify {
 

@@ -240,8 +240,8 @@ LcIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<LcTraceD
       build, boxes, options, std::min(options.threads, static_cast<int>(traces.size())),
       "the model cannot be simulated at its starting values (" + model.file + ")", &report,
       progress);
-  result.starts = search.starts;
-  const std::vector<double>& fitted = result.starts[search.best].final;
+  report.starts = search.starts;
+  const std::vector<double>& fitted = report.starts[search.best].final;
   result.fitted = model;
   result.fitted.nominal = WithFree(model.nominal, slots, fitted.data());
   // A robust set overrides some keys of the nominal parameters (k1 and L_inf as scale factors,

@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "identify/fit_report.h"
+#include "results/fit_report.h"
 #include "identify/ring_traces.h"
 #include "identify/trace_least_squares.h"
 #include "ring/ring_model.h"
@@ -65,7 +65,6 @@ struct LcIdentifyOptions : LeastSquaresOptions {
 struct LcIdentifyResult {
   FitReport report;     // converged == true (else IdentifyTunedLc throws)
   TunedLcModel fitted;  // the model with the fitted values in `nominal`
-  std::vector<StartOutcome> starts;
   // The fitted model at every row of each trace: columns t, e, i, x (s, V, A, m).
   struct Trace {
     std::vector<double> t, e, i, x;

@@ -287,8 +287,8 @@ RingIdentifyResult IdentifyRing(const RingModel& model, std::vector<RingTraceDat
       "the model cannot be simulated at its starting values (" + model.file + "): " +
           CheckRingModel(model),
       &report, progress);
-  result.starts = search.starts;
-  const StartOutcome& won = result.starts[search.best];
+  report.starts = search.starts;
+  const StartOutcome& won = report.starts[search.best];
   result.fitted = model;
   for (size_t j = 0; j < P; ++j) {
     result.fitted.parameters[static_cast<size_t>(slots[j])] = won.final[j];

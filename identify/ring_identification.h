@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "identify/fit_report.h"
+#include "results/fit_report.h"
 #include "identify/ring_traces.h"
 #include "identify/trace_least_squares.h"
 #include "ring/ring_model.h"
@@ -49,7 +49,6 @@ struct RingIdentifyOptions : LeastSquaresOptions {
 struct RingIdentifyResult {
   FitReport report;                       // converged == true (else IdentifyRing throws)
   RingModel fitted;                       // the model file's model with the fitted values
-  std::vector<StartOutcome> starts;
   std::vector<RingTrace> fitted_traces;   // the fitted model at every row of each trace
 };
 

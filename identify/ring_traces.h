@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "identify/fit_report.h"
+#include "results/fit_report.h"
 #include "io/csv.h"
 #include "ring/ring_model.h"
 

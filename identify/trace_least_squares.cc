@@ -13,7 +13,7 @@
 
 #include "common/errors.h"
 #include "common/progress.h"
-#include "identify/fit_report.h"
+#include "results/fit_report.h"
 #include "identify/solver_options.h"
 
 namespace maglev::identify {

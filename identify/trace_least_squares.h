@@ -14,13 +14,13 @@ class LossFunction;
 class Problem;
 }  // namespace ceres
 
+#include "results/fit_report.h"
+
 namespace maglev {
 class Progress;
 }  // namespace maglev
 
 namespace maglev::identify {
-
-struct FitReport;
 
 // How a trace fit searches. RingIdentifyOptions and LcIdentifyOptions extend it.
 struct LeastSquaresOptions {
@@ -50,16 +50,6 @@ class RobustResidual {
 
  private:
   std::unique_ptr<ceres::LossFunction> loss_;
-};
-
-// One start of a multi-start fit.
-struct StartOutcome {
-  std::vector<double> start, final;  // physical values of the free parameters
-  double initial_cost = 0.0, final_cost = 0.0;
-  bool converged = false;
-  std::string termination = "FAILURE";
-  std::string message = "not run";
-  int iterations = 0;
 };
 
 // A free parameter's start and bounds, physical values (> 0; θ = log p).

@@ -15,7 +15,7 @@
 
 #include <Eigen/Core>
 
-#include "identify/fit_report.h"
+#include "results/fit_report.h"
 
 namespace ceres {
 class Problem;

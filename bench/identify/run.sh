@@ -9,7 +9,7 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${MAGLEV_BUILD_DIR:-$root/build}"
-maglev="${1:-$build/src/cli/maglev}"
+maglev="${1:-$build/cli/maglev}"
 [ -n "${1:-}" ] || bash "$root/scripts/build.sh" --target maglev
 traces="$root/datasets/thomson_ring/traces"
 out="$(mktemp -d)"

@@ -205,15 +205,15 @@ TEST(LcIdentification, MultiStartIsSeededAndEveryStartFindsTheOptimum) {
   o.seed = 11;
   const LcIdentifyResult a = IdentifyTunedLc(start, {LoadLcTrace(trace)}, o);
   const LcIdentifyResult b = IdentifyTunedLc(start, {LoadLcTrace(trace)}, o);
-  ASSERT_EQ(a.starts.size(), 3u);
-  EXPECT_NEAR(a.starts[0].start[0], 16.4, 1e-12 * 16.4);  // start 0: the model file (Table I)
+  ASSERT_EQ(a.report.starts.size(), 3u);
+  EXPECT_NEAR(a.report.starts[0].start[0], 16.4, 1e-12 * 16.4);  // start 0: the model file (Table I)
   for (size_t s = 0; s < 3; ++s) {
-    EXPECT_EQ(a.starts[s].start, b.starts[s].start) << s;
+    EXPECT_EQ(a.report.starts[s].start, b.report.starts[s].start) << s;
     if (s > 0) {
-      EXPECT_GT(std::fabs(a.starts[s].start[0] - 16.4), 1e-3) << s;
+      EXPECT_GT(std::fabs(a.report.starts[s].start[0] - 16.4), 1e-3) << s;
     }
-    ASSERT_TRUE(a.starts[s].converged) << a.starts[s].message;
-    EXPECT_NEAR(a.starts[s].final[0], a.starts[0].final[0], 1e-6 * 17.1) << s;
+    ASSERT_TRUE(a.report.starts[s].converged) << a.report.starts[s].message;
+    EXPECT_NEAR(a.report.starts[s].final[0], a.report.starts[0].final[0], 1e-6 * 17.1) << s;
   }
 }
 

@@ -175,15 +175,15 @@ TEST_F(RingIdentification, MultiStartIsSeededAndKeepsTheBestStart) {
   const RingModel start = StartModel({kR1, kL1, kBeta});
   const RingIdentifyResult a = IdentifyRing(start, traces, o);
   const RingIdentifyResult b = IdentifyRing(start, traces, o);
-  ASSERT_EQ(a.starts.size(), 3u);
+  ASSERT_EQ(a.report.starts.size(), 3u);
   for (size_t s = 0; s < 3; ++s) {
-    EXPECT_EQ(a.starts[s].start, b.starts[s].start) << s;
-    EXPECT_EQ(a.starts[s].final_cost, b.starts[s].final_cost) << s;
+    EXPECT_EQ(a.report.starts[s].start, b.report.starts[s].start) << s;
+    EXPECT_EQ(a.report.starts[s].final_cost, b.report.starts[s].final_cost) << s;
     if (s > 0) {
-      EXPECT_NE(a.starts[s].start[0], a.starts[0].start[0]);
+      EXPECT_NE(a.report.starts[s].start[0], a.report.starts[0].start[0]);
     }
   }
-  for (const StartOutcome& s : a.starts)
+  for (const StartOutcome& s : a.report.starts)
     if (s.converged) {
       EXPECT_LE(a.report.final_cost, s.final_cost);
     }

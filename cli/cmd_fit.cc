@@ -17,7 +17,6 @@ namespace maglev::cli {
 namespace {
 
 using identify::CurveData;
-using identify::FitReport;
 
 // Columns `xname`, `yname` of a CSV; every row must give both.
 CurveData ReadCurve(const std::string& path, const std::string& xname, const std::string& yname) {

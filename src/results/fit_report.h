@@ -1,4 +1,4 @@
-// The result of every fit in maglev::identify (curve fits and trace identification): fitted
+// The result of every fit (maglev::identify) (curve fits and trace identification): fitted
 // parameters with standard errors, the correlation matrix, statistics per channel, the
 // termination reason and identifiability warnings; written as the results JSON of design.md.
 #pragma once
@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json_fwd.hpp>
 
-namespace maglev::identify {
+namespace maglev {
 
 struct FitParameter {
   std::string name;  // the paper's symbol: "R1", "alpha1", "gamma", "L_inf", ...
@@ -51,6 +51,16 @@ struct DerivedQuantity {
 };
 
 
+// One start of a multi-start fit.
+struct StartOutcome {
+  std::vector<double> start, final;  // physical values of the free parameters
+  double initial_cost = 0.0, final_cost = 0.0;
+  bool converged = false;
+  std::string termination = "FAILURE";
+  std::string message = "not run";
+  int iterations = 0;
+};
+
 // Pessimistic defaults in the manner of ceres::Solver::Summary: a report that was never
 // filled in says so.
 struct FitReport {
@@ -71,6 +81,7 @@ struct FitReport {
   std::vector<DerivedQuantity> derived;
   std::vector<IdentifiabilityWarning> identifiability;
   std::vector<std::string> notes;  // e.g. estimated noise levels, ignored columns
+  std::vector<StartOutcome> starts;  // trace fits: every start of the multi-start search
 
   const FitParameter& Parameter(const std::string& name) const;  // std::out_of_range if absent
   const DerivedQuantity& Derived(const std::string& name) const;  // std::out_of_range if absent
@@ -83,4 +94,4 @@ struct FitReport {
 nlohmann::json ToJson(const FitReport& report);
 
 
-}  // namespace maglev::identify
+}  // namespace maglev

@@ -1,4 +1,4 @@
-#include "identify/fit_report.h"
+#include "results/fit_report.h"
 
 #include <cmath>
 #include <cstdint>
@@ -11,7 +11,7 @@
 #include "common/errors.h"
 #include "io/provenance.h"
 
-namespace maglev::identify {
+namespace maglev {
 namespace {
 
 nlohmann::json NumberOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nullptr; }
@@ -127,7 +127,18 @@ nlohmann::json ToJson(const FitReport& r) {
                         {"remedy", w.remedy}});
   j["identifiability"] = warnings;
   j["notes"] = r.notes;
+  if (!r.starts.empty()) {
+    json list = json::array();
+    for (const StartOutcome& s : r.starts)
+      list.push_back({{"start", s.start},
+                      {"final", s.final},
+                      {"initial_cost", s.initial_cost},
+                      {"final_cost", s.final_cost},
+                      {"termination", s.termination},
+                      {"iterations", s.iterations}});
+    j["starts"] = list;
+  }
   return j;
 }
 
-}  // namespace maglev::identify
+}  // namespace maglev

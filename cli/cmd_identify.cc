@@ -86,7 +86,7 @@ std::string CommandLine(const IdentifyCliOptions& o) {
 
 // A tuned_lc model (identify/lc_identification.h): traces with t, e, i and/or x.
 // Records the command and inputs of the run in its report and prints its summary.
-void RecordAndPrint(const IdentifyCliOptions& o, identify::FitReport& report) {
+void RecordAndPrint(const IdentifyCliOptions& o, FitReport& report) {
   report.command = CommandLine(o);
   report.inputs.push_back(o.model);
   report.inputs.insert(report.inputs.end(), o.traces.begin(), o.traces.end());
@@ -111,23 +111,12 @@ void SetShared(const IdentifyCliOptions& o, Options* io) {
 // Writes what was asked for: the results JSON (--json) with every start's outcome under
 // "starts", the fitted model file (--out-model, from `model_text`), and <trace stem>_fit.csv of
 // each trace's fitted model (--fitted-traces DIR; `columns[k]` for trace k, named `names`).
-void WriteOutputs(const IdentifyCliOptions& o, const identify::FitReport& report,
-                  const std::vector<identify::StartOutcome>& starts,
+void WriteOutputs(const IdentifyCliOptions& o, const FitReport& report,
                   const std::function<std::string()>& model_text,
                   const std::vector<std::string>& names,
                   const std::vector<std::vector<std::vector<double>>>& columns) {
   if (!o.json.empty()) {
-    nlohmann::json j = identify::ToJson(report);
-    nlohmann::json list = nlohmann::json::array();
-    for (const identify::StartOutcome& s : starts)
-      list.push_back({{"start", s.start},
-                      {"final", s.final},
-                      {"initial_cost", s.initial_cost},
-                      {"final_cost", s.final_cost},
-                      {"termination", s.termination},
-                      {"iterations", s.iterations}});
-    j["starts"] = list;
-    WriteFileAtomically(o.json, j.dump(2) + "\n");
+    WriteFileAtomically(o.json, ToJson(report).dump(2) + "\n");
     std::cout << "results written to " << o.json << "\n";
   }
   if (!o.out_model.empty()) {
@@ -161,7 +150,7 @@ void RunIdentifyTunedLc(const IdentifyCliOptions& o) {
   RecordAndPrint(o, r.report);
   std::vector<std::vector<std::vector<double>>> columns;
   for (const auto& f : r.fitted_traces) columns.push_back({f.t, f.e, f.i, f.x});
-  WriteOutputs(o, r.report, r.starts, [&] { return FormatTunedLcModel(r.fitted, {"fitted by " + r.report.command}); },
+  WriteOutputs(o, r.report, [&] { return FormatTunedLcModel(r.fitted, {"fitted by " + r.report.command}); },
                {"t", "e", "i", "x"}, columns);
 }
 
@@ -191,7 +180,7 @@ void RunIdentify(const IdentifyCliOptions& o) {
   RecordAndPrint(o, r.report);
   std::vector<std::vector<std::vector<double>>> columns;
   for (const RingTrace& f : r.fitted_traces) columns.push_back({f.t, f.v, f.i1, f.i2, f.z, f.zdot});
-  WriteOutputs(o, r.report, r.starts, [&] { return FormatRingModel(r.fitted, {"fitted by " + r.report.command}); },
+  WriteOutputs(o, r.report, [&] { return FormatRingModel(r.fitted, {"fitted by " + r.report.command}); },
                {"t", "v", "i1", "i2", "z", "zdot"}, columns);
 }
 
