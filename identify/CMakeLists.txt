@@ -1,11 +1,10 @@
-# maglev::identify — Ceres problems: curve fits and ODE-in-the-loop trace fits, uncertainty.
+# maglev::identify — Ceres problems: curve fits and the one trace-identification engine over
+# the rig interface (ODE in the loop), uncertainty.
 # Ceres autodiff lives only in this library's translation units.
 add_library(maglev_identify STATIC)
 add_library(maglev::identify ALIAS maglev_identify)
 target_include_directories(maglev_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(maglev_identify PUBLIC maglev::core PRIVATE maglev_warnings Ceres::ceres)
 target_sources(maglev_identify PRIVATE
-  uncertainty.cc curve_fits.cc
-  ring_traces.cc ring_sensitivity.cc ring_identification.cc measurement_noise.cc
-  lc_sensitivity.cc lc_identification.cc
-  signal_smoothing.cc parameter_bounds.cc trace_least_squares.cc missing_channels.cc)
+  uncertainty.cc curve_fits.cc measurement_noise.cc
+  trace_identification.cc parameter_bounds.cc trace_least_squares.cc missing_channels.cc)

@@ -17,7 +17,7 @@ Eigen::MatrixXd ToMatrix(const std::vector<double>& rows, size_t P) {
 
 }  // namespace
 
-MissingChannelCheck::MissingChannelCheck(size_t P, std::vector<RingChannelInfo> missing)
+MissingChannelCheck::MissingChannelCheck(size_t P, std::vector<UnmeasuredChannel> missing)
     : P_(P), missing_(std::move(missing)), candidate_(missing_.size()) {}
 
 void MissingChannelCheck::AddMeasured(size_t samples, double sigma,
@@ -62,7 +62,7 @@ std::string MissingChannelCheck::Remedy(const std::vector<std::string>& resolvin
     return "; or also measure " + channels +
            " (a simulated check at the optimum shows it would remove the rank deficiency)";
   }
-  for (const RingChannelInfo& c : missing_) channels += (channels.empty() ? "" : ", ") + std::string(c.name);
+  for (const UnmeasuredChannel& c : missing_) channels += (channels.empty() ? "" : ", ") + c.name;
   return missing_.empty() ? "" : "; or also measure " + channels;
 }
 

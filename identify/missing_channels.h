@@ -2,24 +2,28 @@
 // traces lack remove the null directions of the measured data? At the optimum, the weighted
 // Jacobian rows of the measured samples are compared, by their null directions
 // (uncertainty.h, NullDirections), with those rows plus the rows of one unmeasured channel as
-// if it were sampled with noise 1 % of its peak. Shared by the ring and the tuned-LC fits.
+// if it were sampled with noise 1 % of its peak.
 #pragma once
 
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "identify/ring_traces.h"
 
 namespace maglev::identify {
 
+// A measurable output of the rig that no trace measures.
+struct UnmeasuredChannel {
+  std::string name;
+  size_t output = 0;  // index into the rig's outputs
+};
+
 class MissingChannelCheck {
  public:
-  // P free parameters; `missing`: the model's channels that no trace measures
-  // (UnmeasuredChannels of ring_traces.h).
-  MissingChannelCheck(size_t P, std::vector<RingChannelInfo> missing);
+  // P free parameters; `missing`: the model's channels that no trace measures.
+  MissingChannelCheck(size_t P, std::vector<UnmeasuredChannel> missing);
 
-  const std::vector<RingChannelInfo>& missing() const { return missing_; }
+  const std::vector<UnmeasuredChannel>& missing() const { return missing_; }
   // Whether there is anything to check (a channel is missing); if not, the Add* calls do
   // nothing and the caller need not integrate sensitivities for them.
   bool Needed() const { return !missing_.empty(); }
@@ -40,7 +44,7 @@ class MissingChannelCheck {
 
  private:
   size_t P_;
-  std::vector<RingChannelInfo> missing_;
+  std::vector<UnmeasuredChannel> missing_;
   std::vector<double> measured_;               // row-major, P per row
   std::vector<std::vector<double>> candidate_;  // per missing channel
 };

@@ -52,13 +52,14 @@ struct StartRun {
 
 // `built`, if given, is the problem already built over theta_start's buffer (moving the vector
 // keeps that buffer); else the problem is built here.
-StartRun RunStart(const ProblemBuilder& build, std::vector<double> theta_start,
+StartRun RunStart(const ProblemBuilder& build, const std::vector<FitBox>& boxes,
+                  std::vector<double> theta_start,
                   std::unique_ptr<ceres::Problem> built, const LeastSquaresOptions& o,
                   int ceres_threads, const std::function<void(int, double)>& on_iteration) {
   StartRun run;
   run.theta = std::move(theta_start);
   StartOutcome& out = run.outcome;
-  for (double t : run.theta) out.start.push_back(std::exp(t));
+  for (size_t j = 0; j < boxes.size(); ++j) out.start.push_back(boxes[j].FromTheta(run.theta[j]));
   run.problem = built ? std::move(built) : build(run.theta.data());
   ceres::Solver::Options so =
       DenseLevenbergMarquardt(o.max_iterations, o.function_tolerance, o.parameter_tolerance,
@@ -73,7 +74,7 @@ StartRun RunStart(const ProblemBuilder& build, std::vector<double> theta_start,
   out.termination = TerminationName(summary.termination_type);
   out.message = summary.message;
   out.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  for (double t : run.theta) out.final.push_back(std::exp(t));
+  for (size_t j = 0; j < boxes.size(); ++j) out.final.push_back(boxes[j].FromTheta(run.theta[j]));
   return run;
 }
 
@@ -115,7 +116,7 @@ MultiStartResult::MultiStartResult() = default;
 MultiStartResult::MultiStartResult(MultiStartResult&&) noexcept = default;
 MultiStartResult::~MultiStartResult() = default;
 
-MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<LogBox>& boxes,
+MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<FitBox>& boxes,
                                  const LeastSquaresOptions& options, int threads_per_start,
                                  const std::string& start_failure, FitReport* report,
                                  Progress* progress) {
@@ -123,10 +124,13 @@ MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<
   std::mt19937_64 rng(options.seed);
   std::normal_distribution<double> normal(0.0, options.start_spread);
   for (size_t s = 0; s < starts.size(); ++s) {
-    for (const LogBox& box : boxes) {
-      double theta = std::log(box.start);
-      if (s > 0) theta += normal(rng);
-      starts[s].push_back(std::clamp(theta, std::log(box.lower), std::log(box.upper)));
+    for (const FitBox& box : boxes) {
+      double theta = box.ToTheta(box.start);
+      const double unit = box.coordinate == FitCoordinate::kLog
+                              ? 1.0
+                              : std::max(std::fabs(box.start), (box.upper - box.lower) / 100.0);
+      if (s > 0) theta += unit * normal(rng);
+      starts[s].push_back(std::clamp(theta, box.ToTheta(box.lower), box.ToTheta(box.upper)));
     }
   }
   // The model must run at the model file's values; a failure there is the user's to fix. Start 0
@@ -160,7 +164,7 @@ MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<
   auto work = [&] {
     for (size_t s = next++; s < starts.size(); s = next++) {
       try {
-        runs[s] = RunStart(build, std::move(starts[s]), s == 0 ? std::move(probe) : nullptr,
+        runs[s] = RunStart(build, boxes, std::move(starts[s]), s == 0 ? std::move(probe) : nullptr,
                            options, ceres_threads,
                            [&, s](int iteration, double cost) { show(s, iteration, cost); });
         result.starts[s] = runs[s].outcome;

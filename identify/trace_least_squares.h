@@ -1,8 +1,9 @@
-// The least-squares machinery shared by the jumping-ring and the tuned-LC trace fits: the
-// search options, the robust residual, and the seeded parallel multi-start of Ceres'
-// Levenberg–Marquardt over θ = log p within bounds (formulation in docs/identification.md).
+// The least-squares machinery of the trace-identification engine: the search options, the
+// robust residual, and the seeded parallel multi-start of Ceres' Levenberg–Marquardt over the
+// fit coordinates θ (log p or p) within bounds (formulation in docs/identification.md).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -15,6 +16,7 @@ class Problem;
 }  // namespace ceres
 
 #include "results/fit_report.h"
+#include "rig/rig.h"
 
 namespace maglev {
 class Progress;
@@ -22,7 +24,7 @@ class Progress;
 
 namespace maglev::identify {
 
-// How a trace fit searches. RingIdentifyOptions and LcIdentifyOptions extend it.
+// How a trace fit searches. TraceIdentifyOptions (trace_identification.h) extends it.
 struct LeastSquaresOptions {
   std::string loss = "none";  // none | huber | cauchy, on the weighted residuals
   double loss_scale = 3.0;    // where the robust loss departs from quadratic, in units of σ
@@ -52,9 +54,14 @@ class RobustResidual {
   std::unique_ptr<ceres::LossFunction> loss_;
 };
 
-// A free parameter's start and bounds, physical values (> 0; θ = log p).
-struct LogBox {
+// A free parameter's start and bounds, physical values, and its fit coordinate θ(p).
+struct FitBox {
   double start = 0.0, lower = 0.0, upper = 0.0;
+  FitCoordinate coordinate = FitCoordinate::kLog;  // kLog: p > 0
+  double ToTheta(double p) const { return coordinate == FitCoordinate::kLog ? std::log(p) : p; }
+  double FromTheta(double theta) const {
+    return coordinate == FitCoordinate::kLog ? std::exp(theta) : theta;
+  }
 };
 
 // Builds the problem over the parameter block θ, bounds included; called once per start.
@@ -70,14 +77,15 @@ struct MultiStartResult {
   ~MultiStartResult();
 };
 
-// Start 0 at the boxes' start values, starts 1… at seeded log-normal perturbations of them
-// (clamped to the bounds), `threads` at a time; a single start gives Ceres
+// Start 0 at the boxes' start values, starts 1… at seeded normal perturbations of θ (sd
+// start_spread; for a linear coordinate, start_spread × max(|start|, (upper − lower)/100)),
+// clamped to the bounds, `threads` at a time; a single start gives Ceres
 // `threads_per_start` threads. First checks that the problem evaluates at start 0, else
 // SolverError(start_failure). Fills report->converged, termination, message, iterations,
 // initial_cost (start 0), final_cost, and notes on the starts. SolverError listing every
 // start when none converges. `progress` (may be null) shows the starts done and the latest
 // iteration's cost.
-MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<LogBox>& boxes,
+MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<FitBox>& boxes,
                                  const LeastSquaresOptions& options, int threads_per_start,
                                  const std::string& start_failure, FitReport* report,
                                  Progress* progress = nullptr);

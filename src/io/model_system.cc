@@ -1,14 +1,19 @@
 #include "io/model_system.h"
 
 #include "io/toml_reader.h"
+#include "rig/registry.h"
 
 namespace maglev {
 
 std::string ReadModelSystem(const std::string& path) {
   TomlSection root = TomlSection::ParseFile(path);
   std::string system = root.String("system");
-  if (system != "thomson_ring" && system != "tuned_lc")
-    root.Fail("system", "must be \"thomson_ring\" or \"tuned_lc\" (got \"" + system + "\")");
+  std::string known;
+  for (const RigEntry& e : RegisteredRigs()) {
+    if (e.description.system == system) return system;
+    known += (known.empty() ? "\"" : "\" or \"") + e.description.system;
+  }
+  root.Fail("system", "must be " + known + "\" (got \"" + system + "\")");
   return system;
 }
 

@@ -5,8 +5,8 @@
 
 namespace maglev {
 
-// "thomson_ring" or "tuned_lc"; an InputError if the file cannot be read or the key is
-// missing or names another system.
+// A registered rig's system ("thomson_ring", "tuned_lc", rig/registry.h); an InputError if the
+// file cannot be read or the key is missing or names no registered rig.
 std::string ReadModelSystem(const std::string& path);
 
 }  // namespace maglev

@@ -8,21 +8,9 @@
 
 #include "ring/mutual_inductance.h"
 #include "ring/ring_parameters.h"
+#include "sim/waveform.h"
 
 namespace maglev {
-
-// A measured supply waveform v(t), linearly interpolated, or by a natural cubic spline once
-// FitCubicSpline() was called; defined on [t.front(), t.back()].
-struct Waveform {
-  std::vector<double> t, v;  // s, V
-  std::string source;        // file name, for messages
-  std::vector<double> curvature;  // spline d2v/dt2 at the samples, V/s^2; empty: linear
-  double Evaluate(double time) const;
-  // C2 interpolation with error O(h^4 v^(4)) instead of the linear O(h^2 v''): linear
-  // interpolation of a sampled sinusoid shrinks its mean amplitude by (omega h)^2/12
-  // (5e-4 for 60 Hz at 5 kHz), which biases identified impedances by as much.
-  void FitCubicSpline();
-};
 
 struct Supply {
   double V_rms = 0.0;  // V; V(t) = √2 V_rms cos(2π f t + phase)

@@ -1,1 +1,1 @@
-target_sources(maglev_core PRIVATE ode_integrator.cc)
+target_sources(maglev_core PRIVATE ode_integrator.cc waveform.cc)

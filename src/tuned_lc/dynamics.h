@@ -1,6 +1,6 @@
 // The one right-hand side of the tuned-LC suspension (docs/tuned_lc.md section 1), templated on
 // the scalar so that SimulateTunedLc (double) and the identification's forward sensitivities
-// (ceres::Jet, identify/lc_sensitivity.h) integrate the same physics. The supply voltage
+// (ceres::Jet, tuned_lc/lc_rig.cc) integrate the same physics. The supply voltage
 // u(t) = E(t) sin(wt) is an input: the simulation computes it from the controller, the
 // identification interpolates the measured one.
 #pragma once

@@ -7,8 +7,11 @@
 #include <vector>
 
 #include "identify/measurement_noise.h"
+#include "identify/trace_identification.h"
+#include "io/trace_reader.h"
 #include "io/csv.h"
 #include "ring/ring_model.h"
+#include "ring/ring_rig.h"
 #include "ring/ring_simulation.h"
 #include "test_support.h"
 
@@ -60,6 +63,19 @@ inline std::string WriteSyntheticTrace(const RingModel& truth, const TraceSpec& 
   const identify::MeasuredColumns c = identify::Measure(r.trace, mo);
   WriteCsv(path, c.names, c.columns);
   return path;
+}
+
+// The ring rig's trace reader, defaults and identification for a model built in code.
+inline TraceData LoadRingTrace(const std::string& path) {
+  return ReadTrace(path, RingRigEntry().description);
+}
+inline identify::TraceIdentifyOptions RingOptions() {
+  return identify::DefaultIdentifyOptions(RingRigEntry().description);
+}
+inline identify::TraceIdentifyResult IdentifyRing(const RingModel& model, std::vector<TraceData> traces,
+                                                  const identify::TraceIdentifyOptions& options) {
+  RingRig rig(model);
+  return identify::IdentifyTraces(rig, std::move(traces), options);
 }
 
 }  // namespace maglev::testing

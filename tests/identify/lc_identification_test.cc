@@ -9,11 +9,12 @@
 #include <random>
 
 #include "common/errors.h"
-#include "identify/lc_identification.h"
-#include "identify/lc_sensitivity.h"
+#include "identify/trace_identification.h"
+#include "io/trace_reader.h"
 #include "io/csv.h"
 #include "test_support.h"
 #include "tuned_lc/dynamics.h"
+#include "tuned_lc/lc_rig.h"
 #include "tuned_lc/simulation.h"
 #include "tuned_lc/static_state.h"
 
@@ -27,6 +28,7 @@ using testing::TempDir;
 
 const std::string kLcModel = SourcePath("datasets/tuned_lc/jin_higuchi1996.toml");
 const std::vector<int> kAllSlots = {kLcR, kLcC, kLcLinf, kLcK1, kLcK2, kLcMass, kLcKs};
+constexpr size_t kOutI = 1, kOutX = 2;  // the rig's outputs e, i, x
 
 // The constant-amplitude supply of the uncontrolled rig, E_e sin(wt).
 std::function<double(double)> Sinusoid(const TunedLcParameters& p) {
@@ -40,6 +42,35 @@ std::vector<double> Times(double duration, int n) {
   return t;
 }
 
+// The tuned-LC rig's trace reader, defaults and identification (gap offset: --gap-offset).
+TraceData LoadLcTrace(const std::string& path) { return ReadTrace(path, TunedLcRigEntry().description); }
+TraceIdentifyOptions LcOptions() { return DefaultIdentifyOptions(TunedLcRigEntry().description); }
+TraceIdentifyResult IdentifyTunedLc(const TunedLcModel& model, std::vector<TraceData> traces,
+                                    const TraceIdentifyOptions& o, double gap_offset = 1e-6) {
+  TunedLcRig rig(model);
+  rig.SetOption("gap-offset", {gap_offset});
+  return IdentifyTraces(rig, std::move(traces), o);
+}
+
+// The rig's forward model of `p` driven by `supply`, every slot free (kAllSlots order).
+OutputRun SimulateLc(const TunedLcParameters& p, const std::function<double(double)>& supply,
+                     double gap_offset, const std::vector<double>& times, double rtol,
+                     bool sensitivities = true) {
+  TunedLcModel model;
+  model.nominal = p;
+  TunedLcRig rig(model);
+  rig.SetOption("gap-offset", {gap_offset});
+  std::vector<TraceData> none;
+  std::vector<std::string> notes;
+  rig.Prepare(none, rtol, &notes);
+  FreeParameters free;
+  for (const ParameterSlot& s : rig.Parameters()) {
+    free.slots.push_back(s);
+    free.values.push_back(rig.Value(s.slot));
+  }
+  return rig.SimulateDriven(supply, free, times, sensitivities);
+}
+
 TEST(LcSensitivity, ForwardModelIsSimulateTunedLc) {
   // Same right-hand side (dynamics.h), same start: uncontrolled, the trajectories agree to the
   // integration error. The reference's is the larger: its fixed velocity tolerance
@@ -51,16 +82,13 @@ TEST(LcSensitivity, ForwardModelIsSimulateTunedLc) {
   so.duration = 0.1;
   so.samples_per_period = 4;
   const TunedLcTrace ref = SimulateTunedLc(model.nominal, std::nullopt, so);
-  OdeOptions ode;
-  ode.rtol = 1e-10;
-  const LcSensitivityResult s = SimulateLcSensitivities(model.nominal, kAllSlots, Sinusoid(model.nominal),
-                                                        so.initial_gap_offset, ref.t, ode);
+  const OutputRun s = SimulateLc(model.nominal, Sinusoid(model.nominal), so.initial_gap_offset, ref.t, 1e-10);
   double excursion = 0.0;
   for (double x : ref.x) excursion = std::max(excursion, std::fabs(x - model.nominal.x_e));
   ASSERT_GT(excursion, 1e-6);  // the unstable rig grows from its 1 um offset
   for (size_t k = 0; k < ref.t.size(); ++k) {
-    EXPECT_NEAR(s.outputs[2 * k + kLcOutI], ref.i[k], 1e-6) << ref.t[k];
-    EXPECT_NEAR(s.outputs[2 * k + kLcOutX], ref.x[k], 1e-5 * excursion) << ref.t[k];
+    EXPECT_NEAR(s.Value(k, kOutI), ref.i[k], 1e-6) << ref.t[k];
+    EXPECT_NEAR(s.Value(k, kOutX), ref.x[k], 1e-5 * excursion) << ref.t[k];
   }
 }
 
@@ -72,10 +100,9 @@ TEST(LcSensitivity, MatchesCentralDifferences) {
   const TunedLcModel model = LoadTunedLcModel(kLcModel);
   const TunedLcParameters& p = model.nominal;
   const std::vector<double> times = Times(0.08, 160);  // 32 carrier periods, 5 samples each
-  OdeOptions tight;
-  tight.rtol = 1e-11;
+  const double rtol = 1e-11;
   const double offset = 2e-6;
-  const LcSensitivityResult s = SimulateLcSensitivities(p, kAllSlots, Sinusoid(p), offset, times, tight);
+  const OutputRun s = SimulateLc(p, Sinusoid(p), offset, times, rtol);
   const size_t P = kAllSlots.size();
   const double h = 1e-4;
   const double scale[2] = {3.0, p.x_e};  // |i| <= 2.4 A; x ~ x_e
@@ -83,19 +110,19 @@ TEST(LcSensitivity, MatchesCentralDifferences) {
     TunedLcParameters plus = p, minus = p;
     TunedLcSlotValue(plus, kAllSlots[j]) *= std::exp(h);
     TunedLcSlotValue(minus, kAllSlots[j]) *= std::exp(-h);
-    const LcSensitivityResult a = SimulateLcSensitivities(plus, kAllSlots, Sinusoid(p), offset, times, tight, false);
-    const LcSensitivityResult b = SimulateLcSensitivities(minus, kAllSlots, Sinusoid(p), offset, times, tight, false);
+    const OutputRun a = SimulateLc(plus, Sinusoid(p), offset, times, rtol, false);
+    const OutputRun b = SimulateLc(minus, Sinusoid(p), offset, times, rtol, false);
     for (size_t c = 0; c < 2; ++c) {
       double peak = 0.0, worst = 0.0;
       for (size_t k = 0; k < times.size(); ++k) {
-        const double fd = (a.outputs[2 * k + c] - b.outputs[2 * k + c]) / (2.0 * h);
-        const double exact = s.sensitivities[(2 * k + c) * P + j];
+        const double fd = (a.Value(k, kOutI + c) - b.Value(k, kOutI + c)) / (2.0 * h);
+        const double exact = s.Sensitivity(k, kOutI + c)[j];
         peak = std::max(peak, std::fabs(fd));
         worst = std::max(worst, std::fabs(exact - fd));
       }
       // Every parameter moves both outputs (through the orbit and the spring preload).
       EXPECT_GT(peak, 0.0) << "slot " << kAllSlots[j] << " output " << c;
-      EXPECT_LE(worst, 1e-5 * peak + 20.0 * tight.rtol * scale[c] / h)
+      EXPECT_LE(worst, 1e-5 * peak + 20.0 * rtol * scale[c] / h)
           << "d output" << c << " / d log p(slot " << kAllSlots[j] << "): worst " << worst
           << ", column peak " << peak;
     }
@@ -131,12 +158,12 @@ TEST(LcIdentification, RecoversRCAndMassWithinFourSigma) {
   truth.nominal.m = 1.12;
   const double sigma_i = 0.01, sigma_x = 2e-8;  // A, m
   const std::string trace = WriteLcTrace(truth, sigma_i, sigma_x, dir.File("lc.csv"));
-  LcIdentifyOptions o;
+  TraceIdentifyOptions o = LcOptions();
+  const double gap = 2e-6;  // --gap-offset
   o.free = {"R", "C", "m"};
   o.noise = {{"i", sigma_i}, {"x", sigma_x}};
-  o.initial_gap_offset = 2e-6;
-  std::vector<LcTraceData> traces = {LoadLcTrace(trace)};
-  const LcIdentifyResult r = IdentifyTunedLc(start, std::move(traces), o);
+  std::vector<TraceData> traces = {LoadLcTrace(trace)};
+  const TraceIdentifyResult r = IdentifyTunedLc(start, std::move(traces), o, gap);
   const FitReport& rep = r.report;
   ASSERT_TRUE(rep.converged) << rep.Summary();
   // The noise levels are the true ones, so at the truth chi²/n ≈ 1; a fit that explains the
@@ -174,13 +201,13 @@ TEST(LcIdentification, CauchyLossRejectsOutliersThatBiasPlainLeastSquares) {
     if (glitch(rng)) v *= 1.3;
   const std::string spiked = dir.File("spiked.csv");  // without x, which would pin R by itself
   WriteCsv(spiked, {"t", "e", "i"}, {t.columns[*t.Find("t")], t.columns[*t.Find("e")], i});
-  LcIdentifyOptions o;
+  TraceIdentifyOptions o = LcOptions();
+  const double gap = 2e-6;  // --gap-offset
   o.free = {"R"};
   o.noise = {{"i", sigma_i}, {"x", sigma_x}};
-  o.initial_gap_offset = 2e-6;
-  const FitReport plain = IdentifyTunedLc(start, {LoadLcTrace(spiked)}, o).report;
+  const FitReport plain = IdentifyTunedLc(start, {LoadLcTrace(spiked)}, o, gap).report;
   o.loss = "cauchy";
-  const FitReport robust = IdentifyTunedLc(start, {LoadLcTrace(spiked)}, o).report;
+  const FitReport robust = IdentifyTunedLc(start, {LoadLcTrace(spiked)}, o, gap).report;
   const FitParameter& rp = plain.Parameter("R");
   const FitParameter& rr = robust.Parameter("R");
   ASSERT_TRUE(rp.std_error && rr.std_error);
@@ -197,14 +224,14 @@ TEST(LcIdentification, MultiStartIsSeededAndEveryStartFindsTheOptimum) {
   TunedLcModel truth = start;
   truth.nominal.R = 17.1;
   const std::string trace = WriteLcTrace(truth, 0.01, 2e-8, dir.File("lc.csv"));
-  LcIdentifyOptions o;
+  TraceIdentifyOptions o = LcOptions();
+  const double gap = 2e-6;  // --gap-offset
   o.free = {"R"};
   o.noise = {{"i", 0.01}, {"x", 2e-8}};
-  o.initial_gap_offset = 2e-6;
   o.starts = 3;
   o.seed = 11;
-  const LcIdentifyResult a = IdentifyTunedLc(start, {LoadLcTrace(trace)}, o);
-  const LcIdentifyResult b = IdentifyTunedLc(start, {LoadLcTrace(trace)}, o);
+  const TraceIdentifyResult a = IdentifyTunedLc(start, {LoadLcTrace(trace)}, o, gap);
+  const TraceIdentifyResult b = IdentifyTunedLc(start, {LoadLcTrace(trace)}, o, gap);
   ASSERT_EQ(a.report.starts.size(), 3u);
   EXPECT_NEAR(a.report.starts[0].start[0], 16.4, 1e-12 * 16.4);  // start 0: the model file (Table I)
   for (size_t s = 0; s < 3; ++s) {
@@ -227,14 +254,15 @@ TEST(LcIdentification, RobustSetsFollowTheFitWhereTheyDoNotOverride) {
   TunedLcModel truth = start;
   truth.nominal.R = 17.1;
   const std::string trace = WriteLcTrace(truth, 0.01, 2e-8, dir.File("lc.csv"));
-  LcIdentifyOptions o;
+  TraceIdentifyOptions o = LcOptions();
+  const double gap = 2e-6;  // --gap-offset
   o.free = {"R", "k1"};
   o.noise = {{"i", 0.01}, {"x", 2e-8}};
-  o.initial_gap_offset = 2e-6;
-  const LcIdentifyResult r = IdentifyTunedLc(start, {LoadLcTrace(trace)}, o);
-  ASSERT_EQ(r.fitted.robust_sets.size(), 1u);
-  const TunedLcParameters& set = r.fitted.robust_sets[0].parameters;
-  const TunedLcParameters& fit = r.fitted.nominal;
+  const TraceIdentifyResult r = IdentifyTunedLc(start, {LoadLcTrace(trace)}, o, gap);
+  const TunedLcModel fitted = TunedLcRig(start).Fitted(r.fitted);
+  ASSERT_EQ(fitted.robust_sets.size(), 1u);
+  const TunedLcParameters& set = fitted.robust_sets[0].parameters;
+  const TunedLcParameters& fit = fitted.nominal;
   EXPECT_NE(fit.R, start.nominal.R);
   EXPECT_EQ(set.R, fit.R);
   EXPECT_EQ(set.m, 1.2);
@@ -245,16 +273,17 @@ TEST(LcIdentification, RejectsRingParametersAndChannels) {
   TempDir dir;
   const TunedLcModel model = LoadTunedLcModel(kLcModel);
   const std::string trace = WriteLcTrace(model, 0.01, 2e-8, dir.File("lc.csv"));
-  LcIdentifyOptions o;
+  TraceIdentifyOptions o = LcOptions();
+  const double gap = 1e-6;
   o.free = {"alpha1"};
-  std::vector<LcTraceData> traces = {LoadLcTrace(trace)};
-  try {  // message text: ResolveFree in lc_identification.cc
-    IdentifyTunedLc(model, traces, o);
+  std::vector<TraceData> traces = {LoadLcTrace(trace)};
+  try {  // message text: ResolveFree in trace_identification.cc
+    IdentifyTunedLc(model, traces, o, gap);
     ADD_FAILURE() << "alpha1 accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("unknown parameter 'alpha1'"), std::string::npos) << e.what();
   }
-  // A ring trace's column in an LC trace (LoadLcTrace's message).
+  // A ring trace's column in an LC trace (ReadTrace's message).
   const std::string ring = dir.File("ring.csv", "t,e,i,z\n0,0,1,0\n");
   try {
     LoadLcTrace(ring);

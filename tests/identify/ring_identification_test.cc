@@ -1,7 +1,7 @@
 // Trace identification: recovery of known parameters from noisy synthetic transients (single
 // and joint fits), each within 4 reported standard errors; identifiability warnings that
 // fire for a real rank deficiency and not for a well-posed fit; bad input; non-convergence.
-#include "identify/ring_identification.h"
+#include "identify/trace_identification.h"
 
 #include <gtest/gtest.h>
 
@@ -14,6 +14,8 @@
 namespace maglev::identify {
 namespace {
 
+using testing::IdentifyRing;
+using testing::LoadRingTrace;
 using testing::PerturbedTruth;
 using testing::TempDir;
 using testing::TraceSpec;
@@ -58,10 +60,10 @@ TEST_F(RingIdentification, SingleTraceRecoversTheTruthWithin4Sigma) {
   // 170 V, 1 s, i1 and v at 5 kHz, z at 120 fps; five free parameters from Table 1.
   TraceSpec spec;
   spec.V_rms = 170.0;
-  const std::vector<RingTraceData> traces = {LoadRingTrace(Trace("a.csv", spec))};
-  RingIdentifyOptions o;
+  const std::vector<TraceData> traces = {LoadRingTrace(Trace("a.csv", spec))};
+  TraceIdentifyOptions o = testing::RingOptions();
   o.free = {"R1", "l1", "beta", "alpha1", "beta1"};
-  const RingIdentifyResult r = IdentifyRing(StartModel({kR1, kL1, kBeta, kMz0, kMz2}), traces, o);
+  const TraceIdentifyResult r = IdentifyRing(StartModel({kR1, kL1, kBeta, kMz0, kMz2}), traces, o);
   const RingModel truth = PerturbedTruth();
   ExpectWithin4Sigma(r.report, "R1", truth.parameters[kR1]);
   ExpectWithin4Sigma(r.report, "l1", truth.parameters[kL1]);
@@ -75,7 +77,7 @@ TEST_F(RingIdentification, SingleTraceRecoversTheTruthWithin4Sigma) {
     EXPECT_NEAR(c.sigma, c.channel == "i1" ? 0.05 : 0.001, c.channel == "i1" ? 0.004 : 0.0002) << c.channel;
     EXPECT_NEAR(c.chi2_per_sample, 1.0, 0.25) << c.channel;
   }
-  EXPECT_NEAR(r.fitted.parameters[kR1], r.report.Parameter("R1").value, 0.0);
+  EXPECT_NEAR(RingRig(PerturbedTruth()).With(r.fitted).parameters[kR1], r.report.Parameter("R1").value, 0.0);
 }
 
 TEST_F(RingIdentification, JointFitOfTwoTracesRecoversTheTruthWithin4Sigma) {
@@ -83,11 +85,11 @@ TEST_F(RingIdentification, JointFitOfTwoTracesRecoversTheTruthWithin4Sigma) {
   a.V_rms = 120.0;
   b.V_rms = 170.0;
   b.seed = 2;
-  const std::vector<RingTraceData> traces = {LoadRingTrace(Trace("a.csv", a)), LoadRingTrace(Trace("b.csv", b))};
-  RingIdentifyOptions o;
+  const std::vector<TraceData> traces = {LoadRingTrace(Trace("a.csv", a)), LoadRingTrace(Trace("b.csv", b))};
+  TraceIdentifyOptions o = testing::RingOptions();
   o.free = {"R1", "l1", "beta", "alpha1", "alpha2", "beta1", "beta2"};
   o.noise = {{"i1", 0.05}, {"z", 0.001}};  // given: not estimated
-  const RingIdentifyResult r =
+  const TraceIdentifyResult r =
       IdentifyRing(StartModel({kR1, kL1, kBeta, kMz0, kMz1, kMz2, kMz3}), traces, o);
   const RingModel truth = PerturbedTruth();
   ExpectWithin4Sigma(r.report, "R1", truth.parameters[kR1]);
@@ -109,10 +111,10 @@ TEST_F(RingIdentification, TransformerScalingIsReportedAsRankDeficient) {
   TraceSpec spec;
   spec.V_rms = 170.0;
   spec.duration = 0.5;
-  const std::vector<RingTraceData> traces = {LoadRingTrace(Trace("a.csv", spec))};
-  RingIdentifyOptions o;
+  const std::vector<TraceData> traces = {LoadRingTrace(Trace("a.csv", spec))};
+  TraceIdentifyOptions o = testing::RingOptions();
   o.free = {"R2", "l2", "alpha1", "alpha2"};
-  const RingIdentifyResult r = IdentifyRing(PerturbedTruth(), traces, o);
+  const TraceIdentifyResult r = IdentifyRing(PerturbedTruth(), traces, o);
   ASSERT_TRUE(HasWarning(r.report, "rank_deficient")) << Warnings(r.report);
   for (const IdentifiabilityWarning& w : r.report.identifiability) {
     if (w.kind != "rank_deficient") continue;
@@ -130,8 +132,8 @@ TEST_F(RingIdentification, TransformerScalingIsReportedAsRankDeficient) {
   // With i2 measured the same four are identifiable.
   spec.channels = {"v", "i1", "i2", "z"};
   spec.noise = "i1=0.05,i2=0.5,v=0.2,z=0.001";
-  const std::vector<RingTraceData> with_i2 = {LoadRingTrace(Trace("b.csv", spec))};
-  const RingIdentifyResult r2 = IdentifyRing(PerturbedTruth(), with_i2, o);
+  const std::vector<TraceData> with_i2 = {LoadRingTrace(Trace("b.csv", spec))};
+  const TraceIdentifyResult r2 = IdentifyRing(PerturbedTruth(), with_i2, o);
   EXPECT_FALSE(HasWarning(r2.report, "rank_deficient")) << Warnings(r2.report);
   for (const char* name : {"R2", "l2", "alpha1", "alpha2"})
     EXPECT_TRUE(r2.report.Parameter(name).std_error.has_value()) << name;
@@ -144,18 +146,18 @@ TEST_F(RingIdentification, HuberLossResistsOutliers) {
   spec.V_rms = 170.0;
   spec.duration = 0.5;
   const std::string path = Trace("a.csv", spec);
-  RingTraceData trace = LoadRingTrace(path);
+  TraceData trace = LoadRingTrace(path);
   for (MeasuredChannel& ch : trace.channels)
-    if (ch.info.name == std::string("i1"))
+    if (ch.name == "i1")
       for (size_t k = 0; k < ch.values.size(); k += 100) ch.values[k] += 3.0;
-  RingIdentifyOptions o;
+  TraceIdentifyOptions o = testing::RingOptions();
   o.free = {"R1", "l1"};
   o.noise = {{"i1", 0.05}, {"z", 0.001}};
   const RingModel start = StartModel({kR1, kL1});
-  const RingIdentifyResult plain = IdentifyRing(start, {trace}, o);
+  const TraceIdentifyResult plain = IdentifyRing(start, {trace}, o);
   o.loss = "huber";
   o.loss_scale = 3.0;
-  const RingIdentifyResult huber = IdentifyRing(start, {trace}, o);
+  const TraceIdentifyResult huber = IdentifyRing(start, {trace}, o);
   const double truth = PerturbedTruth().parameters[kR1];
   ExpectWithin4Sigma(huber.report, "R1", truth);
   ExpectWithin4Sigma(huber.report, "l1", PerturbedTruth().parameters[kL1]);
@@ -167,14 +169,14 @@ TEST_F(RingIdentification, MultiStartIsSeededAndKeepsTheBestStart) {
   TraceSpec spec;
   spec.V_rms = 170.0;
   spec.duration = 0.5;
-  const std::vector<RingTraceData> traces = {LoadRingTrace(Trace("a.csv", spec))};
-  RingIdentifyOptions o;
+  const std::vector<TraceData> traces = {LoadRingTrace(Trace("a.csv", spec))};
+  TraceIdentifyOptions o = testing::RingOptions();
   o.free = {"R1", "l1", "beta"};
   o.starts = 3;
   o.seed = 7;
   const RingModel start = StartModel({kR1, kL1, kBeta});
-  const RingIdentifyResult a = IdentifyRing(start, traces, o);
-  const RingIdentifyResult b = IdentifyRing(start, traces, o);
+  const TraceIdentifyResult a = IdentifyRing(start, traces, o);
+  const TraceIdentifyResult b = IdentifyRing(start, traces, o);
   ASSERT_EQ(a.report.starts.size(), 3u);
   for (size_t s = 0; s < 3; ++s) {
     EXPECT_EQ(a.report.starts[s].start, b.report.starts[s].start) << s;
@@ -192,8 +194,8 @@ TEST_F(RingIdentification, MultiStartIsSeededAndKeepsTheBestStart) {
 TEST_F(RingIdentification, NonConvergenceIsASolverErrorWithTheReason) {
   TraceSpec spec;
   spec.duration = 0.3;
-  const std::vector<RingTraceData> traces = {LoadRingTrace(Trace("a.csv", spec))};
-  RingIdentifyOptions o;
+  const std::vector<TraceData> traces = {LoadRingTrace(Trace("a.csv", spec))};
+  TraceIdentifyOptions o = testing::RingOptions();
   o.free = {"R1", "l1", "alpha1"};
   o.max_iterations = 1;
   try {
@@ -220,9 +222,9 @@ TEST_F(RingIdentification, BadInputIsAnInputErrorNamingTheCause) {
   TraceSpec spec;
   spec.duration = 0.2;
   const std::string path = Trace("a.csv", spec);
-  const std::vector<RingTraceData> traces = {LoadRingTrace(path)};
+  const std::vector<TraceData> traces = {LoadRingTrace(path)};
   const RingModel model = testing::Table1();
-  RingIdentifyOptions o;
+  TraceIdentifyOptions o = testing::RingOptions();
   o.free = {"R1", "gamma"};
   ExpectInputError([&] { IdentifyRing(model, traces, o); }, "unknown parameter 'gamma'");
   o.free = {"R1", "R1"};

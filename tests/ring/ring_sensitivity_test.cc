@@ -1,18 +1,18 @@
 // The identification's Jacobian: forward sensitivities ∂x(t_k)/∂log p_j against central
 // finite differences of whole simulations (in this test only), including a run with a
 // landing and a second lift-off, where the event jumps of the sensitivities matter.
-#include "identify/ring_sensitivity.h"
+#include "ring/ring_sensitivity.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "identify_test_support.h"
+#include "ring_test_models.h"
 #include "ring/ring_dynamics.h"
 #include "ring/ring_simulation.h"
 
-namespace maglev::identify {
+namespace maglev {
 namespace {
 
 const std::vector<int> kAllSlots = {kR1, kL1, kR2, kL2, kMass, kBeta, kMz0, kMz1, kMz2, kMz3};
@@ -68,7 +68,7 @@ void CheckAgainstFiniteDifferences(const RingModel& model, double duration, int 
 
 TEST(RingSensitivity, MatchesCentralDifferencesThroughLiftOff) {
   // 120 V: one lift-off at ~1 ms and a flight towards the equilibrium height.
-  RingModel model = testing::Table1();
+  RingModel model = testing::Table1Model();
   model.supply.V_rms = 120.0;
   const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, Times(0.3, 60), Tight(false));
   ASSERT_EQ(s.liftoffs, 1);
@@ -78,7 +78,7 @@ TEST(RingSensitivity, MatchesCentralDifferencesThroughLiftOff) {
 TEST(RingSensitivity, MatchesCentralDifferencesThroughLandingAndSecondLiftOff) {
   // 60 V: the ring hops, lands (inelastic: z = ż = 0, where the current sensitivities jump
   // because the motional EMF vanishes) and lifts off again.
-  RingModel model = testing::Table1();
+  RingModel model = testing::Table1Model();
   model.supply.V_rms = 60.0;
   const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, Times(1.0, 100), Tight(false));
   ASSERT_GE(s.landings, 1);
@@ -88,7 +88,7 @@ TEST(RingSensitivity, MatchesCentralDifferencesThroughLandingAndSecondLiftOff) {
 
 TEST(RingSensitivity, StatesMatchSimulateRing) {
   // The forward model is SimulateRing's: same events, same trajectory (1e-7 m, 1e-5 A).
-  RingModel model = testing::Table1();
+  RingModel model = testing::Table1Model();
   model.supply.V_rms = 60.0;
   RingSimulationOptions so;
   so.duration = 1.0;
@@ -106,4 +106,4 @@ TEST(RingSensitivity, StatesMatchSimulateRing) {
 }
 
 }  // namespace
-}  // namespace maglev::identify
+}  // namespace maglev

@@ -14,7 +14,7 @@
 #include "ring/ring_model.h"
 #include "sim/ode_integrator.h"
 
-namespace maglev::identify {
+namespace maglev {
 
 // Free parameters at most: R1, l1, R2, l2, m, beta and four M(z) parameters.
 constexpr int kMaxFreeRingParameters = 10;
@@ -22,6 +22,8 @@ constexpr int kMaxFreeRingParameters = 10;
 struct RingSensitivityOptions {
   OdeOptions ode;                 // Adams by default; sensitivities share the error test
   bool sensitivities = true;      // false: the state only (a plain forward solve)
+  // dp/dθ of each free parameter; empty: θ = log p for all (dp/dθ = p).
+  std::vector<double> free_scale;
 };
 
 struct RingSensitivityResult {
@@ -43,4 +45,4 @@ RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
                                                 const std::vector<double>& times,
                                                 const RingSensitivityOptions& options);
 
-}  // namespace maglev::identify
+}  // namespace maglev

@@ -1,4 +1,4 @@
-#include "identify/ring_sensitivity.h"
+#include "ring/ring_sensitivity.h"
 
 #include <ceres/jet.h>
 
@@ -9,7 +9,7 @@
 #include "ring/ring_dynamics.h"
 #include "ring/ring_events.h"
 
-namespace maglev::identify {
+namespace maglev {
 namespace {
 
 using Jet = ceres::Jet<double, kMaxFreeRingParameters>;
@@ -35,9 +35,14 @@ RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
   const double omega = model.omega();
   const Supply& supply = model.supply;
 
-  // Parameters as Jets: ∂p_slot/∂θ_j = p_slot for the free slot j (θ = log p).
+  // Parameters as Jets: ∂p_slot/∂θ_j = dp/dθ of the free slot j (p_slot for θ = log p).
+  if (!options.free_scale.empty() && options.free_scale.size() != P)
+    throw std::logic_error("SimulateRingSensitivities: one free_scale per free parameter");
   RingParameters<Jet> pj = CastParameters<Jet>(p);
-  for (size_t j = 0; j < P; ++j) pj[static_cast<size_t>(free_slots[j])].v[static_cast<int>(j)] = p[static_cast<size_t>(free_slots[j])];
+  for (size_t j = 0; j < P; ++j) {
+    const size_t slot = static_cast<size_t>(free_slots[j]);
+    pj[slot].v[static_cast<int>(j)] = options.free_scale.empty() ? p[slot] : options.free_scale[j];
+  }
   RingContact contact = RingContact::kResting;
 
   auto load_jets = [&](const double* X, Jet* xj) {
@@ -163,4 +168,4 @@ RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
   return result;
 }
 
-}  // namespace maglev::identify
+}  // namespace maglev

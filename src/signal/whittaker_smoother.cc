@@ -1,10 +1,10 @@
-#include "identify/signal_smoothing.h"
+#include "signal/whittaker_smoother.h"
 
 #include <array>
 #include <cmath>
 #include <stdexcept>
 
-namespace maglev::identify {
+namespace maglev {
 
 double WhittakerLambda(double cutoff, double rate) {
   const double x = std::pow(2.0 * std::sin(M_PI * cutoff / rate), 8);
@@ -48,4 +48,4 @@ std::vector<double> WhittakerSmooth(const std::vector<double>& y, double lambda)
   return s;
 }
 
-}  // namespace maglev::identify
+}  // namespace maglev

@@ -11,7 +11,7 @@
 
 #include <vector>
 
-namespace maglev::identify {
+namespace maglev {
 
 // λ for a half-power point at cutoff [Hz] when sampling at rate [Hz] (cutoff < rate / 2).
 double WhittakerLambda(double cutoff, double rate);
@@ -22,4 +22,4 @@ double WhittakerGain(double lambda, double f, double rate);
 // The smoothed samples (banded Cholesky, O(N)); y.size() >= 5.
 std::vector<double> WhittakerSmooth(const std::vector<double>& y, double lambda);
 
-}  // namespace maglev::identify
+}  // namespace maglev

@@ -1,0 +1,384 @@
+// The engine's Ceres problem: one residual block per trace, whose cost function runs the
+// rig's sensitivity-augmented simulation.
+#include "identify/trace_identification.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "common/errors.h"
+#include "identify/missing_channels.h"
+#include "identify/uncertainty.h"
+#include "signal/noise_estimate.h"
+
+namespace maglev::identify {
+namespace {
+
+// Output times of a trace — its first row (where the model starts), then every row where some
+// channel is sampled — and, per channel, the index of each of its samples among those times.
+struct TraceSchedule {
+  std::vector<double> times;
+  std::vector<std::vector<size_t>> index;  // index[c][k]
+  size_t residuals = 0;
+};
+
+TraceSchedule MakeSchedule(const TraceData& trace) {
+  std::set<size_t> rows;
+  for (const MeasuredChannel& ch : trace.channels) rows.insert(ch.rows.begin(), ch.rows.end());
+  TraceSchedule s;
+  std::vector<size_t> position(trace.t.size(), 0);
+  s.times.push_back(trace.t.front());
+  for (size_t r : rows) {
+    if (r != 0) s.times.push_back(trace.t[r]);
+    position[r] = s.times.size() - 1;
+  }
+  for (const MeasuredChannel& ch : trace.channels) {
+    std::vector<size_t> idx;
+    for (size_t r : ch.rows) idx.push_back(position[r]);
+    s.residuals += idx.size();
+    s.index.push_back(std::move(idx));
+  }
+  return s;
+}
+
+// The free parameters (slots and boxes) named by options.free.
+struct FreeSet {
+  std::vector<ParameterSlot> slots;
+  std::vector<FitBox> boxes;
+  FreeParameters At(const std::vector<double>& values) const { return {slots, values}; }
+  FreeParameters AtTheta(const double* theta) const {
+    std::vector<double> p(boxes.size());
+    for (size_t j = 0; j < p.size(); ++j) p[j] = boxes[j].FromTheta(theta[j]);
+    return {slots, p};
+  }
+};
+
+// One trace's residuals (y_c(t_k) − y_k)/σ_c, robustified, and their Jacobian from the
+// sensitivities. Every evaluation integrates the sensitivities and caches the result: Ceres
+// evaluates a trial point without the Jacobian and, once the step is accepted, asks for it
+// at the same point (as do Problem::Evaluate and ceres::Covariance at the optimum), so the
+// cache saves a whole forward solve per iteration at the price of a costlier rejected step.
+class TraceCost final : public ceres::CostFunction {
+ public:
+  TraceCost(const Rig& rig, const TraceData& trace, const FreeSet& free,
+            const RobustResidual& robust)
+      : rig_(rig), trace_(trace), free_(free), robust_(robust), schedule_(MakeSchedule(trace)) {
+    set_num_residuals(static_cast<int>(schedule_.residuals));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(free.slots.size()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const size_t P = free_.slots.size();
+    std::lock_guard<std::mutex> lock(cache_.mutex);
+    if (!cache_.valid || !std::equal(cache_.theta.begin(), cache_.theta.end(), parameters[0])) {
+      cache_.theta.assign(parameters[0], parameters[0] + P);
+      cache_.valid = Compute(parameters[0]);
+    }
+    if (!cache_.valid) return false;
+    std::copy(cache_.residuals.begin(), cache_.residuals.end(), residuals);
+    if (jacobians != nullptr && jacobians[0] != nullptr)
+      std::copy(cache_.jacobian.begin(), cache_.jacobian.end(), jacobians[0]);
+    return true;
+  }
+
+ private:
+  bool Compute(const double* theta) const {
+    const size_t P = free_.slots.size();
+    const FreeParameters p = free_.AtTheta(theta);
+    if (!rig_.CheckValues(p).empty()) return false;  // outside the physical region
+    OutputRun run;
+    try {
+      run = rig_.Simulate(trace_, p, schedule_.times, true);
+    } catch (const SolverError&) {
+      return false;  // Ceres shrinks the step
+    }
+    cache_.residuals.resize(schedule_.residuals);
+    cache_.jacobian.resize(schedule_.residuals * P);
+    size_t row = 0;
+    for (size_t c = 0; c < trace_.channels.size(); ++c) {
+      const MeasuredChannel& ch = trace_.channels[c];
+      for (size_t k = 0; k < ch.values.size(); ++k, ++row) {
+        const size_t at = schedule_.index[c][k];
+        double slope = 1.0;
+        cache_.residuals[row] = robust_.Apply((run.Value(at, ch.output) - ch.values[k]) / ch.sigma, &slope);
+        const double* s = run.Sensitivity(at, ch.output);
+        for (size_t j = 0; j < P; ++j) cache_.jacobian[row * P + j] = slope * s[j] / ch.sigma;
+      }
+    }
+    return true;
+  }
+
+  struct Cache {
+    std::mutex mutex;
+    bool valid = false;
+    std::vector<double> theta, residuals, jacobian;
+  };
+
+  const Rig& rig_;
+  const TraceData& trace_;
+  const FreeSet& free_;
+  const RobustResidual& robust_;
+  TraceSchedule schedule_;
+  mutable Cache cache_;
+};
+
+std::string Join(const std::vector<std::string>& names, const char* separator = ", ") {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : separator) + n;
+  return s;
+}
+
+FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o) {
+  const std::vector<ParameterSlot> all = rig.Parameters();
+  std::vector<std::string> names;
+  for (const ParameterSlot& s : all) names.push_back(s.name);
+  if (o.free.empty())
+    throw InputError("--free: name at least one parameter to fit (" + Join(names) + ")");
+  FreeSet out;
+  std::set<std::string> seen;
+  for (const std::string& name : o.free) {
+    const auto it = std::find_if(all.begin(), all.end(), [&](const ParameterSlot& s) { return s.name == name; });
+    if (it == all.end()) {
+      const std::string variant = rig.Variant();
+      throw InputError("--free: unknown parameter '" + name + "' for this " +
+                       rig.Description().system + " model" +
+                       (variant.empty() ? "" : " (" + variant + ")") + "; known: " + Join(names));
+    }
+    if (!seen.insert(name).second) throw InputError("--free: '" + name + "' is given twice");
+    const double start = rig.Value(it->slot);
+    const ParameterBox box = FreeParameterBox(name, start, it->coordinate, o.bounds, rig.ModelFile());
+    out.slots.push_back(*it);
+    out.boxes.push_back({start, box.lower, box.upper, it->coordinate});
+  }
+  RequireBoundsOnFreeParameters(o.bounds, seen);
+  return out;
+}
+
+// Sets ch.sigma to the user's --noise value for its channel, or else estimates it from the
+// data (EstimateNoise, floored at 1e-6 of the channel's rms for noise-free data) and returns a
+// note saying so, with `caveat` appended.
+std::optional<std::string> AssignChannelNoise(MeasuredChannel& ch,
+                                              const std::map<std::string, double>& given,
+                                              const std::string& file, const std::string& caveat) {
+  if (const auto it = given.find(ch.name); it != given.end()) {
+    ch.sigma = it->second;
+    ch.sigma_estimated = false;
+    return std::nullopt;
+  }
+  ch.sigma = EstimateNoise(ch.values);
+  ch.sigma_estimated = true;
+  double rms = 0.0;
+  for (double v : ch.values) rms += v * v;
+  rms = std::sqrt(rms / static_cast<double>(ch.values.size()));
+  std::ostringstream os;
+  os.precision(4);
+  os << file << ": noise of " << ch.name << " estimated from 4th differences as " << ch.sigma
+     << " " << ch.unit << caveat;
+  const double floor = 1e-6 * rms;
+  if (!(ch.sigma > floor)) {
+    ch.sigma = floor > 0.0 ? floor : 1e-12;
+    os << "; the data look noise-free, so sigma = 1e-6 rms = " << ch.sigma << " is used";
+  }
+  return os.str();
+}
+
+void AssignNoise(const Rig& rig, std::vector<TraceData>& traces, const TraceIdentifyOptions& o,
+                 std::vector<std::string>* notes) {
+  const RigDescription& d = rig.Description();
+  std::vector<std::string> channels;
+  for (const OutputInfo& out : d.outputs)
+    if (out.measurable) channels.push_back(out.name);
+  for (const auto& [name, sd] : o.noise) {
+    if (std::find(channels.begin(), channels.end(), name) == channels.end())
+      throw InputError("--noise: the " + d.system + " model has no channel '" + name +
+                       "' (its channels: " + Join(channels) + ")");
+    if (!(sd > 0.0)) throw InputError("--noise " + name + ": the standard deviation must be > 0");
+  }
+  for (TraceData& trace : traces)
+    for (MeasuredChannel& ch : trace.channels)
+      if (auto note = AssignChannelNoise(ch, o.noise, trace.file, rig.NoiseCaveat()))
+        notes->push_back(*note);
+}
+
+// Fit statistics of channel `ch` of trace `file`: predicted(k) is the model at its k-th sample.
+ChannelStatistics ChannelFitStatistics(const std::string& file, const MeasuredChannel& ch,
+                                       const std::function<double(size_t k)>& predicted) {
+  ChannelStatistics st;
+  st.source = file;
+  st.channel = ch.name;
+  st.unit = ch.unit;
+  st.samples = ch.values.size();
+  st.sigma = ch.sigma;
+  st.sigma_estimated = ch.sigma_estimated;
+  double sse = 0.0, sy = 0.0;
+  for (size_t k = 0; k < ch.values.size(); ++k) {
+    const double d = predicted(k) - ch.values[k];
+    sse += d * d;
+    sy += ch.values[k] * ch.values[k];
+  }
+  const auto n = static_cast<double>(st.samples);
+  st.rms_residual = std::sqrt(sse / n);
+  st.chi2_per_sample = sse / (ch.sigma * ch.sigma * n);
+  st.relative_l2 = sy > 0.0 ? std::sqrt(sse / sy) : NAN;
+  return st;
+}
+
+// The rig's measurable outputs that no trace measures, in output order.
+std::vector<UnmeasuredChannel> Unmeasured(const Rig& rig, const std::vector<TraceData>& traces) {
+  std::vector<UnmeasuredChannel> missing;
+  const std::vector<OutputInfo>& outputs = rig.Description().outputs;
+  for (size_t c = 0; c < outputs.size(); ++c) {
+    if (!outputs[c].measurable) continue;
+    bool measured = false;
+    for (const TraceData& trace : traces)
+      for (const MeasuredChannel& ch : trace.channels) measured |= ch.output == c;
+    if (!measured) missing.push_back({outputs[c].name, c});
+  }
+  return missing;
+}
+
+FittedTrace ToFittedTrace(const Rig& rig, const TraceData& trace, const OutputRun& run) {
+  FittedTrace f;
+  f.file = trace.file;
+  f.names.push_back("t");
+  f.columns.push_back(trace.t);
+  const std::vector<OutputInfo>& outputs = rig.Description().outputs;
+  for (size_t c = 0; c < outputs.size(); ++c) {
+    f.names.push_back(outputs[c].name);
+    std::vector<double>& column = f.columns.emplace_back(trace.t.size());
+    for (size_t r = 0; r < trace.t.size(); ++r) column[r] = run.Value(r, c);
+  }
+  return f;
+}
+
+}  // namespace
+
+std::string TraceIdentifyOptions::Validate() const {
+  if (std::string why = LeastSquaresOptions::Validate(); !why.empty()) return why;
+  if (!(rtol > 0.0 && rtol <= 1e-3)) return "rtol must be in (0, 1e-3]";
+  return "";
+}
+
+TraceIdentifyOptions DefaultIdentifyOptions(const RigDescription& rig) {
+  TraceIdentifyOptions o;
+  o.rtol = rig.rtol;
+  o.function_tolerance = rig.function_tolerance;
+  o.parameter_tolerance = rig.parameter_tolerance;
+  o.gradient_tolerance = rig.gradient_tolerance;
+  return o;
+}
+
+FittedTrace SimulateTrace(const Rig& rig, const TraceData& trace, const FreeParameters& p) {
+  return ToFittedTrace(rig, trace, rig.Simulate(trace, p, trace.t, false));
+}
+
+TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
+                                   const TraceIdentifyOptions& options, Progress* progress) {
+  const auto t_begin = std::chrono::steady_clock::now();
+  if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
+  if (traces.empty()) throw InputError("give at least one --trace");
+  const FreeSet free = ResolveFree(rig, options);
+  const size_t P = free.slots.size();
+  TraceIdentifyResult result;
+  FitReport& report = result.report;
+  for (const TraceData& trace : traces)
+    report.notes.insert(report.notes.end(), trace.notes.begin(), trace.notes.end());
+  AssignNoise(rig, traces, options, &report.notes);
+  size_t residuals = 0;
+  for (const TraceData& trace : traces)
+    for (const MeasuredChannel& ch : trace.channels) residuals += ch.values.size();
+  if (residuals <= P)
+    throw InputError("the traces hold " + std::to_string(residuals) + " samples, too few for " +
+                     std::to_string(P) + " free parameters");
+  rig.Prepare(traces, options.rtol, &report.notes);
+
+  const RobustResidual robust(options.loss, options.loss_scale);
+  auto build = [&](double* theta) {
+    auto problem = std::make_unique<ceres::Problem>();
+    for (const TraceData& trace : traces)
+      problem->AddResidualBlock(new TraceCost(rig, trace, free, robust), nullptr, theta);
+    for (size_t j = 0; j < P; ++j) {
+      const FitBox& box = free.boxes[j];
+      problem->SetParameterLowerBound(theta, static_cast<int>(j), box.ToTheta(box.lower));
+      problem->SetParameterUpperBound(theta, static_cast<int>(j), box.ToTheta(box.upper));
+    }
+    return problem;
+  };
+  std::vector<double> start;
+  for (const FitBox& box : free.boxes) start.push_back(box.start);
+  const std::string why_not = rig.CheckValues(free.At(start));
+  const int threads = std::min(options.threads, static_cast<int>(traces.size()));
+  MultiStartResult search = SolveFromStarts(
+      build, free.boxes, options, threads,
+      "the model cannot be simulated at its starting values (" + rig.ModelFile() + ")" +
+          (why_not.empty() ? "" : ": " + why_not),
+      &report, progress);
+  report.starts = search.starts;
+  result.fitted = free.At(report.starts[search.best].final);
+  const std::vector<double>& fitted = result.fitted.values;
+  for (size_t j = 0; j < P; ++j)
+    report.parameters.push_back({free.slots[j].name, free.slots[j].unit, fitted[j],
+                                 free.boxes[j].start, std::nullopt, false, true});
+  for (const ParameterSlot& s : rig.Parameters()) {
+    if (std::any_of(free.slots.begin(), free.slots.end(), [&](const ParameterSlot& f) { return f.slot == s.slot; }))
+      continue;
+    const double v = rig.Value(s.slot);
+    report.parameters.push_back({s.name, s.unit, v, v, std::nullopt, true, true});
+  }
+
+  // The fitted model at every row of every trace, with sensitivities for the unmeasured
+  // channels' identifiability check; per-channel statistics.
+  MissingChannelCheck check(P, Unmeasured(rig, traces));
+  std::vector<OutputRun> finals(traces.size());
+  {
+    std::atomic<size_t> next_trace{0};
+    auto simulate = [&] {
+      for (size_t k = next_trace++; k < traces.size(); k = next_trace++)
+        finals[k] = rig.Simulate(traces[k], result.fitted, traces[k].t, check.Needed());
+    };
+    std::vector<std::thread> helpers;
+    for (int w = 1; w < threads; ++w) helpers.emplace_back(simulate);
+    simulate();
+    for (std::thread& th : helpers) th.join();
+  }
+  for (size_t tk = 0; tk < traces.size(); ++tk) {
+    const TraceData& trace = traces[tk];
+    const OutputRun& run = finals[tk];
+    for (const MeasuredChannel& ch : trace.channels) {
+      report.channels.push_back(ChannelFitStatistics(
+          trace.file, ch, [&](size_t k) { return run.Value(ch.rows[k], ch.output); }));
+      check.AddMeasured(ch.values.size(), ch.sigma,
+                        [&](size_t k) { return run.Sensitivity(ch.rows[k], ch.output); });
+    }
+    for (size_t c = 0; c < check.missing().size(); ++c) {
+      const size_t output = check.missing()[c].output;
+      check.AddMissing(c, trace.t.size(), [&](size_t r) { return run.Value(r, output); },
+                       [&](size_t r) { return run.Sensitivity(r, output); });
+    }
+    result.fitted_traces.push_back(ToFittedTrace(rig, trace, run));
+  }
+
+  // Which unmeasured channel would resolve the null directions (a simulated check).
+  const UncertaintyOptions uopt;
+  const std::vector<std::string> resolving = check.Resolving(uopt.rank_tolerance);
+  const RemedyFn remedy = [&](const std::vector<int>& involved) {
+    return FixAtMeasuredValue(report, involved) + check.Remedy(resolving) +
+           rig.ExtraRemedy(traces.size());
+  };
+  std::vector<bool> log_coordinate;
+  for (const ParameterSlot& s : free.slots) log_coordinate.push_back(s.coordinate == FitCoordinate::kLog);
+  ComputeUncertainty(search.problem.get(), search.theta.data(), log_coordinate, remedy, uopt, &report);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
+  return result;
+}
+
+}  // namespace maglev::identify

@@ -1,0 +1,64 @@
+// The trace-identification engine, one for every rig (rig/rig.h): a joint weighted
+// least-squares fit of all traces with the rig's model in the loop, exact gradients from the
+// rig's forward sensitivities (formulation in docs/identification.md):
+//   minimise ½ Σ_traces Σ_channels Σ_samples ρ(((y_c(t_k; θ) − y_k) / σ_c)²)
+// over the fit coordinates θ (log p or p) of the free parameters, within bounds, from the
+// model file's values (and optionally from seeded perturbations of them, in parallel). Then
+// the uncertainty, the identifiability analysis with the simulated missing-channel check, the
+// per-channel statistics and the fitted model at every row of each trace.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "identify/parameter_bounds.h"
+#include "identify/trace_least_squares.h"
+#include "results/fit_report.h"
+#include "rig/rig.h"
+
+namespace maglev {
+class Progress;
+}  // namespace maglev
+
+namespace maglev::identify {
+
+struct TraceIdentifyOptions : LeastSquaresOptions {
+  std::vector<std::string> free;  // names of Rig::Parameters()
+  BoundsMap bounds;               // on the physical values; default FreeParameterBox
+  // Noise standard deviation per channel (in its unit); absent: estimated per trace.
+  std::map<std::string, double> noise;
+  // CVODES relative tolerance of states and sensitivities (each rig sets its absolute ones).
+  double rtol = 1e-6;
+  std::string Validate() const;  // reason, or "" if usable
+};
+
+// The rig's defaults (RigDescription: rtol and the stopping tolerances).
+TraceIdentifyOptions DefaultIdentifyOptions(const RigDescription& rig);
+
+// The model at every row of a trace: columns t and the rig's outputs.
+struct FittedTrace {
+  std::string file;  // the trace it follows
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+};
+
+struct TraceIdentifyResult {
+  FitReport report;       // converged == true (else IdentifyTraces throws); report.starts
+  FreeParameters fitted;  // the free parameters at the optimum (Rig::FormatModel writes them)
+  std::vector<FittedTrace> fitted_traces;
+};
+
+// Validates the options against the rig and traces (InputError: unknown or repeated names in
+// free, bounds or noise; a start outside its bounds; too few residuals; what Rig::Prepare
+// rejects), prepares the traces, fits, and returns the best converged start with its
+// uncertainty. SolverError if the model cannot be simulated at its start or no start
+// converges, with each start's reason. `progress` (may be null) shows the search.
+TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
+                                   const TraceIdentifyOptions& options,
+                                   Progress* progress = nullptr);
+
+// The rig's outputs at every row of `trace` with `p` (a trace prepared by Rig::Prepare).
+FittedTrace SimulateTrace(const Rig& rig, const TraceData& trace, const FreeParameters& p);
+
+}  // namespace maglev::identify

@@ -1,0 +1,112 @@
+// The rig interface: what a rig (the jumping ring, the tuned-LC suspension, a test rig) tells
+// the generic machinery — the trace reader, the trace-identification engine (identify/) and
+// the command line. A rig describes its parameters, its measured input, its outputs and its
+// options, and simulates an experiment with the forward sensitivities of its outputs; the
+// engine never names a rig. How to add one: docs/architecture.md.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rig/trace.h"
+
+namespace maglev {
+
+// How a free parameter is searched: θ = log p (p > 0, relative steps) or θ = p.
+enum class FitCoordinate { kLog, kLinear };
+
+// A fittable parameter of a rig's model.
+struct ParameterSlot {
+  int slot = 0;       // the rig's own index of the parameter
+  std::string name;   // as in the model file and --free: "R1", "L_inf", ...
+  std::string unit;   // SI
+  FitCoordinate coordinate = FitCoordinate::kLog;
+};
+
+// dp/dθ of a parameter with value p in its fit coordinate.
+inline double ParameterScale(FitCoordinate c, double p) { return c == FitCoordinate::kLog ? p : 1.0; }
+
+// The free parameters at one point of a fit: which, and their physical values.
+struct FreeParameters {
+  std::vector<ParameterSlot> slots;
+  std::vector<double> values;
+};
+
+// A column of the rig's simulated trace (after t), in CSV order.
+struct OutputInfo {
+  std::string name, unit;
+  bool measurable = true;  // a channel a trace can measure and a fit can use (not the input)
+};
+
+// A rig-specific option of `maglev identify` (--gap-offset, --V-rms-per-trace, ...).
+struct RigOptionInfo {
+  std::string name;  // the option without its dashes
+  std::string unit;
+  std::string help;
+  bool per_trace = false;  // one value per trace (else exactly one value)
+  double lower = -1e300, upper = 1e300;  // the accepted range of each value
+};
+
+// What is known of a rig without a model file: for --help, the trace reader and the registry.
+struct RigDescription {
+  std::string system;           // the model file's `system`: "thomson_ring"
+  std::string input;            // the measured input column that drives the model: "v"
+  bool input_required = false;  // a trace without it is an error
+  std::vector<OutputInfo> outputs;
+  std::vector<RigOptionInfo> options;
+  std::string parameters_help;  // the names --free accepts, for --help
+  // Defaults of the fit: CVODES rtol and Ceres' stopping tolerances (trace_least_squares.h).
+  double rtol = 1e-6;
+  double function_tolerance = 1e-6, parameter_tolerance = 1e-8, gradient_tolerance = 1e-10;
+};
+
+// Simulated outputs at the requested times, and ∂output/∂θ_j of the free parameters in
+// their fit coordinates.
+struct OutputRun {
+  size_t num_outputs = 0, num_free = 0;
+  std::vector<double> values;         // output c at time k: values[num_outputs k + c]
+  std::vector<double> sensitivities;  // ∂ of that by θ_j: [(num_outputs k + c) num_free + j]
+  double Value(size_t k, size_t c) const { return values[num_outputs * k + c]; }
+  const double* Sensitivity(size_t k, size_t c) const {
+    return &sensitivities[(num_outputs * k + c) * num_free];
+  }
+};
+
+// A rig with its model loaded. Const methods are called from several threads at once.
+class Rig {
+ public:
+  virtual ~Rig() = default;
+  virtual const RigDescription& Description() const = 0;
+  virtual const std::string& ModelFile() const = 0;
+  // The parameters this model can fit (they may depend on the model's variant) and their
+  // values in the model file.
+  virtual std::vector<ParameterSlot> Parameters() const = 0;
+  virtual double Value(int slot) const = 0;
+  // The model's variant where it changes the parameters ("M(z) exponential"), or "".
+  virtual std::string Variant() const { return ""; }
+
+  // Sets an option of Description().options (one value, or one per trace). InputError for
+  // a value out of range.
+  virtual void SetOption(const std::string& name, const std::vector<double>& values) = 0;
+  // Checks and prepares the traces before a fit (e.g. smooths a measured supply, sets the
+  // tolerances from a run at the model's values), appending notes. InputError naming the
+  // trace for one the rig cannot use; SolverError if the model cannot be simulated.
+  virtual void Prepare(std::vector<TraceData>& traces, double rtol,
+                       std::vector<std::string>* notes) = 0;
+  // "" if the model with `p` is physical (the fit rejects a step otherwise), else why.
+  virtual std::string CheckValues(const FreeParameters& p) const = 0;
+  // The trace's experiment with `p`: every output at `times` (non-decreasing, from the trace's
+  // first row), with the sensitivities if asked. SolverError if the integration fails.
+  virtual OutputRun Simulate(const TraceData& trace, const FreeParameters& p,
+                             const std::vector<double>& times, bool sensitivities) const = 0;
+  // The model file with `p` (--out-model); `header` lines become comments.
+  virtual std::string FormatModel(const FreeParameters& p,
+                                  const std::vector<std::string>& header) const = 0;
+
+  // Advice beyond "fix one of them" and "also measure X" for undetermined parameters.
+  virtual std::string ExtraRemedy(size_t /*traces*/) const { return ""; }
+  // Appended to the note on a channel's noise estimated from the data.
+  virtual std::string NoiseCaveat() const { return ""; }
+};
+
+}  // namespace maglev

@@ -1,0 +1,205 @@
+#include "ring/ring_rig.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "common/errors.h"
+#include "ring/ring_dynamics.h"
+#include "ring/ring_sensitivity.h"
+#include "signal/noise_estimate.h"
+#include "signal/whittaker_smoother.h"
+
+namespace maglev {
+namespace {
+
+enum RingOutput { kOutV, kOutI1, kOutI2, kOutZ, kOutZdot, kNumOutputs };
+
+const RigDescription& Describe() {
+  static const RigDescription d = [] {
+    RigDescription r;
+    r.system = "thomson_ring";
+    r.input = "v";
+    r.outputs = {{"v", "V", false}, {"i1", "A", true}, {"i2", "A", true}, {"z", "m", true},
+                 {"zdot", "m/s", false}};
+    r.options = {
+        {"V-rms-per-trace", "V",
+         "supply V_rms of each trace, V, for traces without a v column (one per --trace)", true,
+         1e-300, 1e300},
+        {"v-smoothing", "",
+         "cutoff of the zero-phase smoother of the measured v, as a multiple of the supply\n"
+         "frequency (0: drive the model with the raw samples; default 10)", false, 0.0, 1e4}};
+    r.parameters_help =
+        "R1,l1,R2,l2,m,beta and alpha1,alpha2,beta1,\nbeta2 (exponential M) or gamma,delta "
+        "(semi_empirical M)";
+    r.rtol = 1e-6;
+    return r;
+  }();
+  return d;
+}
+
+// Smooths the trace's measured v (whittaker_smoother.h) and says what was done.
+std::string SmoothSupply(TraceData& trace, double supply_f, double harmonic) {
+  const std::vector<double>& t = trace.input->t;
+  const size_t n = t.size();
+  const double dt = (t.back() - t.front()) / static_cast<double>(n - 1);
+  bool uniform = n >= 5;
+  for (size_t k = 1; k < n && uniform; ++k) uniform = std::fabs(t[k] - t[k - 1] - dt) < 0.01 * dt;
+  const double rate = 1.0 / dt, cutoff = harmonic * supply_f;
+  std::ostringstream os;
+  os.precision(3);
+  if (!uniform || !(cutoff < 0.45 * rate)) {
+    os << trace.file << ": v drives the model unsmoothed ("
+       << (uniform ? "the cutoff is too close to the Nyquist frequency" : "v is not uniformly sampled")
+       << ")";
+    return os.str();
+  }
+  auto w = std::make_shared<Waveform>(*trace.input);
+  const double lambda = WhittakerLambda(cutoff, rate);
+  w->v = WhittakerSmooth(w->v, lambda);
+  w->FitCubicSpline();
+  os << trace.file << ": v (noise ~" << EstimateNoise(trace.input->v) << " V from 4th differences) "
+     << "smoothed zero-phase with cutoff " << cutoff << " Hz; gain error at " << supply_f
+     << " Hz " << 1.0 - WhittakerGain(lambda, supply_f, rate) << ", at " << 3 * supply_f
+     << " Hz " << 1.0 - WhittakerGain(lambda, 3 * supply_f, rate);
+  trace.input = w;
+  return os.str();
+}
+
+}  // namespace
+
+RigEntry RingRigEntry() {
+  return {Describe(), [](const std::string& path) -> std::unique_ptr<Rig> {
+            return std::make_unique<RingRig>(LoadRingModel(path));
+          }};
+}
+
+RingRig::RingRig(RingModel model) : model_(std::move(model)) {}
+
+const RigDescription& RingRig::Description() const { return Describe(); }
+
+std::vector<ParameterSlot> RingRig::Parameters() const {
+  std::vector<ParameterSlot> out;
+  for (const ParameterInfo& i : RingParameterInfo(model_.mutual_inductance.kind))
+    out.push_back({i.slot, i.name, i.unit, FitCoordinate::kLog});
+  return out;
+}
+
+double RingRig::Value(int slot) const { return model_.parameters[static_cast<size_t>(slot)]; }
+
+std::string RingRig::Variant() const {
+  return std::string("M(z) ") + MzKindName(model_.mutual_inductance.kind);
+}
+
+void RingRig::SetOption(const std::string& name, const std::vector<double>& values) {
+  if (name == "V-rms-per-trace") {
+    for (double v : values)
+      if (!(v > 0.0) || !std::isfinite(v)) throw InputError("--V-rms-per-trace: every V_rms must be > 0");
+    V_rms_per_trace_ = values;
+  } else if (name == "v-smoothing" && values.size() == 1) {
+    v_smoothing_ = values[0];
+  } else {
+    throw std::logic_error("RingRig::SetOption: " + name);
+  }
+}
+
+void RingRig::Prepare(std::vector<TraceData>& traces, double rtol, std::vector<std::string>* notes) {
+  if (!V_rms_per_trace_.empty() && V_rms_per_trace_.size() != traces.size())
+    throw InputError("--V-rms-per-trace: give one value per --trace (" +
+                     std::to_string(traces.size()) + ")");
+  for (size_t k = 0; k < traces.size(); ++k) {
+    TraceData& trace = traces[k];
+    if (!V_rms_per_trace_.empty()) {
+      if (trace.input) notes->push_back(trace.file + ": driven by its measured v; --V-rms-per-trace ignored");
+      else trace.settings["V_rms"] = V_rms_per_trace_[k];
+    }
+    if (!trace.input && !trace.settings.count("V_rms"))
+      throw InputError(trace.file + ": the trace has no supply column 'v'; give its V_rms "
+                       "(--V-rms-per-trace)");
+  }
+  if (v_smoothing_ > 0.0)
+    for (TraceData& trace : traces)
+      if (trace.input) notes->push_back(SmoothSupply(trace, model_.supply.f, v_smoothing_));
+
+  // Absolute tolerances: rtol × each state's peak in a forward run at the model's values.
+  rtol_ = rtol;
+  double peak[kRingStates] = {0.0, 0.0, 0.0, 0.0};
+  RingSensitivityOptions forward;
+  forward.ode.rtol = rtol;
+  forward.ode.atol = {rtol * 1e-3};
+  forward.sensitivities = false;
+  for (const TraceData& trace : traces) {
+    RingSensitivityResult sim;
+    try {
+      sim = SimulateRingSensitivities(ForTrace(trace, {}), {}, trace.t, forward);
+    } catch (const SolverError& e) {
+      throw SolverError("the model cannot be simulated at its starting values (" + model_.file +
+                        ") for " + trace.file + ": " + e.what());
+    }
+    for (size_t k = 0; k < sim.states.size(); ++k)
+      peak[k % kRingStates] = std::max(peak[k % kRingStates], std::fabs(sim.states[k]));
+  }
+  const double floors[kRingStates] = {1e-3, 1e-3, 1e-4, 1e-3};  // A, A, m, m/s
+  atol_.clear();
+  for (int i = 0; i < kRingStates; ++i) atol_.push_back(rtol * std::max(peak[i], floors[i]));
+}
+
+RingModel RingRig::With(const FreeParameters& p) const {
+  RingModel m = model_;
+  for (size_t j = 0; j < p.slots.size(); ++j)
+    m.parameters[static_cast<size_t>(p.slots[j].slot)] = p.values[j];
+  return m;
+}
+
+RingModel RingRig::ForTrace(const TraceData& trace, const FreeParameters& p) const {
+  RingModel m = With(p);
+  m.supply.measured = trace.input;
+  if (!trace.input) m.supply.V_rms = trace.settings.at("V_rms");
+  return m;
+}
+
+std::string RingRig::CheckValues(const FreeParameters& p) const { return CheckRingModel(With(p)); }
+
+OutputRun RingRig::Simulate(const TraceData& trace, const FreeParameters& p,
+                            const std::vector<double>& times, bool sensitivities) const {
+  if (atol_.empty()) throw std::logic_error("RingRig::Simulate before Prepare");
+  const RingModel model = ForTrace(trace, p);
+  std::vector<int> slots;
+  RingSensitivityOptions options;
+  options.ode.rtol = rtol_;
+  options.ode.atol = atol_;
+  options.sensitivities = sensitivities;
+  for (size_t j = 0; j < p.slots.size(); ++j) {
+    slots.push_back(p.slots[j].slot);
+    options.free_scale.push_back(ParameterScale(p.slots[j].coordinate, p.values[j]));
+  }
+  const RingSensitivityResult sim = SimulateRingSensitivities(model, slots, times, options);
+  const size_t P = sensitivities ? slots.size() : 0;
+  OutputRun run;
+  run.num_outputs = kNumOutputs;
+  run.num_free = P;
+  run.values.resize(times.size() * kNumOutputs);
+  run.sensitivities.assign(times.size() * kNumOutputs * P, 0.0);  // v does not depend on θ
+  const int state_of[kNumOutputs] = {-1, kI1, kI2, kZ, kZdot};
+  for (size_t k = 0; k < times.size(); ++k) {
+    run.values[kNumOutputs * k + kOutV] = model.supply.Voltage(times[k]);
+    for (size_t c = kOutI1; c < kNumOutputs; ++c) {
+      const size_t state = kRingStates * k + static_cast<size_t>(state_of[c]);
+      run.values[kNumOutputs * k + c] = sim.states[state];
+      std::copy_n(sim.sensitivities.begin() + static_cast<std::ptrdiff_t>(state * P), P,
+                  run.sensitivities.begin() + static_cast<std::ptrdiff_t>((kNumOutputs * k + c) * P));
+    }
+  }
+  return run;
+}
+
+std::string RingRig::FormatModel(const FreeParameters& p,
+                                 const std::vector<std::string>& header) const {
+  return FormatRingModel(With(p), header);
+}
+
+std::string RingRig::ExtraRemedy(size_t traces) const {
+  return traces < 2 ? "; or add a trace at another supply voltage" : "";
+}
+
+}  // namespace maglev

@@ -1,0 +1,36 @@
+#include "sim/waveform.h"
+
+#include <algorithm>
+
+namespace maglev {
+
+double Waveform::Evaluate(double time) const {
+  auto it = std::upper_bound(t.begin(), t.end(), time);
+  if (it == t.begin()) return v.front();
+  if (it == t.end()) return v.back();
+  const size_t i = static_cast<size_t>(it - t.begin());
+  const double h = t[i] - t[i - 1];
+  const double s = (time - t[i - 1]) / h;
+  if (curvature.empty()) return v[i - 1] + s * (v[i] - v[i - 1]);
+  const double a = 1.0 - s;
+  return a * v[i - 1] + s * v[i] +
+         ((a * a * a - a) * curvature[i - 1] + (s * s * s - s) * curvature[i]) * h * h / 6.0;
+}
+
+void Waveform::FitCubicSpline() {
+  // Natural spline: tridiagonal system for the second derivatives (Thomas algorithm).
+  const size_t n = t.size();
+  curvature.assign(n, 0.0);
+  if (n < 3) return;
+  std::vector<double> c(n, 0.0), d(n, 0.0);
+  for (size_t k = 1; k + 1 < n; ++k) {
+    const double h0 = t[k] - t[k - 1], h1 = t[k + 1] - t[k];
+    const double rhs = 6.0 * ((v[k + 1] - v[k]) / h1 - (v[k] - v[k - 1]) / h0);
+    const double diag = 2.0 * (h0 + h1) - h0 * c[k - 1];
+    c[k] = h1 / diag;
+    d[k] = (rhs - h0 * d[k - 1]) / diag;
+  }
+  for (size_t k = n - 2; k >= 1; --k) curvature[k] = d[k] - c[k] * curvature[k + 1];
+}
+
+}  // namespace maglev
