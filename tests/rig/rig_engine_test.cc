@@ -1,0 +1,188 @@
+// The identification engine on a rig it was not written for: the RL spring–mass test rig of
+// rl_spring_rig.cc, registered with one line and used only through the rig interface and the
+// registry — simulate, identify with uncertainty, fitted traces, and a model file written
+// back. Also the engine's forward sensitivities of that rig against central differences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "common/errors.h"
+#include "identify/trace_identification.h"
+#include "io/csv.h"
+#include "io/trace_reader.h"
+#include "rig/registry.h"
+#include "test_support.h"
+
+namespace maglev::identify {
+namespace {
+
+using testing::TempDir;
+
+const char kTruth[] = R"(system = "rl_spring"
+[parameters]
+R = 2.0
+L0 = 0.01
+x0 = 0.02
+m = 0.05
+k = 500.0
+c = 0.5
+y_offset = 1e-3
+)";
+// The start: every free parameter a few per cent off, the sensor offset unknown (0); the mass
+// is weighed (fixed at the truth).
+const char kStart[] = R"(system = "rl_spring"
+[parameters]
+R = 2.1
+L0 = 0.0105
+x0 = 0.019
+m = 0.05
+k = 480.0
+c = 0.55
+y_offset = 0.0
+)";
+
+// The input: a 2 V step with a 1.2 V, 7 Hz sine on top (peak force 0.6 N, x up to 1.3 mm), sampled at 2 kHz for 1 s.
+TraceData InputOnly() {
+  TraceData trace;
+  trace.file = "input";
+  auto u = std::make_shared<Waveform>();
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = k / 2000.0;
+    trace.t.push_back(t);
+    u->t.push_back(t);
+    u->v.push_back(2.0 + 1.2 * std::sin(2.0 * M_PI * 7.0 * t));
+  }
+  u->FitCubicSpline();
+  trace.input = u;
+  return trace;
+}
+
+// The truth simulated by the engine (SimulateTrace), with seeded noise on i and y.
+std::string WriteNoisyTrace(const std::string& model, double sigma_i, double sigma_y,
+                            const std::string& path) {
+  std::unique_ptr<Rig> truth = LoadRig(model);
+  std::vector<TraceData> input = {InputOnly()};
+  std::vector<std::string> notes;
+  truth->Prepare(input, 1e-10, &notes);
+  const FittedTrace sim = SimulateTrace(*truth, input[0], {});
+  EXPECT_EQ(sim.names, (std::vector<std::string>{"t", "u", "i", "y"}));
+  std::vector<std::vector<double>> columns = sim.columns;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> ni(0.0, sigma_i), ny(0.0, sigma_y);
+  for (double& v : columns[2]) v += ni(rng);
+  for (double& v : columns[3]) v += ny(rng);
+  WriteCsv(path, sim.names, columns);
+  return path;
+}
+
+TEST(RigEngine, TheTestRigIsRegisteredBesideTheBuiltInOnes) {
+  std::vector<std::string> systems;
+  for (const RigEntry& e : RegisteredRigs()) systems.push_back(e.description.system);
+  EXPECT_EQ(systems, (std::vector<std::string>{"thomson_ring", "tuned_lc", "rl_spring"}));
+}
+
+TEST(RigEngine, IdentifiesTheTestRigWithinFourSigmaAndWritesItsTraces) {
+  TempDir dir;
+  const double sigma_i = 2e-3, sigma_y = 2e-6;  // A, m
+  const std::string csv = WriteNoisyTrace(dir.File("truth.toml", kTruth), sigma_i, sigma_y, dir.File("trace.csv"));
+  std::unique_ptr<Rig> rig = LoadRig(dir.File("start.toml", kStart));
+  std::vector<TraceData> traces = {ReadTrace(csv, rig->Description())};
+  TraceIdentifyOptions o = DefaultIdentifyOptions(rig->Description());
+  o.free = {"R", "L0", "x0", "k", "c", "y_offset"};
+  o.bounds = {{"y_offset", {-0.01, 0.01}}};  // a linear parameter starting at 0 needs a range
+  o.noise = {{"i", sigma_i}, {"y", sigma_y}};
+  const TraceIdentifyResult r = IdentifyTraces(*rig, std::move(traces), o);
+  const FitReport& rep = r.report;
+  ASSERT_TRUE(rep.converged) << rep.Summary();
+  // The truth (kTruth) within 4 reported standard errors, each a real constraint (< 2 % of
+  // the value; 5e-5 m for the offset) since the start is 4-10 % off.
+  const std::pair<const char*, double> truth[] = {{"R", 2.0},   {"L0", 0.01}, {"x0", 0.02},
+                                                   {"k", 500.0}, {"c", 0.5},   {"y_offset", 1e-3}};
+  for (const auto& [name, value] : truth) {
+    const FitParameter& p = rep.Parameter(name);
+    ASSERT_TRUE(p.std_error.has_value()) << name << "\n" << rep.Summary();
+    EXPECT_LT(std::fabs(p.value - value), 4.0 * *p.std_error) << name << "\n" << rep.Summary();
+    EXPECT_LT(*p.std_error, name == std::string("y_offset") ? 5e-5 : 0.02 * value) << name;
+  }
+  EXPECT_TRUE(rep.Parameter("m").fixed);
+  // The noise is the given one, so chi²/n at the optimum is 1 within a few 1/sqrt(2001).
+  for (const ChannelStatistics& c : rep.channels) EXPECT_NEAR(c.chi2_per_sample, 1.0, 0.15) << c.channel;
+  // The fitted trace: every row, the rig's columns, and the fitted y is the data within noise.
+  ASSERT_EQ(r.fitted_traces.size(), 1u);
+  const FittedTrace& f = r.fitted_traces[0];
+  EXPECT_EQ(f.names, (std::vector<std::string>{"t", "u", "i", "y"}));
+  const CsvTable data = ReadCsv(csv);
+  ASSERT_EQ(f.columns[3].size(), data.rows());
+  double sse = 0.0;
+  for (size_t k = 0; k < data.rows(); ++k) sse += std::pow(f.columns[3][k] - data.columns[3][k], 2);
+  EXPECT_NEAR(std::sqrt(sse / static_cast<double>(data.rows())), rep.channels[1].rms_residual, 1e-12);
+  // The model file written back loads to the fitted values.
+  const std::string fitted = dir.File("fitted.toml", rig->FormatModel(r.fitted, {"fitted"}));
+  std::unique_ptr<Rig> again = LoadRig(fitted);
+  EXPECT_EQ(again->Value(0), rep.Parameter("R").value);
+}
+
+TEST(RigEngine, SensitivitiesOfTheTestRigMatchCentralDifferences) {
+  // Central differences in θ (log p; p for y_offset) with h = 1e-5 of each coordinate's
+  // scale: truncation O(h²) plus integration noise rtol |y| / h; tolerance 1e-5 of each
+  // column's peak on top of the integration term.
+  TempDir dir;
+  std::unique_ptr<Rig> rig = LoadRig(dir.File("truth.toml", kTruth));
+  std::vector<TraceData> input = {InputOnly()};
+  std::vector<std::string> notes;
+  const double rtol = 1e-11;
+  rig->Prepare(input, rtol, &notes);
+  FreeParameters p;
+  for (const ParameterSlot& s : rig->Parameters()) {
+    p.slots.push_back(s);
+    p.values.push_back(rig->Value(s.slot));
+  }
+  std::vector<double> times;
+  for (int k = 0; k <= 100; ++k) times.push_back(0.5 * k / 100.0);
+  const OutputRun exact = rig->Simulate(input[0], p, times, true);
+  const double h = 1e-5;
+  for (size_t j = 0; j < p.slots.size(); ++j) {
+    FreeParameters plus = p, minus = p;
+    const bool log = p.slots[j].coordinate == FitCoordinate::kLog;
+    plus.values[j] = log ? p.values[j] * std::exp(h) : p.values[j] + h;
+    minus.values[j] = log ? p.values[j] * std::exp(-h) : p.values[j] - h;
+    const OutputRun a = rig->Simulate(input[0], plus, times, false);
+    const OutputRun b = rig->Simulate(input[0], minus, times, false);
+    for (size_t c = 1; c < 3; ++c) {
+      double peak = 0.0, worst = 0.0, scale = 0.0;
+      for (size_t k = 0; k < times.size(); ++k) {
+        const double fd = (a.Value(k, c) - b.Value(k, c)) / (2.0 * h);
+        peak = std::max(peak, std::fabs(fd));
+        scale = std::max(scale, std::fabs(exact.Value(k, c)));
+        worst = std::max(worst, std::fabs(exact.Sensitivity(k, c)[j] - fd));
+      }
+      EXPECT_LE(worst, 1e-5 * peak + 20.0 * rtol * scale / h)
+          << p.slots[j].name << " output " << c << ": worst " << worst << ", peak " << peak;
+    }
+  }
+}
+
+TEST(RigEngine, BadInputNamesTheCause) {
+  TempDir dir;
+  std::unique_ptr<Rig> rig = LoadRig(dir.File("start.toml", kStart));
+  const std::string csv = WriteNoisyTrace(dir.File("truth.toml", kTruth), 2e-3, 2e-6, dir.File("trace.csv"));
+  TraceIdentifyOptions o = DefaultIdentifyOptions(rig->Description());
+  o.free = {"y_offset"};  // starts at 0, linear, no --bounds
+  try {
+    IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, o);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("give the range of y_offset"), std::string::npos) << e.what();
+  }
+  // A model file naming no registered rig lists the registered ones.
+  try {
+    LoadRig(dir.File("bad.toml", "system = \"maglev_ball\"\n"));
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("\"rl_spring\""), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace maglev::identify
