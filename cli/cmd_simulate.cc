@@ -13,6 +13,7 @@
 #include "identify/measurement_noise.h"
 #include "io/csv.h"
 #include "io/model_system.h"
+#include "io/trace_reader.h"
 #include "ring/ring_model.h"
 #include "ring/ring_simulation.h"
 #include "tuned_lc/model.h"
@@ -119,7 +120,7 @@ void RunSimulate(const SimulateOptions& o) {
   if (o.V_rms) model.supply.V_rms = *o.V_rms;
   if (!o.supply_trace.empty()) {
     if (o.V_rms) throw InputError("--V-rms and --supply-trace exclude each other");
-    model.supply.measured = LoadSupplyWaveform(o.supply_trace);
+    model.supply.measured = ReadInputWaveform(o.supply_trace, "v");
   }
   RingSimulationOptions sim;
   sim.duration = o.duration.value_or(2.5);

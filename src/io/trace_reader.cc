@@ -51,7 +51,28 @@ std::vector<MeasuredChannel> ReadChannels(const CsvTable& table, const RigDescri
   return channels;
 }
 
+// The rows of column `c` where it is given, against column `tc`.
+std::shared_ptr<Waveform> InputSamples(const CsvTable& table, size_t tc, size_t c) {
+  auto w = std::make_shared<Waveform>();
+  w->source = table.file;
+  for (size_t r = 0; r < table.rows(); ++r) {
+    if (!table.present[c][r]) continue;
+    w->t.push_back(table.columns[tc][r]);
+    w->v.push_back(table.columns[c][r]);
+  }
+  if (w->t.size() < 2)
+    throw InputError(table.file + ": column '" + table.names[c] + "' has fewer than 2 samples");
+  return w;
+}
+
 }  // namespace
+
+std::shared_ptr<Waveform> ReadInputWaveform(const std::string& path, const std::string& column) {
+  const CsvTable table = ReadCsv(path);
+  const size_t tc = table.Require("t"), c = table.Require(column);
+  table.RequireStrictlyIncreasing(tc);
+  return InputSamples(table, tc, c);
+}
 
 TraceData ReadTrace(const std::string& path, const RigDescription& rig) {
   const CsvTable table = ReadCsv(path);
@@ -86,15 +107,7 @@ TraceData ReadTrace(const std::string& path, const RigDescription& rig) {
                        " identification is driven by its measured input " + rig.input);
     return out;
   }
-  auto w = std::make_shared<Waveform>();
-  w->source = path;
-  for (size_t r = 0; r < table.rows(); ++r) {
-    if (!table.present[*ic][r]) continue;
-    w->t.push_back(out.t[r]);
-    w->v.push_back(table.columns[*ic][r]);
-  }
-  if (w->t.size() < 2)
-    throw InputError(path + ": column '" + rig.input + "' has fewer than 2 samples");
+  std::shared_ptr<Waveform> w = InputSamples(table, tc, *ic);
   w->FitCubicSpline();
   const double t0 = w->t.front(), t1 = w->t.back();
   for (const MeasuredChannel& ch : out.channels)

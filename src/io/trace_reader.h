@@ -3,6 +3,7 @@
 // not sampled), split into the input waveform and the measured channels.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "rig/rig.h"
@@ -20,5 +21,10 @@ constexpr size_t kMinChannelSamples = 20;
 // requires one. Other columns are ignored with a note. The input is a natural cubic spline
 // (sim/waveform.h: linear interpolation would bias the fitted impedances).
 TraceData ReadTrace(const std::string& path, const RigDescription& rig);
+
+// The samples of one input column (`maglev simulate --supply-trace`), linearly interpolated:
+// the rows where it is given. InputError as ReadTrace for t, a missing column or fewer than 2
+// samples.
+std::shared_ptr<Waveform> ReadInputWaveform(const std::string& path, const std::string& column);
 
 }  // namespace maglev

@@ -125,21 +125,6 @@ RingModel LoadRingModel(const std::string& path) {
   return model;
 }
 
-std::shared_ptr<const Waveform> LoadSupplyWaveform(const std::string& trace_path) {
-  const CsvTable table = ReadCsv(trace_path);
-  const size_t tc = table.Require("t"), vc = table.Require("v");
-  table.RequireStrictlyIncreasing(tc);
-  auto w = std::make_shared<Waveform>();
-  w->source = trace_path;
-  for (size_t r = 0; r < table.rows(); ++r) {
-    if (!table.present[vc][r]) continue;
-    w->t.push_back(table.columns[tc][r]);
-    w->v.push_back(table.columns[vc][r]);
-  }
-  if (w->t.size() < 2) throw InputError(trace_path + ": column 'v' needs at least 2 samples");
-  return w;
-}
-
 std::string CheckRingModel(const RingModel& model) {
   const RingParameters<double>& p = model.parameters;
   std::ostringstream os;

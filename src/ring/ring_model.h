@@ -34,10 +34,6 @@ struct RingModel {
 // missing keys, wrong types and non-physical values are InputErrors naming file and key.
 RingModel LoadRingModel(const std::string& path);
 
-// A measured supply waveform from a trace CSV's `t` and `v` columns (rows without `v` are
-// skipped; `t` strictly increasing; at least 2 samples).
-std::shared_ptr<const Waveform> LoadSupplyWaveform(const std::string& trace_path);
-
 // Checks physical consistency: R, l, m > 0, β >= 0, M-model parameters > 0, and
 // l1·l2 > M(z)² over the model's range (the inductance matrix must be positive definite).
 // Returns the reason, or "" if the model is usable.
