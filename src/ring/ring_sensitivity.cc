@@ -8,6 +8,7 @@
 #include "common/errors.h"
 #include "ring/ring_dynamics.h"
 #include "ring/ring_events.h"
+#include "sim/augmented_state.h"
 
 namespace maglev {
 namespace {
@@ -15,8 +16,7 @@ namespace {
 using Jet = ceres::Jet<double, kMaxFreeRingParameters>;
 using StateJet = ceres::Jet<double, kRingStates>;
 
-// Index of S_ij = ∂x_i/∂θ_j in the augmented state (x, S column by column).
-constexpr size_t SensIndex(size_t i, size_t j) { return kRingStates + i + kRingStates * j; }
+constexpr size_t SensIndex(size_t i, size_t j) { return SensitivityIndex(kRingStates, i, j); }
 
 }  // namespace
 
@@ -45,13 +45,6 @@ RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
   }
   RingContact contact = RingContact::kResting;
 
-  auto load_jets = [&](const double* X, Jet* xj) {
-    for (size_t i = 0; i < kRingStates; ++i) {
-      xj[i] = Jet(X[i]);
-      for (size_t j = 0; j < P; ++j) xj[i].v[static_cast<int>(j)] = X[SensIndex(i, j)];
-    }
-  };
-
   OdeIntegrator::Problem problem;
   problem.num_states = n;
   problem.rhs = [&](double t, const double* X, double* Xdot) {
@@ -61,12 +54,9 @@ RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
       return;
     }
     Jet xj[kRingStates], fj[kRingStates];
-    load_jets(X, xj);
+    LoadAugmented(X, kRingStates, P, xj);
     RingRhs<Jet>(mz, pj, omega, contact, Jet(v), xj, fj);
-    for (size_t i = 0; i < kRingStates; ++i) {
-      Xdot[i] = fj[i].a;
-      for (size_t j = 0; j < P; ++j) Xdot[SensIndex(i, j)] = fj[i].v[static_cast<int>(j)];
-    }
+    StoreAugmented(fj, kRingStates, P, Xdot);
   };
   // For BDF: the state Jacobian in every diagonal block (the sensitivity equations' own
   // Newton matrix; the coupling ∂(J S)/∂x is left out, which only slows Newton's convergence).

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "rig/rig.h"
+#include "sim/augmented_state.h"
 #include "sim/ode_integrator.h"
 
 namespace maglev {
@@ -50,21 +51,12 @@ OutputRun IntegrateWithSensitivities(const System& system, const SensitivityRequ
   if (times.empty()) throw std::logic_error("no output times");
   const bool with_sens = request.sensitivities && P > 0;
   const size_t n = with_sens ? S * (1 + P) : S;
-  auto sens_index = [](size_t i, size_t j) { return S + i + S * j; };  // S_ij in (x, S by column)
 
   const auto at = system.At(request.parameters);
   std::vector<Jet> pj(request.parameters.begin(), request.parameters.end());
   for (size_t j = 0; j < P; ++j)
     pj[static_cast<size_t>(request.free_slots[j])].v[static_cast<int>(j)] = request.free_scale[j];
   const auto at_jet = system.At(pj);
-
-  auto load = [&](const double* X, Jet* xj) {
-    for (size_t i = 0; i < S; ++i) {
-      xj[i] = Jet(X[i]);
-      if (with_sens)
-        for (size_t j = 0; j < P; ++j) xj[i].v[static_cast<int>(j)] = X[sens_index(i, j)];
-    }
-  };
 
   OdeIntegrator::Problem problem;
   problem.num_states = n;
@@ -75,12 +67,9 @@ OutputRun IntegrateWithSensitivities(const System& system, const SensitivityRequ
       return;
     }
     Jet xj[S], fj[S];
-    load(X, xj);
+    LoadAugmented(X, S, P, xj);
     at_jet.Rhs(t, Jet(u), xj, fj);
-    for (size_t i = 0; i < S; ++i) {
-      Xdot[i] = fj[i].a;
-      for (size_t j = 0; j < P; ++j) Xdot[sens_index(i, j)] = fj[i].v[static_cast<int>(j)];
-    }
+    StoreAugmented(fj, S, P, Xdot);
   };
   OdeOptions ode = request.ode;
   if (ode.atol.size() != S) throw std::logic_error("IntegrateWithSensitivities: one atol per state");
@@ -93,11 +82,7 @@ OutputRun IntegrateWithSensitivities(const System& system, const SensitivityRequ
   {
     Jet xj[S];
     at_jet.Initial(t0, xj);
-    for (size_t i = 0; i < S; ++i) {
-      X[i] = xj[i].a;
-      if (with_sens)
-        for (size_t j = 0; j < P; ++j) X[sens_index(i, j)] = xj[i].v[static_cast<int>(j)];
-    }
+    StoreAugmented(xj, S, with_sens ? P : 0, X.data());
   }
   integrator.Reset(t0, X.data());
 
@@ -117,7 +102,7 @@ OutputRun IntegrateWithSensitivities(const System& system, const SensitivityRequ
       continue;
     }
     Jet xj[S], yj[Y];
-    load(X.data(), xj);
+    LoadAugmented(X.data(), S, P, xj);
     at_jet.Outputs(t, Jet(u), xj, yj);
     for (size_t c = 0; c < Y; ++c) {
       run.values.push_back(yj[c].a);
