@@ -21,3 +21,6 @@ add_subdirectory(inductance)
 add_subdirectory(identify)
 add_subdirectory(rig)
 add_subdirectory(reports)
+
+# The folders' one-way dependency chain (docs/architecture.md).
+add_test(NAME Architecture.IncludesRunOneWay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture_test.sh)
