@@ -156,14 +156,17 @@ void RunIdentify(const IdentifyCliOptions& o) {
 
 void RegisterIdentify(CLI::App& app) {
   auto o = std::make_shared<IdentifyCliOptions>();
-  std::string systems, columns, parameters;
+  std::string systems, columns, parameters, fitted;
   for (const RigEntry& e : RegisteredRigs()) {
     const RigDescription& d = e.description;
     systems += (systems.empty() ? "" : ", ") + d.system;
     columns += "\n  " + d.system + ": " + d.input + " (drives the model)";
-    for (const OutputInfo& out : d.outputs)
+    fitted += "\n  " + d.system + ": t";
+    for (const OutputInfo& out : d.outputs) {
       if (out.measurable) columns += ", " + out.name;
-    parameters += (parameters.empty() ? "" : ";\n") + d.parameters_help;
+      fitted += "," + out.name;
+    }
+    parameters += "\n  " + d.system + ": " + d.parameters_help;
   }
   CLI::App* cmd = app.add_subcommand(
       "identify",
@@ -180,7 +183,7 @@ void RegisterIdentify(CLI::App& app) {
                   "trace CSV: t, the rig's input and any of its channels (fitted); empty cells\n"
                   "= not sampled. Repeat for a joint fit. Columns:" + columns)
       ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--free", o->free, "comma-separated parameters to fit: " + parameters)->required();
+  cmd->add_option("--free", o->free, "comma-separated parameters to fit:" + parameters)->required();
   cmd->add_option("--bounds", o->bounds, "bounds name=lower:upper,... (default start/100 to start*100)");
   cmd->add_option("--noise", o->noise,
                   "noise sd per channel, e.g. i1=0.05,z=0.001 (A, m); unlisted channels are\n"
@@ -206,7 +209,8 @@ void RegisterIdentify(CLI::App& app) {
   for (const RigEntry& e : RegisteredRigs()) {
     for (const RigOptionInfo& info : e.description.options) {
       if (o->rig_options.count(info.name)) continue;  // an option two rigs share
-      CLI::Option* opt = cmd->add_option("--" + info.name, o->rig_options[info.name], info.help)
+      CLI::Option* opt = cmd->add_option("--" + info.name, o->rig_options[info.name],
+                                         e.description.system + ": " + info.help)
                              ->check(CLI::Range(info.lower, info.upper));
       if (info.per_trace) opt->delimiter(',');
       else opt->expected(1);
@@ -216,7 +220,7 @@ void RegisterIdentify(CLI::App& app) {
   cmd->add_option("--out-model", o->out_model, "write the fitted model file here");
   cmd->add_option("--fitted-traces", o->fitted_traces,
                   "write <trace>_fit.csv of the fitted model at every row of each trace into this\n"
-                  "directory (t and the rig's outputs: thomson_ring v,i1,i2,z,zdot; tuned_lc e,i,x)");
+                  "directory, with columns" + fitted);
   cmd->callback([o] { RunIdentify(*o); });
 }
 

@@ -155,7 +155,7 @@ FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o) {
     }
     if (!seen.insert(name).second) throw InputError("--free: '" + name + "' is given twice");
     const double start = rig.Value(it->slot);
-    const ParameterBox box = FreeParameterBox(name, start, it->coordinate, o.bounds, rig.ModelFile());
+    const ParameterBox box = FreeParameterBox(*it, start, o.bounds, rig.ModelFile());
     out.slots.push_back(*it);
     out.boxes.push_back({start, box.lower, box.upper, it->coordinate});
   }

@@ -5,7 +5,9 @@
 // engine never names a rig. How to add one: docs/architecture.md.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rig/trace.h"
@@ -17,10 +19,18 @@ enum class FitCoordinate { kLog, kLinear };
 
 // A fittable parameter of a rig's model.
 struct ParameterSlot {
+  ParameterSlot(int slot_, std::string name_, std::string unit_,
+                FitCoordinate coordinate_ = FitCoordinate::kLog,
+                std::optional<std::pair<double, double>> bounds_ = std::nullopt)
+      : slot(slot_), name(std::move(name_)), unit(std::move(unit_)), coordinate(coordinate_),
+        bounds(bounds_) {}
   int slot = 0;       // the rig's own index of the parameter
   std::string name;   // as in the model file and --free: "R1", "L_inf", ...
   std::string unit;   // SI
   FitCoordinate coordinate = FitCoordinate::kLog;
+  // The search box when --bounds does not give one (its physically meaningful range); absent:
+  // the engine's default (identify/parameter_bounds.h).
+  std::optional<std::pair<double, double>> bounds;
 };
 
 // dp/dθ of a parameter with value p in its fit coordinate.

@@ -25,7 +25,7 @@ const RigDescription& Describe() {
     r.options = {
         {"V-rms-per-trace", "V",
          "supply V_rms of each trace, V, for traces without a v column (one per --trace)", true,
-         1e-300, 1e300},
+         0.0, 1e5},
         {"v-smoothing", "",
          "cutoff of the zero-phase smoother of the measured v, as a multiple of the supply\n"
          "frequency (0: drive the model with the raw samples; default 10)", false, 0.0, 1e4}};

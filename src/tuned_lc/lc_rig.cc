@@ -56,9 +56,9 @@ const RigDescription& Describe() {
     r.input_required = true;
     r.outputs = {{"e", "V", false}, {"i", "A", true}, {"x", "m", true}};
     r.options = {{"gap-offset", "m",
-                  "tuned_lc: initial gap x - x_e at the trace's first row, m (default 1e-6, as\n"
+                  "initial gap x - x_e at the trace's first row, m (default 1e-6, as\n"
                   "simulate); the circuit starts on its equilibrium orbit", false, -1.0, 1.0}};
-    r.parameters_help = "tuned_lc: R,C,L_inf,k1,k2,m,K_s";
+    r.parameters_help = "R,C,L_inf,k1,k2,m,K_s";
     r.rtol = 1e-8;
     // Tighter than the ring's: an LC fit is cheap.
     r.function_tolerance = 1e-8;

@@ -175,6 +175,18 @@ TEST(RigEngine, BadInputNamesTheCause) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("give the range of y_offset"), std::string::npos) << e.what();
   }
+  // A start outside the rig's own bounds of c, [1e-3, 10] N s/m.
+  std::string high_c = kStart;
+  high_c.replace(high_c.find("c = 0.55"), 8, "c = 20.0");
+  std::unique_ptr<Rig> stiff = LoadRig(dir.File("high_c.toml", high_c));
+  o.free = {"c"};
+  try {
+    IdentifyTraces(*stiff, {ReadTrace(csv, rig->Description())}, o);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("c = 20 lies outside its bounds [0.001, 10] (its default bounds)"),
+              std::string::npos) << e.what();
+  }
   // A model file naming no registered rig lists the registered ones.
   try {
     LoadRig(dir.File("bad.toml", "system = \"maglev_ball\"\n"));

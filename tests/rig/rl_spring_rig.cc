@@ -55,7 +55,7 @@ const RigDescription& Describe() {
     r.input = "u";
     r.input_required = true;
     r.outputs = {{"u", "V", false}, {"i", "A", true}, {"y", "m", true}};
-    r.parameters_help = "rl_spring: R,L0,x0,m,k,c,y_offset";
+    r.parameters_help = "R,L0,x0,m,k,c,y_offset";
     r.rtol = 1e-8;
     return r;
   }();
@@ -78,7 +78,8 @@ class RlSpringRig final : public Rig {
   const std::string& ModelFile() const override { return file_; }
   std::vector<ParameterSlot> Parameters() const override {
     return {{kR, "R", "Ohm"},     {kL0, "L0", "H"},     {kX0, "x0", "m"},
-            {kMass, "m", "kg"},   {kStiffness, "k", "N/m"}, {kDamping, "c", "N s/m"},
+            {kMass, "m", "kg"},   {kStiffness, "k", "N/m"},
+            {kDamping, "c", "N s/m", FitCoordinate::kLog, std::pair(1e-3, 10.0)},
             {kOffset, "y_offset", "m", FitCoordinate::kLinear}};
   }
   double Value(int slot) const override { return values_[static_cast<size_t>(slot)]; }
