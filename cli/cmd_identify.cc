@@ -14,7 +14,7 @@
 #include "common/progress.h"
 #include "identify/measurement_noise.h"
 #include "identify/trace_identification.h"
-#include "io/atomic_file.h"
+#include "io/output_set.h"
 #include "io/csv.h"
 #include "io/trace_reader.h"
 #include "rig/registry.h"
@@ -34,6 +34,8 @@ struct IdentifyCliOptions {
   int max_iterations = 50;
   std::optional<double> rtol;  // default: the rig's
   std::map<std::string, std::vector<double>> rig_options;  // by option name; empty: not given
+  std::string delimiter = "auto", columns;  // how the trace files are written
+  bool decimal_comma = false, bridge_gaps = false, force = false;
   std::string json, out_model, fitted_traces;
 };
 
@@ -78,6 +80,11 @@ std::string CommandLine(const IdentifyCliOptions& o, double rtol) {
   if (!o.noise.empty()) os << " --noise " << o.noise;
   if (o.loss != "none") os << " --loss " << o.loss << " --loss-scale " << o.loss_scale;
   if (o.starts > 1) os << " --starts " << o.starts << " --seed " << o.seed;
+  if (o.delimiter != "auto") os << " --delimiter " << o.delimiter;
+  if (o.decimal_comma) os << " --decimal-comma";
+  if (!o.columns.empty()) os << " --columns " << o.columns;
+  if (o.bridge_gaps) os << " --bridge-gaps";
+  if (o.force) os << " --force";
   os << " --max-iterations " << o.max_iterations << " --rtol " << rtol << " --threads " << o.threads;
   for (const auto& [name, values] : o.rig_options) {
     if (values.empty()) continue;
@@ -87,31 +94,47 @@ std::string CommandLine(const IdentifyCliOptions& o, double rtol) {
   return os.str();
 }
 
-// Writes what was asked for: the results JSON (--json), the fitted model file (--out-model)
-// and <trace stem>_fit.csv of each trace's fitted model (--fitted-traces DIR).
+// The outputs asked for: the results JSON (--json), the fitted model file (--out-model) and
+// <trace stem>_fit.csv of each trace's fitted model (--fitted-traces DIR).
+std::string FittedTracePath(const IdentifyCliOptions& o, size_t k) {
+  const std::string stem = std::filesystem::path(o.traces[k]).stem().string();
+  return (std::filesystem::path(o.fitted_traces) / (stem + "_fit.csv")).string();
+}
+
+// Checks every output path before the fit starts.
+void ExpectOutputs(const IdentifyCliOptions& o, OutputSet* outputs) {
+  if (!o.json.empty()) outputs->Expect("--json", o.json);
+  if (!o.out_model.empty()) outputs->Expect("--out-model", o.out_model);
+  if (o.fitted_traces.empty()) return;
+  outputs->Expect("--fitted-traces", o.fitted_traces, OutputSet::Kind::kFolder);
+  for (size_t k = 0; k < o.traces.size(); ++k)
+    outputs->Expect("--fitted-traces (for " + o.traces[k] + ")", FittedTracePath(o, k),
+                    OutputSet::Kind::kFileInFolder);
+}
+
+// Writes them all together.
 void WriteOutputs(const IdentifyCliOptions& o, const Rig& rig,
-                  const identify::TraceIdentifyResult& r) {
-  if (!o.json.empty()) {
-    WriteFileAtomically(o.json, ToJson(r.report).dump(2) + "\n");
-    std::cout << "results written to " << o.json << "\n";
+                  const identify::TraceIdentifyResult& r, OutputSet* outputs) {
+  if (!o.json.empty()) outputs->Add(o.json, ToJson(r.report).dump(2) + "\n");
+  if (!o.out_model.empty())
+    outputs->Add(o.out_model, rig.FormatModel(r.fitted, {"fitted by " + r.report.command}));
+  for (size_t k = 0; k < o.traces.size() && !o.fitted_traces.empty(); ++k) {
+    const identify::FittedTrace& f = r.fitted_traces[k];
+    outputs->Add(FittedTracePath(o, k), FormatCsv(f.names, f.columns,
+                                                  {"fitted model at the rows of " + o.traces[k], r.report.command}));
   }
-  if (!o.out_model.empty()) {
-    WriteFileAtomically(o.out_model, rig.FormatModel(r.fitted, {"fitted by " + r.report.command}));
-    std::cout << "fitted model written to " << o.out_model << "\n";
-  }
-  if (!o.fitted_traces.empty()) {
-    std::filesystem::create_directories(o.fitted_traces);
-    for (size_t k = 0; k < o.traces.size(); ++k) {
-      const std::string stem = std::filesystem::path(o.traces[k]).stem().string();
-      const std::string out = (std::filesystem::path(o.fitted_traces) / (stem + "_fit.csv")).string();
-      const identify::FittedTrace& f = r.fitted_traces[k];
-      WriteCsv(out, f.names, f.columns, {"fitted model at the rows of " + o.traces[k], r.report.command});
-      std::cout << "fitted trace written to " << out << "\n";
-    }
-  }
+  outputs->Commit();
+  if (!o.json.empty()) std::cout << "results written to " << o.json << "\n";
+  if (!o.out_model.empty()) std::cout << "fitted model written to " << o.out_model << "\n";
+  for (size_t k = 0; k < o.traces.size() && !o.fitted_traces.empty(); ++k)
+    std::cout << "fitted trace written to " << FittedTracePath(o, k) << "\n";
 }
 
 void RunIdentify(const IdentifyCliOptions& o) {
+  std::vector<std::string> inputs = o.traces;
+  inputs.push_back(o.model);
+  OutputSet outputs(inputs);
+  ExpectOutputs(o, &outputs);
   std::unique_ptr<Rig> rig = LoadRig(o.model);
   const RigDescription& d = rig->Description();
   for (const auto& [name, values] : o.rig_options) {
@@ -128,8 +151,15 @@ void RunIdentify(const IdentifyCliOptions& o) {
     }
     rig->SetOption(name, values);
   }
+  TraceFormat format;
+  const std::map<std::string, char> delimiters = {{"auto", '\0'}, {"comma", ','}, {"semicolon", ';'}, {"tab", '\t'}};
+  format.dialect.delimiter = delimiters.at(o.delimiter);
+  format.dialect.decimal_comma = o.decimal_comma;
+  if (!o.columns.empty()) format.columns = ParseColumnSources(o.columns);
+  format.bridge_gaps = o.bridge_gaps;
+  format.force = o.force;
   std::vector<TraceData> traces;
-  for (const std::string& path : o.traces) traces.push_back(ReadTrace(path, d));
+  for (const std::string& path : o.traces) traces.push_back(ReadTrace(path, d, format));
 
   identify::TraceIdentifyOptions io = identify::DefaultIdentifyOptions(d);
   io.free = SplitList(o.free);
@@ -149,7 +179,7 @@ void RunIdentify(const IdentifyCliOptions& o) {
   r.report.inputs.push_back(o.model);
   r.report.inputs.insert(r.report.inputs.end(), o.traces.begin(), o.traces.end());
   std::cout << r.report.Summary() << "wall time " << r.report.seconds << " s\n";
-  WriteOutputs(o, *rig, r);
+  WriteOutputs(o, *rig, r, &outputs);
 }
 
 }  // namespace
@@ -216,6 +246,17 @@ void RegisterIdentify(CLI::App& app) {
       else opt->expected(1);
     }
   }
+  cmd->add_option("--delimiter", o->delimiter,
+                  "cell separator of the trace files (auto: the most frequent of , ; tab in the header)")
+      ->check(CLI::IsMember({"auto", "comma", "semicolon", "tab"}))->capture_default_str();
+  cmd->add_flag("--decimal-comma", o->decimal_comma, "numbers in the trace files are written 3,14");
+  cmd->add_option("--columns", o->columns,
+                  "read a column from another header, with its unit: t=Time:ms,i1=I_coil,z=height:mm\n"
+                  "(headers may also carry units themselves: 't [ms]', 'i1 (mA)')");
+  cmd->add_flag("--bridge-gaps", o->bridge_gaps,
+                "interpolate the measured input across gaps in t (missing rows) instead of\n"
+                "refusing the trace; residuals are only where measured");
+  cmd->add_flag("--force", o->force, "fit a trace whose time span is implausible for the rig");
   cmd->add_option("--json", o->json, "write the results JSON here (atomically)");
   cmd->add_option("--out-model", o->out_model, "write the fitted model file here");
   cmd->add_option("--fitted-traces", o->fitted_traces,

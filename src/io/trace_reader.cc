@@ -1,19 +1,29 @@
 #include "io/trace_reader.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <sstream>
 
 #include "common/errors.h"
 #include "io/csv.h"
+#include "io/units.h"
 #include "rig/registry.h"
 
 namespace maglev {
 namespace {
 
+bool SameName(const std::string& a, const std::string& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+// Whether `name` is one of the rig's columns (ignoring case, as CsvTable::Find).
 bool IsColumnOf(const RigDescription& rig, const std::string& name) {
-  if (name == rig.input) return true;
+  if (SameName(name, rig.input)) return true;
   return std::any_of(rig.outputs.begin(), rig.outputs.end(),
-                     [&](const OutputInfo& o) { return o.name == name; });
+                     [&](const OutputInfo& o) { return SameName(o.name, name); });
 }
 
 // The registered rig other than `rig` that has column `name`, if any.
@@ -24,12 +34,89 @@ const RigDescription* OtherRigWithColumn(const RigDescription& rig, const std::s
   return nullptr;
 }
 
+// Renames and rescales the columns that --columns maps to the rig's columns.
+void ApplyColumnSources(CsvTable& table, const RigDescription& rig,
+                        const std::map<std::string, ColumnSource>& sources) {
+  for (const auto& [column, source] : sources) {
+    if (column != "t" && !IsColumnOf(rig, column)) {
+      std::string known = "t, " + rig.input;
+      for (const OutputInfo& o : rig.outputs) known += ", " + o.name;
+      throw InputError("--columns: '" + column + "' is not a column of the " + rig.system +
+                       " rig (" + known + ")");
+    }
+    const auto c = table.Find(source.header);
+    if (!c)
+      throw InputError(table.file + ": --columns " + column + "=" + source.header + ": no column '" +
+                       source.header + "' (the columns found: " + table.ColumnList() + ")");
+    if (const auto other = table.Find(column); other && *other != *c)
+      throw InputError(table.file + ": --columns maps '" + table.headers[*c] + "' to " + column +
+                       ", but the file has a column '" + table.headers[*other] + "' too");
+    table.names[*c] = column;
+    if (source.unit.empty()) continue;
+    if (!table.units[*c].empty())
+      throw InputError(table.file + ": column '" + table.headers[*c] + "' has its unit in the header; "
+                       "--columns " + column + "=" + source.header + ":" + source.unit + " gives another");
+    const std::optional<UnitScale> scale = ParseUnit(source.unit);  // checked by ParseColumnSources
+    table.Rescale(*c, scale->factor, scale->si);
+  }
+}
+
+// InputError if column `c` carries a unit other than `si` (its values are then not `what`).
+void RequireUnit(const CsvTable& table, size_t c, const std::string& si, const std::string& what) {
+  if (table.units[c].empty() || table.units[c] == si) return;
+  throw InputError(table.file + ": column '" + table.headers[c] + "' is in " + table.units[c] +
+                   ", but " + what + " is in " + si);
+}
+
+// Gaps in the time base, an interval above 10× the median: InputError naming the lines if the
+// trace has the input and `bridge` is false, else a note.
+void CheckTimeBase(const CsvTable& table, const std::vector<double>& t, const RigDescription& rig,
+                   bool has_input, const TraceFormat& format, std::vector<std::string>* notes) {
+  if (t.size() < 3) return;
+  std::vector<double> dt(t.size() - 1);
+  for (size_t r = 1; r < t.size(); ++r) dt[r - 1] = t[r] - t[r - 1];
+  std::vector<double> sorted = dt;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const double typical = sorted[sorted.size() / 2];
+  size_t gaps = 0, first = 0;
+  for (size_t r = 0; r < dt.size(); ++r)
+    if (dt[r] > 10.0 * typical && gaps++ == 0) first = r;
+  const double span = t.back() - t.front();
+  if (span > rig.max_span && !format.force) {
+    std::ostringstream os;
+    os << table.file << ": t spans " << span << " s, longer than a plausible " << rig.system
+       << " experiment (" << rig.max_span << " s)";
+    if (table.units[*table.Find("t")].empty() && span / 1000.0 <= rig.max_span)
+      os << "; if t is in ms, label its header 't [ms]' or give --columns t=<header>:ms";
+    os << "; give --force to fit it as it is";
+    throw InputError(os.str());
+  }
+  if (gaps == 0) return;
+  std::ostringstream os;
+  os.precision(4);
+  os << table.file << ":" << table.lines[first] << "-" << table.lines[first + 1] << ": a gap of "
+     << dt[first] << " s in t (" << dt[first] / typical << " times the typical interval "
+     << typical << " s)";
+  if (gaps > 1) os << " and " << gaps - 1 << " more";
+  os << ": rows are missing (a DAQ dropout?)";
+  if (has_input && !format.bridge_gaps) {
+    os << "; the input " << rig.input << " is unknown across it: cut the trace there, or give "
+       << "--bridge-gaps to interpolate " << rig.input << " across it (residuals are then only "
+       << "where measured)";
+    throw InputError(os.str());
+  }
+  os << (has_input ? "; the input is interpolated across it (--bridge-gaps)" : "")
+     << "; residuals only where measured";
+  notes->push_back(os.str());
+}
+
 std::vector<MeasuredChannel> ReadChannels(const CsvTable& table, const RigDescription& rig) {
   std::vector<MeasuredChannel> channels;
   for (size_t c = 0; c < rig.outputs.size(); ++c) {
     const OutputInfo& info = rig.outputs[c];
     const auto column = table.Find(info.name);
     if (!info.measurable || !column) continue;
+    RequireUnit(table, *column, info.unit, "channel " + info.name);
     MeasuredChannel ch;
     ch.name = info.name;
     ch.unit = info.unit;
@@ -74,39 +161,70 @@ std::shared_ptr<Waveform> ReadInputWaveform(const std::string& path, const std::
   return InputSamples(table, tc, c);
 }
 
-TraceData ReadTrace(const std::string& path, const RigDescription& rig) {
-  const CsvTable table = ReadCsv(path);
+std::map<std::string, ColumnSource> ParseColumnSources(const std::string& spec) {
+  std::map<std::string, ColumnSource> out;
+  std::stringstream ss(spec);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    const size_t eq = item.find('='), colon = item.find(':', eq == std::string::npos ? 0 : eq);
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size() || colon == eq + 1)
+      throw InputError("--columns: expected column=header or column=header:unit, got '" + item + "'");
+    ColumnSource source;
+    source.header = item.substr(eq + 1, colon == std::string::npos ? std::string::npos : colon - eq - 1);
+    if (colon != std::string::npos) {
+      source.unit = item.substr(colon + 1);
+      if (!ParseUnit(source.unit))
+        throw InputError("--columns " + item + ": unknown unit '" + source.unit + "' (known: " +
+                         KnownUnits() + ")");
+    }
+    if (!out.emplace(item.substr(0, eq), source).second)
+      throw InputError("--columns: '" + item.substr(0, eq) + "' is given twice");
+  }
+  return out;
+}
+
+TraceData ReadTrace(const std::string& path, const RigDescription& rig, const TraceFormat& format) {
+  CsvTable table = ReadCsv(path, format.dialect);
+  ApplyColumnSources(table, rig, format.columns);
   TraceData out;
   out.file = path;
   const size_t tc = table.Require("t");
+  RequireUnit(table, tc, "s", "the time t");
   table.RequireStrictlyIncreasing(tc);
   out.t = table.columns[tc];
   std::string predicted;
   for (const OutputInfo& o : rig.outputs)
     if (o.measurable) predicted += (predicted.empty() ? "" : ", ") + o.name;
-  for (const std::string& name : table.names) {
-    if (name == "t" || name == rig.input) continue;
-    const auto own = std::find_if(rig.outputs.begin(), rig.outputs.end(),
-                                  [&](const OutputInfo& o) { return o.name == name; });
+  for (size_t c = 0; c < table.names.size(); ++c) {
+    const std::string& name = table.names[c];
+    if (c == tc || table.Find(rig.input) == c) continue;
+    const auto own = std::find_if(rig.outputs.begin(), rig.outputs.end(), [&](const OutputInfo& o) {
+      return table.Find(o.name) == c;
+    });
     if (own != rig.outputs.end() && own->measurable) continue;
     if (own == rig.outputs.end())
       if (const RigDescription* other = OtherRigWithColumn(rig, name))
-        throw InputError(path + ": column '" + name + "' is a " + other->system + " channel; the " +
-                         rig.system + " model has no such channel (it predicts " + predicted +
-                         ", driven by " + rig.input + ")");
-    out.notes.push_back(path + ": column '" + name + "' is not a measured channel of the " +
+        throw InputError(path + ": column '" + table.headers[c] + "' is a " + other->system +
+                         " channel; the " + rig.system + " model has no such channel (it predicts " +
+                         predicted + ", driven by " + rig.input + "; the columns found: " +
+                         table.ColumnList() + ")");
+    out.notes.push_back(path + ": column '" + table.headers[c] + "' is not a measured channel of the " +
                         rig.system + " model; ignored");
   }
   out.channels = ReadChannels(table, rig);
   if (out.channels.empty())
-    throw InputError(path + ": no measured channel (" + predicted + ") to fit");
+    throw InputError(path + ": no measured channel (" + predicted + ") to fit (the columns found: " +
+                     table.ColumnList() + ")");
   const auto ic = table.Find(rig.input);
+  CheckTimeBase(table, out.t, rig, ic.has_value(), format, &out.notes);
   if (!ic) {
     if (rig.input_required)
       throw InputError(path + ": no column '" + rig.input + "': the " + rig.system +
                        " identification is driven by its measured input " + rig.input);
     return out;
   }
+  RequireUnit(table, *ic, rig.input_unit, "the input " + rig.input);
   std::shared_ptr<Waveform> w = InputSamples(table, tc, *ic);
   w->FitCubicSpline();
   const double t0 = w->t.front(), t1 = w->t.back();

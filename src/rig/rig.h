@@ -61,7 +61,9 @@ struct RigOptionInfo {
 struct RigDescription {
   std::string system;           // the model file's `system`: "thomson_ring"
   std::string input;            // the measured input column that drives the model: "v"
+  std::string input_unit;       // its SI unit: "V"
   bool input_required = false;  // a trace without it is an error
+  double max_span = 100.0;      // [s] the longest plausible trace (a longer one needs --force)
   std::vector<OutputInfo> outputs;
   std::vector<RigOptionInfo> options;
   std::string parameters_help;  // the names --free accepts, for --help

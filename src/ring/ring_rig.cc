@@ -20,6 +20,7 @@ const RigDescription& Describe() {
     RigDescription r;
     r.system = "thomson_ring";
     r.input = "v";
+    r.input_unit = "V";
     r.outputs = {{"v", "V", false}, {"i1", "A", true}, {"i2", "A", true}, {"z", "m", true},
                  {"zdot", "m/s", false}};
     r.options = {
@@ -36,6 +37,21 @@ const RigDescription& Describe() {
     return r;
   }();
   return d;
+}
+
+// InputError unless the measured v has at least 10 samples per supply period (median interval):
+// a coarser v cannot drive the model, and usually means t is in another unit than s.
+void RequireResolvedSupply(const TraceData& trace, double f) {
+  std::vector<double> dt;
+  for (size_t k = 1; k < trace.input->t.size(); ++k) dt.push_back(trace.input->t[k] - trace.input->t[k - 1]);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  const double typical = dt[dt.size() / 2];
+  if (typical <= 0.1 / f) return;
+  std::ostringstream os;
+  os << trace.file << ": v is sampled every " << typical << " s, fewer than 10 samples per period of the "
+     << f << " Hz supply, so it cannot drive the model; if t is not in seconds, label its header "
+     << "(e.g. 't [ms]') or give --columns t=<header>:ms";
+  throw InputError(os.str());
 }
 
 // Smooths the trace's measured v (whittaker_smoother.h) and says what was done.
@@ -116,6 +132,7 @@ void RingRig::Prepare(std::vector<TraceData>& traces, double rtol, std::vector<s
     if (!trace.input && !trace.settings.count("V_rms"))
       throw InputError(trace.file + ": the trace has no supply column 'v'; give its V_rms "
                        "(--V-rms-per-trace)");
+    if (trace.input) RequireResolvedSupply(trace, model_.supply.f);
   }
   if (v_smoothing_ > 0.0)
     for (TraceData& trace : traces)

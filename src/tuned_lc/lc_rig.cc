@@ -53,6 +53,7 @@ const RigDescription& Describe() {
     RigDescription r;
     r.system = "tuned_lc";
     r.input = "e";
+    r.input_unit = "V";
     r.input_required = true;
     r.outputs = {{"e", "V", false}, {"i", "A", true}, {"x", "m", true}};
     r.options = {{"gap-offset", "m",

@@ -142,5 +142,38 @@ TEST(IdentifyCli, NonConvergenceExitsWith1AndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(json));
 }
 
+TEST(IdentifyCli, UnwritableOutputsFailBeforeTheFitAndLeaveNoFile) {
+  // Every output path is checked before the fit (which takes seconds): a --out-model into a
+  // missing folder or onto an input, and two outputs on one path, are exit 2 at once, and
+  // none of the outputs (the JSON first of all) appears.
+  TempDir dir;
+  const std::string trace = MakeTrace(dir, "a.csv", 0.2);
+  const std::string json = dir.path() + "/r.json";
+  const std::string base = "identify --model " + kModel + " --trace " + trace + " --free R1 --json " + json;
+  struct Case {
+    std::string args, message;
+  };
+  const Case cases[] = {
+      {" --out-model " + dir.path() + "/missing/fitted.toml", "does not exist"},
+      {" --out-model " + trace, "is an input of this command"},
+      {" --out-model " + json, "is given for another output too"},
+      {" --fitted-traces " + dir.File("note.txt", "a file"), "exists and is not a folder"},
+  };
+  for (const Case& c : cases) {
+    const auto r = RunMaglev(base + c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("termination"), std::string::npos) << "the fit ran: " << r.output;
+    EXPECT_FALSE(std::filesystem::exists(json)) << c.args;
+  }
+  // All outputs together once the fit has run.
+  const std::string model = dir.path() + "/fitted.toml", fitted = dir.path() + "/fitted";
+  const auto ok = RunMaglev(base + " --out-model " + model + " --fitted-traces " + fitted);
+  ASSERT_EQ(ok.status, 0) << ok.output;
+  EXPECT_TRUE(std::filesystem::exists(json));
+  EXPECT_TRUE(std::filesystem::exists(model));
+  EXPECT_TRUE(std::filesystem::exists(fitted + "/a_fit.csv"));
+}
+
 }  // namespace
 }  // namespace maglev

@@ -53,6 +53,7 @@ const RigDescription& Describe() {
     RigDescription r;
     r.system = "rl_spring";
     r.input = "u";
+    r.input_unit = "V";
     r.input_required = true;
     r.outputs = {{"u", "V", false}, {"i", "A", true}, {"y", "m", true}};
     r.parameters_help = "R,L0,x0,m,k,c,y_offset";

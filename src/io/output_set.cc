@@ -1,0 +1,86 @@
+#include "io/output_set.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "common/errors.h"
+
+namespace maglev {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Canonical(const std::string& path) {
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
+  return ec ? path : p.string();
+}
+
+bool Writable(const fs::path& folder) { return access(folder.c_str(), W_OK | X_OK) == 0; }
+
+}  // namespace
+
+OutputSet::OutputSet(std::vector<std::string> inputs) {
+  for (const std::string& in : inputs) inputs_.push_back(Canonical(in));
+}
+
+OutputSet::~OutputSet() {
+  for (const std::string& t : temporaries_) std::remove(t.c_str());
+}
+
+void OutputSet::Expect(const std::string& option, const std::string& path, Kind kind) {
+  const bool directory = kind == Kind::kFolder;
+  const std::string where = option + " " + path + ": ";
+  if (path.empty()) throw InputError(where + "an empty path");
+  const std::string canonical = Canonical(path);
+  if (std::find(inputs_.begin(), inputs_.end(), canonical) != inputs_.end())
+    throw InputError(where + "is an input of this command; it would be overwritten");
+  if (std::find(expected_.begin(), expected_.end(), canonical) != expected_.end())
+    throw InputError(where + "is given for another output too");
+  const fs::path p = fs::absolute(path);
+  std::error_code ec;
+  if (directory && fs::exists(p, ec)) {
+    if (!fs::is_directory(p, ec)) throw InputError(where + "exists and is not a folder");
+    if (!Writable(p)) throw InputError(where + "the folder is not writable");
+  } else {
+    if (!directory && fs::is_directory(p, ec)) throw InputError(where + "is a folder");
+    if (kind == Kind::kFileInFolder) {
+      expected_.push_back(canonical);
+      return;
+    }
+    const fs::path parent = p.parent_path();
+    if (!fs::is_directory(parent, ec))
+      throw InputError(where + "the folder " + parent.string() + " does not exist");
+    if (!Writable(parent)) throw InputError(where + "the folder " + parent.string() + " is not writable");
+  }
+  expected_.push_back(canonical);
+}
+
+void OutputSet::Add(const std::string& path, std::string content) {
+  files_.emplace_back(path, std::move(content));
+}
+
+void OutputSet::Commit() {
+  for (const auto& [path, content] : files_) {
+    fs::create_directories(fs::absolute(path).parent_path());
+    const std::string temp = path + ".tmp." + std::to_string(getpid());
+    temporaries_.push_back(temp);
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    out << content;
+    out.close();
+    if (!out) throw InputError(path + ": cannot write (" + temp + ")");
+  }
+  for (size_t k = 0; k < files_.size(); ++k) {
+    std::error_code ec;
+    fs::rename(temporaries_[k], files_[k].first, ec);
+    if (ec) throw InputError(files_[k].first + ": cannot rename its temporary file: " + ec.message());
+  }
+  temporaries_.clear();
+  files_.clear();
+}
+
+}  // namespace maglev
