@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <string>
 #include <sys/wait.h>
@@ -14,17 +13,10 @@
 #include "inductance/geometry_curve.h"
 #include "inductance/z_grid.h"
 #include "io/csv.h"
+#include "test_support.h"
 
 namespace maglev {
 namespace {
-
-std::string TempFile(const std::string& name, const std::string& content) {
-  const auto dir = std::filesystem::temp_directory_path() / "maglev_inductance_tests";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / name).string();
-  std::ofstream(path) << content;
-  return path;
-}
 
 const char* kGood =
     "[coil]\na = 0.021\nh_a = 0.03\nw_a = 0.08\nN_a = 1140\n"
@@ -32,7 +24,8 @@ const char* kGood =
     "[core]\nR = 0.02\nmu_r = 300\n";
 
 std::string ErrorOf(const std::string& content) {
-  const std::string path = TempFile("bad.toml", content);
+  const testing::TempDir dir;
+  const std::string path = dir.File("bad.toml", content);
   try {
     LoadGeometry(path);
   } catch (const InputError& e) {
@@ -41,9 +34,10 @@ std::string ErrorOf(const std::string& content) {
   return "no error";
 }
 
-// Each message names the file, the dotted key and the reason (design.md, file formats).
+// Each message names the file, the dotted key and the reason (docs/file_formats.md).
 TEST(GeometryFile, ErrorsNameFileKeyAndReason) {
-  const CoilRingGeometry g = LoadGeometry(TempFile("good.toml", kGood));
+  const testing::TempDir dir;
+  const CoilRingGeometry g = LoadGeometry(dir.File("good.toml", kGood));
   EXPECT_EQ(g.ring.N, 1.0);  // N_b defaults to 1
   EXPECT_EQ(g.coil.N, 1140.0);
 
@@ -72,7 +66,8 @@ TEST(GeometryFile, ErrorsNameFileKeyAndReason) {
 
 // Intersecting cross-sections are rejected with the z named; touching is allowed.
 TEST(GeometryFile, IntersectionRejected) {
-  const CoilRingGeometry g = LoadGeometry(TempFile("good.toml", kGood));
+  const testing::TempDir dir;
+  const CoilRingGeometry g = LoadGeometry(dir.File("good.toml", kGood));
   try {
     ComputeGeometryCurve(g, {0.0, -0.005});
     FAIL() << "expected InputError";
@@ -100,11 +95,11 @@ int RunCli(const std::string& args) {
 }
 
 // End to end: a good run writes the five columns and the error comment; bad geometry, an
-// intersecting z and a bad --z spec exit with status 2 (bad input, main.cc).
+// intersecting z and a bad --z spec exit with status 2 (bad input, cli/main.cc).
 TEST(InductanceCli, WritesCurveAndExitsTwoOnBadInput) {
-  const std::string good = TempFile("good.toml", kGood);
-  const std::string out = TempFile("curve.csv", "");
-  std::filesystem::remove(out);
+  const testing::TempDir dir;
+  const std::string good = dir.File("good.toml", kGood);
+  const std::string out = dir.File("curve.csv");
   ASSERT_EQ(RunCli("inductance --geometry " + good + " --z 0:0.02:0.01 --out " + out), 0);
   const CsvTable t = ReadCsv(out);
   ASSERT_EQ(t.rows(), 3u);
@@ -113,7 +108,7 @@ TEST(InductanceCli, WritesCurveAndExitsTwoOnBadInput) {
   std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(all.find("# max estimated relative error"), std::string::npos);
 
-  const std::string bad = TempFile("neg.toml", "[coil]\na = -0.021\nh_a = 0.03\nw_a = 0.08\nN_a = 1\n[ring]\nb = 0.03\nh_b = 0.01\nw_b = 0.01\n");
+  const std::string bad = dir.File("neg.toml", "[coil]\na = -0.021\nh_a = 0.03\nw_a = 0.08\nN_a = 1\n[ring]\nb = 0.03\nh_b = 0.01\nw_b = 0.01\n");
   EXPECT_EQ(RunCli("inductance --geometry " + bad + " --z 0.01"), 2);
   EXPECT_EQ(RunCli("inductance --geometry " + good + " --z -0.01"), 2);  // intersects
   EXPECT_EQ(RunCli("inductance --geometry " + good + " --z 0:1:-1"), 2);

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -29,25 +28,27 @@ TEST(TunedLcCli, RootsJson) {
 }
 
 TEST(TunedLcCli, BadInputExitsWithStatusTwo) {
-  const auto path = std::filesystem::temp_directory_path() / "maglev_lc_bad.toml";
+  const testing::TempDir dir;
+  const std::string path = dir.File("bad.toml");
   std::ifstream in(testing::JinHiguchiPath());
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
   text.replace(text.find("R = 16.4"), 8, "R = -1.0");
   std::ofstream(path) << text;
-  const auto r = RunMaglev("roots --model " + path.string());
-  // design.md: exit status 2 for bad input, with a message naming the key.
+  const auto r = RunMaglev("roots --model " + path);
+  // README.md, "Exit status": 2 for bad input, with a message naming the key.
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("circuit.R"), std::string::npos) << r.output;
   // A malformed range is bad usage too.
-  const auto d = RunMaglev("design --model " + testing::JinHiguchiPath() + " --Kp 5 --json /tmp/x.json");
+  const auto d = RunMaglev("design --model " + testing::JinHiguchiPath() + " --Kp 5 --json " + dir.File("x.json"));
   EXPECT_EQ(d.status, 2) << d.output;
 }
 
 TEST(TunedLcCli, DesignPaperSignFailsWithStatusOne) {
-  const auto out = std::filesystem::temp_directory_path() / "maglev_lc_design.json";
-  const auto r = RunMaglev("design --model " + testing::JinHiguchiPath() + " --sign -1 --json " + out.string());
+  const testing::TempDir dir;
+  const std::string out = dir.File("design.json");
+  const auto r = RunMaglev("design --model " + testing::JinHiguchiPath() + " --sign -1 --json " + out);
   // No stabilising gains with sign -1 (see PaperSignAloneCannotStabilise): exit 1, plainly.
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("no gains within the bounds stabilise"), std::string::npos) << r.output;
@@ -57,9 +58,10 @@ TEST(TunedLcCli, DesignPaperSignFailsWithStatusOne) {
 }
 
 TEST(TunedLcCli, DesignBothSignsVerifies) {
-  const auto out = std::filesystem::temp_directory_path() / "maglev_lc_design2.json";
+  const testing::TempDir dir;
+  const std::string out = dir.File("design.json");
   const auto r = RunMaglev("design --model " + testing::JinHiguchiPath() +
-                       " --sign both --verify --seed 3 --json " + out.string());
+                           " --sign both --verify --seed 3 --json " + out);
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(out);
   const auto j = nlohmann::json::parse(in);

@@ -42,10 +42,10 @@ TEST(TunedLcModel, LocalInductanceConversionRoundTrips) {
 
 // Writes `text` to a fresh file and returns the InputError message of loading it.
 std::string LoadError(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("maglev_lc_" + name + ".toml");
-  std::ofstream(path) << text;
+  const testing::TempDir dir;
+  const std::string path = dir.File(name + ".toml", text);
   try {
-    LoadTunedLcModel(path.string());
+    LoadTunedLcModel(path);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -82,7 +82,7 @@ std::string Replace(std::string text, const std::string& from, const std::string
 TEST(TunedLcModel, BadInputNamesKeyAndReason) {
   // The valid text loads (so each failure below is caused by its one edit).
   EXPECT_EQ(LoadError("valid", kValid), "no error");
-  // Each message must name the key and say why (design.md, "File formats").
+  // Each message must name the key and say why (docs/file_formats.md).
   EXPECT_NE(LoadError("negR", Replace(kValid, "R = 16.4", "R = -16.4")).find("circuit.R"),
             std::string::npos);
   EXPECT_NE(LoadError("unknown", Replace(kValid, "f = 400.0", "f = 400.0\nfoo = 1")).find("unknown key"),
@@ -102,9 +102,8 @@ TEST(TunedLcModel, BadInputNamesKeyAndReason) {
 
 TEST(TunedLcModel, RobustSetsOverrideNominal) {
   const std::string text = std::string(kValid) + "[robust.sets.1]\nm = 1.2\n[robust.sets.2]\nC = 9.4e-6\n";
-  const auto path = std::filesystem::temp_directory_path() / "maglev_lc_robust.toml";
-  std::ofstream(path) << text;
-  const TunedLcModel m = LoadTunedLcModel(path.string());
+  const testing::TempDir dir;
+  const TunedLcModel m = LoadTunedLcModel(dir.File("robust.toml", text));
   ASSERT_EQ(m.robust_sets.size(), 2u);  // two tables given
   EXPECT_EQ(m.robust_sets[0].parameters.m, 1.2);      // overridden exactly as written
   EXPECT_EQ(m.robust_sets[0].parameters.C, 9.54e-6);  // others inherited
