@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
       " — identify magnetic-levitation rigs from lab data and design their controllers.\n"
       "Rigs: Thomson's jumping ring (system = \"thomson_ring\") and the tuned-LC suspension\n"
       "(system = \"tuned_lc\"). All quantities are SI. Exit status: 0 success; 1 the job ran\n"
-      "but failed (solver, fit, design or regression); 2 bad usage or bad input.",
+      "but failed (solver, fit, design or regression); 2 bad usage or bad input; 3 internal\n"
+      "error (a bug in maglev: please report it).",
       "maglev"};
   app.set_version_flag("--version", "maglev " MAGLEV_VERSION);
   app.require_subcommand(1);
@@ -44,8 +45,10 @@ int main(int argc, char** argv) {
     std::cerr << "maglev: failed: " << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "maglev: internal error: " << e.what() << "\n";
-    return 1;
+    // Neither bad input nor a failed job: a bug (e.g. std::logic_error from a broken
+    // precondition), kept apart from status 1 so scripts do not mistake it for a failed fit.
+    std::cerr << "maglev: internal error (a bug: please report it): " << e.what() << "\n";
+    return 3;
   }
   return 0;
 }

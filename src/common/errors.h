@@ -1,4 +1,4 @@
-// Two error channels (see docs/architecture.md): assertions for programmer bugs, and these
+// Two error channels: std::logic_error for programmer bugs (exit status 3), and these
 // exceptions for everything a user can cause. The CLI maps them to exit statuses.
 #pragma once
 
