@@ -1,4 +1,4 @@
-// Survey of SUNDIALS methods on the issue-2 benchmark problem (10 s of the Table 1 ring at
+// Survey of SUNDIALS methods on the simulation benchmark problem (10 s of the Table 1 ring at
 // V_rms = 120 V, rtol 1e-9, atol 1e-10), to measure how close any SUNDIALS integrator can come
 // to the 100× target against SciPy's DOP853. Every method integrates maglev's own RingRhs with
 // the same contact logic as simulate_scipy.py (lift-off and landing events only; the mean
@@ -24,11 +24,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "ring/ring_dynamics.h"
 #include "ring/ring_events.h"
 #include "ring/ring_model.h"
@@ -66,8 +68,22 @@ int Roots(double, N_Vector y, double* g, void* data) {
   return 0;
 }
 
-void Check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string(what) + " failed with flag " + std::to_string(flag));
+// A failed SUNDIALS call as a SolverError naming the function, the flag (by the integrator's
+// own GetReturnFlagName: CVODES or ARKODE's ERKStep) and the time reached.
+void Check(int flag, const char* what, bool cvodes = true, double t = 0.0) {
+  if (flag >= 0) return;
+  char* name = cvodes ? CVodeGetReturnFlagName(flag) : ERKStepGetReturnFlagName(flag);
+  const std::string text = std::string(what) + " failed at t = " + std::to_string(t) + " s with " +
+                           (name ? name : std::to_string(flag));
+  std::free(name);
+  throw SolverError(text);
+}
+
+// A SUNDIALS constructor's result: NULL is a failure (out of memory).
+template <class T>
+T Created(T object, const char* what) {
+  if (!object) throw SolverError(std::string(what) + " returned NULL");
+  return object;
 }
 
 // DOP853's c, A (12×12, row-major), b and E5 (13 values; the 13th weights f at the new point),
@@ -79,7 +95,7 @@ ARKodeButcherTable LoadDop853Table(const std::string& path) {
   if (v.size() != 12 + 144 + 12 + 13) throw std::runtime_error(path + ": expected 181 numbers");
   // 13 stages: stage 13 evaluates f at the new solution (row = b, c = 1) so that the
   // embedding can use DOP853's E5, which includes that FSAL stage.
-  ARKodeButcherTable B = ARKodeButcherTable_Alloc(13, SUNTRUE);
+  ARKodeButcherTable B = Created(ARKodeButcherTable_Alloc(13, SUNTRUE), "ARKodeButcherTable_Alloc");
   const double* c = v.data();
   const double* a = c + 12;
   const double* b = a + 144;
@@ -114,10 +130,11 @@ Run Integrate(const RingModel& model, const std::string& method, ARKodeButcherTa
   for (int repeat = 0; repeat < repeats; ++repeat) {
     Problem p{model};
     SUNContext ctx = nullptr;
-    Check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
-    N_Vector y = N_VNew_Serial(kStates, ctx), atol = N_VNew_Serial(kStates, ctx);
+    if (SUNContext_Create(nullptr, &ctx) != 0) throw SolverError("SUNContext_Create failed");
+    N_Vector y = Created(N_VNew_Serial(kStates, ctx), "N_VNew_Serial");
+    N_Vector atol = Created(N_VNew_Serial(kStates, ctx), "N_VNew_Serial");
     // Fused kernels: one pass per linear combination (ARKODE −40 % time, CVODES unchanged).
-    Check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
+    if (N_VEnableFusedOps_Serial(y, SUNTRUE) != 0) throw SolverError("N_VEnableFusedOps_Serial failed");
     N_VConst(0.0, y);
     N_VConst(kAtol, atol);
     NV_Ith_S(atol, kRingStates) = 1e30;  // ∫z: not error-controlled, as a CVODES quadrature
@@ -127,17 +144,17 @@ Run Integrate(const RingModel& model, const std::string& method, ARKodeButcherTa
     int direction = -1;
     const auto t0 = std::chrono::steady_clock::now();
     if (cvodes) {
-      mem = CVodeCreate(CV_ADAMS, ctx);
+      mem = Created(CVodeCreate(CV_ADAMS, ctx), "CVodeCreate");
       Check(CVodeInit(mem, Rhs, 0.0, y), "CVodeInit");
       Check(CVodeSetUserData(mem, &p), "CVodeSetUserData");
       Check(CVodeSVtolerances(mem, rtol, atol), "CVodeSVtolerances");
       Check(CVodeSetMaxNumSteps(mem, 1000000), "CVodeSetMaxNumSteps");
-      nls = SUNNonlinSol_FixedPoint(y, 0, ctx);
+      nls = Created(SUNNonlinSol_FixedPoint(y, 0, ctx), "SUNNonlinSol_FixedPoint");
       Check(CVodeSetNonlinearSolver(mem, nls), "CVodeSetNonlinearSolver");
       Check(CVodeRootInit(mem, 1, Roots), "CVodeRootInit");
       Check(CVodeSetRootDirection(mem, &direction), "CVodeSetRootDirection");
     } else {
-      mem = ERKStepCreate(Rhs, 0.0, y, ctx);
+      mem = Created(ERKStepCreate(Rhs, 0.0, y, ctx), "ERKStepCreate");
       Check(ERKStepSetUserData(mem, &p), "ERKStepSetUserData");
       Check(ERKStepSVtolerances(mem, rtol, atol), "ERKStepSVtolerances");
       Check(ERKStepSetMaxNumSteps(mem, 1000000), "ERKStepSetMaxNumSteps");
@@ -169,16 +186,18 @@ Run Integrate(const RingModel& model, const std::string& method, ARKodeButcherTa
       if (sample_period > 0.0) tout = std::min(tout, static_cast<double>(next_sample) * sample_period);
       const int flag = cvodes ? CVode(mem, tout, y, &t, CV_NORMAL)
                               : ERKStepEvolve(mem, tout, y, &t, ARK_NORMAL);
-      Check(flag, method.c_str());
+      Check(flag, cvodes ? "CVode" : "ERKStepEvolve", cvodes, t);
       if (flag == CV_ROOT_RETURN) {  // == ARK_ROOT_RETURN
         double* x = N_VGetArrayPointer(y);
         p.contact = p.contact == RingContact::kFlying
                         ? RingLand(model.mutual_inductance, model.parameters, model.omega(), x)
                         : RingLiftOff(x);
         long segment = 0;
-        cvodes ? CVodeGetNumSteps(mem, &segment) : ERKStepGetNumSteps(mem, &segment);
+        Check(cvodes ? CVodeGetNumSteps(mem, &segment) : ERKStepGetNumSteps(mem, &segment),
+              cvodes ? "CVodeGetNumSteps" : "ERKStepGetNumSteps", cvodes, t);
         steps += segment;
-        Check(cvodes ? CVodeReInit(mem, t, y) : ERKStepReInit(mem, Rhs, t, y), "ReInit");
+        Check(cvodes ? CVodeReInit(mem, t, y) : ERKStepReInit(mem, Rhs, t, y),
+              cvodes ? "CVodeReInit" : "ERKStepReInit", cvodes, t);
         continue;
       }
       if (sample_period > 0.0 && t == static_cast<double>(next_sample) * sample_period) {
@@ -193,7 +212,8 @@ Run Integrate(const RingModel& model, const std::string& method, ARKodeButcherTa
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     long segment = 0;
-    cvodes ? CVodeGetNumSteps(mem, &segment) : ERKStepGetNumSteps(mem, &segment);
+    Check(cvodes ? CVodeGetNumSteps(mem, &segment) : ERKStepGetNumSteps(mem, &segment),
+          cvodes ? "CVodeGetNumSteps" : "ERKStepGetNumSteps", cvodes, t);
     if (seconds < best.seconds) {
       best = {seconds, steps + segment, p.rhs_calls,
               (NV_Ith_S(y, kRingStates) - q_window) / window, std::move(samples)};

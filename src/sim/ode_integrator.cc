@@ -74,6 +74,7 @@ struct OdeIntegrator::Impl {
     if (ctx) SUNContext_Free(&ctx);
   }
 
+  // CVODE functions: the flag named by CVodeGetReturnFlagName, and CVODE's own message.
   [[noreturn]] void Fail(const char* function, int flag, double t) const {
     char* name = CVodeGetReturnFlagName(flag);
     std::ostringstream os;
@@ -87,18 +88,38 @@ struct OdeIntegrator::Impl {
     if (flag < 0) Fail(function, flag, t);
   }
 
+  // Functions outside CVODE (SUNContext_Create, the N_Vector, matrix and solver
+  // constructors): a nonzero flag or a null object, named by the function.
+  static void CheckSundials(int flag, const char* function) {
+    if (flag != 0)
+      throw SolverError(std::string(function) + " failed with flag " + std::to_string(flag));
+  }
+  template <class T>
+  static T Created(T object, const char* function) {
+    if (!object) throw SolverError(std::string(function) + " returned NULL (out of memory)");
+    return object;
+  }
+
+  double CurrentTime() const {
+    realtype t = 0.0;
+    return CVodeGetCurrentTime(cvode, &t) == CV_SUCCESS ? t : NAN;
+  }
+
   OdeStatistics Segment() const {
     OdeStatistics s;
     if (!initialised) return s;
-    CVodeGetNumSteps(cvode, &s.steps);
-    CVodeGetNumRhsEvals(cvode, &s.rhs_evaluations);
-    CVodeGetNumErrTestFails(cvode, &s.error_test_failures);
-    CVodeGetNumNonlinSolvIters(cvode, &s.nonlinear_iterations);
-    CVodeGetNumNonlinSolvConvFails(cvode, &s.nonlinear_convergence_failures);
-    if (problem.num_roots > 0) CVodeGetNumGEvals(cvode, &s.root_evaluations);
-    if (linear_solver) CVodeGetNumJacEvals(cvode, &s.jacobian_evaluations);
-    CVodeGetLastOrder(cvode, &s.last_order);
-    CVodeGetLastStep(cvode, &s.last_step);
+    const double t = CurrentTime();
+    Check(CVodeGetNumSteps(cvode, &s.steps), "CVodeGetNumSteps", t);
+    Check(CVodeGetNumRhsEvals(cvode, &s.rhs_evaluations), "CVodeGetNumRhsEvals", t);
+    Check(CVodeGetNumErrTestFails(cvode, &s.error_test_failures), "CVodeGetNumErrTestFails", t);
+    Check(CVodeGetNumNonlinSolvIters(cvode, &s.nonlinear_iterations), "CVodeGetNumNonlinSolvIters", t);
+    Check(CVodeGetNumNonlinSolvConvFails(cvode, &s.nonlinear_convergence_failures),
+          "CVodeGetNumNonlinSolvConvFails", t);
+    if (problem.num_roots > 0)
+      Check(CVodeGetNumGEvals(cvode, &s.root_evaluations), "CVodeGetNumGEvals", t);
+    if (linear_solver) Check(CVodeGetNumJacEvals(cvode, &s.jacobian_evaluations), "CVodeGetNumJacEvals", t);
+    Check(CVodeGetLastOrder(cvode, &s.last_order), "CVodeGetLastOrder", t);
+    Check(CVodeGetLastStep(cvode, &s.last_step), "CVodeGetLastStep", t);
     return s;
   }
 
@@ -140,14 +161,14 @@ OdeIntegrator::OdeIntegrator(Problem problem, const OdeOptions& options)
   impl_->options = options;
   Impl& m = *impl_;
   const auto length = static_cast<sunindextype>(n);
-  m.Check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
-  m.y = N_VNew_Serial(length, m.ctx);
-  m.abstol = N_VNew_Serial(length, m.ctx);
+  Impl::CheckSundials(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
+  m.y = Impl::Created(N_VNew_Serial(length, m.ctx), "N_VNew_Serial");
+  m.abstol = Impl::Created(N_VNew_Serial(length, m.ctx), "N_VNew_Serial");
   for (size_t i = 0; i < n; ++i)
     NV_Ith_S(m.abstol, i) = options.atol.size() == 1 ? options.atol[0] : options.atol[i];
   N_VConst(0.0, m.y);
-  m.cvode = CVodeCreate(options.method == OdeMethod::kBdf ? CV_BDF : CV_ADAMS, m.ctx);
-  if (!m.cvode) throw SolverError("CVodeCreate failed");
+  m.cvode = Impl::Created(CVodeCreate(options.method == OdeMethod::kBdf ? CV_BDF : CV_ADAMS, m.ctx),
+                          "CVodeCreate");
   m.Check(CVodeSetErrHandlerFn(m.cvode, &Impl::ErrorCallback, &m), "CVodeSetErrHandlerFn");
   m.Check(CVodeInit(m.cvode, &Impl::RhsCallback, 0.0, m.y), "CVodeInit");
   m.Check(CVodeSetUserData(m.cvode, &m), "CVodeSetUserData");
@@ -157,13 +178,13 @@ OdeIntegrator::OdeIntegrator(Problem problem, const OdeOptions& options)
   if (options.initial_step > 0.0)
     m.Check(CVodeSetInitStep(m.cvode, options.initial_step), "CVodeSetInitStep");
   if (options.method == OdeMethod::kBdf) {
-    m.jac_matrix = SUNDenseMatrix(length, length, m.ctx);
-    m.linear_solver = SUNLinSol_Dense(m.y, m.jac_matrix, m.ctx);
+    m.jac_matrix = Impl::Created(SUNDenseMatrix(length, length, m.ctx), "SUNDenseMatrix");
+    m.linear_solver = Impl::Created(SUNLinSol_Dense(m.y, m.jac_matrix, m.ctx), "SUNLinSol_Dense");
     m.Check(CVodeSetLinearSolver(m.cvode, m.linear_solver, m.jac_matrix), "CVodeSetLinearSolver");
     m.Check(CVodeSetJacFn(m.cvode, &Impl::JacCallback), "CVodeSetJacFn");
   } else {
     // Adams–Moulton with fixed-point iteration: no Jacobian, suited to non-stiff problems.
-    m.nonlinear_solver = SUNNonlinSol_FixedPoint(m.y, 0, m.ctx);
+    m.nonlinear_solver = Impl::Created(SUNNonlinSol_FixedPoint(m.y, 0, m.ctx), "SUNNonlinSol_FixedPoint");
     m.Check(CVodeSetNonlinearSolver(m.cvode, m.nonlinear_solver), "CVodeSetNonlinearSolver");
   }
   if (m.problem.num_roots > 0) {
@@ -175,7 +196,8 @@ OdeIntegrator::OdeIntegrator(Problem problem, const OdeOptions& options)
     }
   }
   if (m.problem.num_quadratures > 0) {
-    m.q = N_VNew_Serial(static_cast<sunindextype>(m.problem.num_quadratures), m.ctx);
+    m.q = Impl::Created(N_VNew_Serial(static_cast<sunindextype>(m.problem.num_quadratures), m.ctx),
+                        "N_VNew_Serial");
     N_VConst(0.0, m.q);
     m.Check(CVodeQuadInit(m.cvode, &Impl::QuadCallback, m.q), "CVodeQuadInit");
   }
@@ -206,11 +228,7 @@ bool OdeIntegrator::AdvanceTo(double tout, double* t, double* x, double* q,
   if (!m.initialised) throw std::logic_error("OdeIntegrator::AdvanceTo before Reset");
   realtype t_reached = 0.0;
   const int flag = CVode(m.cvode, tout, m.y, &t_reached, CV_NORMAL);
-  if (flag < 0) {
-    realtype t_current = t_reached;
-    CVodeGetCurrentTime(m.cvode, &t_current);
-    m.Fail("CVode", flag, t_current);
-  }
+  if (flag < 0) m.Fail("CVode", flag, m.CurrentTime());
   *t = t_reached;
   for (size_t i = 0; i < m.problem.num_states; ++i) x[i] = NV_Ith_S(m.y, i);
   if (q && m.q) {
