@@ -1,12 +1,13 @@
 #include "inductance/chebyshev_fourier.h"
 
-#include <cassert>
 #include <cmath>
+#include <stdexcept>
 
 namespace maglev::detail {
 
 void ChebyshevFourierMoments(double omega, int count, std::vector<std::complex<double>>* mu) {
-  assert(omega > 0.0 && count >= 3);
+  if (!(omega > 0.0 && count >= 3))
+    throw std::logic_error("ChebyshevFourierMoments: needs omega > 0 and count >= 3");
   using C = std::complex<double>;
   const C i(0.0, 1.0);
   const C over_i_omega(0.0, -1.0 / omega);  // 1/(i omega), multiplied rather than divided

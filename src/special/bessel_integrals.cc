@@ -1,8 +1,8 @@
 #include "special/bessel_integrals.h"
 
-#include <cassert>
 #include <cmath>
 
+#include "special/precondition.h"
 #include "special/scaled_bessel.h"
 #include "special/struve.h"
 
@@ -12,14 +12,14 @@ constexpr double kSmall = 2.0;  // below: closed form with L_nu; above: the I_nu
 }
 
 double ScaledIntegralTK1Tail(double x) {
-  assert(x > 0.0);
+  Require(x > 0.0, "ScaledIntegralTK1Tail: needs x > 0.0");
   if (x <= kSmall) return std::exp(x) * (0.5 * M_PI - IntegralTK1(x));
   const BesselMinusStruve d = BesselIMinusStruveL(x);
   return 0.5 * M_PI * x * (ScaledBesselK(1, x) * d.d0 + ScaledBesselK(0, x) * d.d1);
 }
 
 double IntegralTK1(double x) {
-  assert(x >= 0.0);
+  Require(x >= 0.0, "IntegralTK1: needs x >= 0.0");
   if (x == 0.0) return 0.0;
   if (x > kSmall) return 0.5 * M_PI - std::exp(-x) * ScaledIntegralTK1Tail(x);
   return 0.5 * M_PI * x * std::exp(-x) *
@@ -27,7 +27,7 @@ double IntegralTK1(double x) {
 }
 
 double ScaledIntegralTI1(double x) {
-  assert(x >= 0.0);
+  Require(x >= 0.0, "ScaledIntegralTI1: needs x >= 0.0");
   if (x <= kSmall) {
     // t I1(t) = sum_m 2 (t/2)^(2m+2) / (m! (m+1)!)  =>  int_0^x = sum_m 4 (x/2)^(2m+3) / ((2m+3) m! (m+1)!)
     const double h = 0.5 * x, h2 = h * h;

@@ -1,8 +1,9 @@
 #include "special/scaled_bessel.h"
 
 #include <boost/math/special_functions/bessel.hpp>
-#include <cassert>
 #include <cmath>
+
+#include "special/precondition.h"
 
 namespace maglev::special {
 namespace {
@@ -30,13 +31,13 @@ double HankelSeries(int nu, double x, double sign) {
 }  // namespace
 
 double ScaledBesselI(int nu, double x) {
-  assert((nu == 0 || nu == 1) && x >= 0.0);
+  Require((nu == 0 || nu == 1) && x >= 0.0, "ScaledBesselI: needs nu in {0, 1} and x >= 0");
   if (x < kAsymptoticFrom) return std::exp(-x) * boost::math::cyl_bessel_i(nu, x, DoublePolicy());
   return HankelSeries(nu, x, -1.0) / std::sqrt(2.0 * M_PI * x);
 }
 
 double ScaledBesselK(int nu, double x) {
-  assert((nu == 0 || nu == 1) && x > 0.0);
+  Require((nu == 0 || nu == 1) && x > 0.0, "ScaledBesselK: needs nu in {0, 1} and x > 0");
   if (x < kAsymptoticFrom) return std::exp(x) * boost::math::cyl_bessel_k(nu, x, DoublePolicy());
   return HankelSeries(nu, x, 1.0) * std::sqrt(M_PI / (2.0 * x));
 }

@@ -1,11 +1,11 @@
 #include "special/struve.h"
 
 #include <boost/math/special_functions/bessel.hpp>
-#include <cassert>
 #include <cmath>
 #include <vector>
 
 #include "special/gauss_legendre.h"
+#include "special/precondition.h"
 
 namespace maglev::special {
 namespace {
@@ -78,7 +78,7 @@ BesselMinusStruve DifferenceAsymptotic(double x) {
 }  // namespace
 
 BesselMinusStruve BesselIMinusStruveL(double x) {
-  assert(x >= 0.0);
+  Require(x >= 0.0, "BesselIMinusStruveL: needs x >= 0.0");
   if (x == 0.0) return {1.0, 0.0};
   if (x <= kSeriesTo) return {PowerSeries(0, x, false), PowerSeries(1, x, false)};
   if (x <= kAsymptoticFrom) return DifferenceIntegral(x);
@@ -86,13 +86,13 @@ BesselMinusStruve BesselIMinusStruveL(double x) {
 }
 
 double StruveL0(double x) {
-  assert(x >= 0.0);
+  Require(x >= 0.0, "StruveL0: needs x >= 0.0");
   if (x <= kSeriesTo) return PowerSeries(0, x, true);
   return boost::math::cyl_bessel_i(0, x) - BesselIMinusStruveL(x).d0;
 }
 
 double StruveL1(double x) {
-  assert(x >= 0.0);
+  Require(x >= 0.0, "StruveL1: needs x >= 0.0");
   if (x <= kSeriesTo) return PowerSeries(1, x, true);
   return boost::math::cyl_bessel_i(1, x) - BesselIMinusStruveL(x).d1;
 }
