@@ -1,5 +1,5 @@
-// Gauss–Legendre nodes and weights on [-1, 1] for any order, computed once by Newton's
-// iteration on P_n (accurate to a few ulp) and cached.
+// Gauss–Legendre nodes and weights on [-1, 1] for any order, computed once by Boost.Math
+// (legendre_p_zeros, legendre_p_prime) and cached.
 #pragma once
 
 #include <vector>
