@@ -1,31 +1,29 @@
 #include "special/complex_bessel.h"
 
-#include <cassert>
+#include <boost/math/tools/fraction.hpp>
 #include <cmath>
+#include <cstdint>
+
+#include "special/precondition.h"
 
 namespace maglev::special {
 namespace {
 
 using Complex = std::complex<double>;
 
+// b_n = 2n/z, n = 1, 2, ... for boost::math::tools::continued_fraction_b.
+struct RatioTerms {
+  using result_type = Complex;
+  Complex inv;
+  int n = 0;
+  Complex operator()() { return 2.0 * (++n) * inv; }
+};
+
 Complex ContinuedFraction(Complex z) {
-  // I1/I0 = 1 / f with f = b1 + 1/(b2 + 1/(b3 + ...)), b_n = 2n/z (modified Lentz).
-  constexpr double kTiny = 1e-300;
-  const Complex inv = 1.0 / z;
-  Complex f = 2.0 * inv;  // b1
-  Complex c = f, d = 0.0;
-  for (int n = 2; n < 100000; ++n) {
-    const Complex b = 2.0 * n * inv;
-    d = b + d;
-    if (std::abs(d) < kTiny) d = kTiny;
-    c = b + 1.0 / c;
-    if (std::abs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    const Complex delta = c * d;
-    f *= delta;
-    if (std::abs(delta - 1.0) < 1e-16) break;
-  }
-  return 1.0 / f;
+  // I1/I0 = 1 / f with f = b1 + 1/(b2 + 1/(b3 + ...)), b_n = 2n/z (modified Lentz, Boost).
+  RatioTerms terms{1.0 / z};
+  std::uintmax_t max_terms = 100000;
+  return 1.0 / boost::math::tools::continued_fraction_b(terms, 1e-16, max_terms);
 }
 
 Complex HankelRatio(Complex z) {
@@ -46,7 +44,7 @@ Complex HankelRatio(Complex z) {
 }  // namespace
 
 Complex BesselI1OverI0(Complex z) {
-  assert(z.real() >= 0.0);
+  Require(z.real() >= 0.0, "BesselI1OverI0: needs Re z >= 0");
   if (std::abs(z) == 0.0) return 0.0;
   if (std::abs(z) <= 50.0) return ContinuedFraction(z);
   return HankelRatio(z);
