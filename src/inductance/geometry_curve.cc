@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <boost/math/special_functions/chebyshev.hpp>
 #include <cmath>
 #include <complex>
 #include <map>
@@ -51,7 +52,8 @@ struct Setup {
   std::vector<FilonPanel> filon;
 };
 
-// Chebyshev coefficients (Lobatto interpolation, degree n) of f on [lo, hi].
+// Chebyshev coefficients (Lobatto interpolation, degree n) of f on [lo, hi], in Boost's
+// convention f = c_0/2 + sum_{m>=1} c_m T_m (as SpectralTable's).
 template <class F>
 std::vector<double> Chebyshev(double lo, double hi, int n, const F& f) {
   std::vector<double> v(static_cast<size_t>(n + 1)), c(static_cast<size_t>(n + 1));
@@ -59,19 +61,9 @@ std::vector<double> Chebyshev(double lo, double hi, int n, const F& f) {
   for (int m = 0; m <= n; ++m) {
     double sum = 0.0;
     for (int j = 0; j <= n; ++j) sum += (j == 0 || j == n ? 0.5 : 1.0) * std::cos(M_PI * m * j / n) * v[j];
-    c[m] = (m == 0 || m == n ? 1.0 : 2.0) / n * sum;
+    c[m] = (m == n ? 1.0 : 2.0) / n * sum;
   }
   return c;
-}
-
-double Clenshaw(const std::vector<double>& c, double t) {
-  double b1 = 0.0, b2 = 0.0;
-  for (size_t m = c.size() - 1; m >= 1; --m) {
-    const double b0 = 2.0 * t * b1 - b2 + c[m];
-    b2 = b1;
-    b1 = b0;
-  }
-  return t * b1 - b2 + c[0];
 }
 
 FilonPanel MakeFilonPanel(const SpectralTable& table, double lo, double hi) {
@@ -80,13 +72,16 @@ FilonPanel MakeFilonPanel(const SpectralTable& table, double lo, double hi) {
   const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
   for (int c = 0; c < SpectralTable::kComponents; ++c) {
     p.g[c] = Chebyshev(lo, hi, n, [&](double k) { return table(k)[c] / (k * k); });
-    // k G = (mid + half t) G: t T_m = (T_{m+1} + T_{|m-1|}) / 2
+    // k G = (mid + half t) G: t T_m = (T_{m+1} + T_{|m-1|}) / 2, on the coefficients a_m of
+    // G = sum a_m T_m (a_0 = c_0/2); kg is stored in the c_0/2 convention again.
     p.kg[c].assign(static_cast<size_t>(n + 2), 0.0);
     for (int m = 0; m <= n; ++m) {
-      p.kg[c][m] += mid * p.g[c][m];
-      p.kg[c][m + 1] += 0.5 * half * p.g[c][m];
-      p.kg[c][m == 0 ? 1 : m - 1] += 0.5 * half * p.g[c][m];
+      const double a = m == 0 ? 0.5 * p.g[c][0] : p.g[c][m];
+      p.kg[c][m] += mid * a;
+      p.kg[c][m + 1] += 0.5 * half * a;
+      p.kg[c][m == 0 ? 1 : m - 1] += 0.5 * half * a;
     }
+    p.kg[c][0] *= 2.0;
   }
   return p;
 }
@@ -103,9 +98,10 @@ void FilonTerm(const FilonPanel& p, double s, double sigma, Vec& value, Vec& err
     detail::ChebyshevFourierMoments(omega, count, &mu);
     const std::complex<double> phase = half * std::polar(1.0, mid * a);
     for (int c = 0; c < SpectralTable::kComponents; ++c) {
-      std::complex<double> j0 = 0.0, j1 = 0.0;
-      for (size_t m = 0; m < p.g[c].size(); ++m) j0 += p.g[c][m] * mu[m];
-      for (size_t m = 0; m < p.kg[c].size(); ++m) j1 += p.kg[c][m] * mu[m];
+      // sum a_m mu_m with a_0 = c_0/2.
+      std::complex<double> j0 = 0.5 * p.g[c][0] * mu[0], j1 = 0.5 * p.kg[c][0] * mu[0];
+      for (size_t m = 1; m < p.g[c].size(); ++m) j0 += p.g[c][m] * mu[m];
+      for (size_t m = 1; m < p.kg[c].size(); ++m) j1 += p.kg[c][m] * mu[m];
       value[c] += sigma * (phase * j0).real();
       value[3 + c] -= sigma * sign * (phase * j1).imag();
     }
@@ -118,7 +114,7 @@ void FilonTerm(const FilonPanel& p, double s, double sigma, Vec& value, Vec& err
     const double t = (k - mid) / half;
     const double cs = std::cos(k * s), sn = -k * std::sin(k * s);
     for (int c = 0; c < SpectralTable::kComponents; ++c) {
-      const double g = Clenshaw(p.g[c], t);
+      const double g = boost::math::chebyshev_clenshaw_recurrence(p.g[c].data(), p.g[c].size(), t);
       out[c] = sigma * g * cs;
       out[3 + c] = sigma * g * sn;
     }

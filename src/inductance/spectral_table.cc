@@ -1,8 +1,9 @@
 #include "inductance/spectral_table.h"
 
 #include <algorithm>
-#include <cassert>
+#include <boost/math/special_functions/chebyshev.hpp>
 #include <cmath>
+#include <stdexcept>
 
 namespace maglev {
 namespace {
@@ -17,7 +18,8 @@ SpectralTable::Values Sample(const CoilRingSpectrum& spectrum, double k) {
 SpectralTable::SpectralTable(const CoilRingSpectrum& spectrum, double k_lo, double k_hi,
                              const Options& options)
     : options_(options), k_lo_(k_lo), k_hi_(k_hi) {
-  assert(0.0 < k_lo && k_lo < k_hi);
+  if (!(0.0 < k_lo && k_lo < k_hi))
+    throw std::logic_error("SpectralTable: needs 0 < k_lo < k_hi");
   for (double lo = k_lo; lo < k_hi; lo *= 2.0) Build(spectrum, lo, std::min(2.0 * lo, k_hi), 0);
 }
 
@@ -32,8 +34,10 @@ void SpectralTable::Build(const CoilRingSpectrum& spectrum, double lo, double hi
     ++evaluations_;
     for (int c = 0; c < kComponents; ++c) panel_max[c] = std::max(panel_max[c], std::abs(f[j][c]));
   }
-  // Coefficients by the discrete cosine transform (Lobatto: end points weighted 1/2).
-  Panel panel{lo, hi, std::vector<Values>(static_cast<size_t>(n + 1)), {}};
+  // Coefficients by the discrete cosine transform (Lobatto: end points weighted 1/2), in
+  // Boost's convention f = c_0/2 + sum_{m>=1} c_m T_m (so c_0 carries the factor 2/n too).
+  Panel panel{lo, hi, {}, {}};
+  for (auto& coef : panel.coef) coef.resize(static_cast<size_t>(n + 1));
   for (int m = 0; m <= n; ++m) {
     Values sum{};
     for (int j = 0; j <= n; ++j) {
@@ -41,15 +45,15 @@ void SpectralTable::Build(const CoilRingSpectrum& spectrum, double lo, double hi
       const double t = weight * std::cos(M_PI * m * j / n);
       for (int c = 0; c < kComponents; ++c) sum[c] += t * f[j][c];
     }
-    const double scale = (m == 0 || m == n ? 1.0 : 2.0) / n;
-    for (int c = 0; c < kComponents; ++c) panel.coef[m][c] = scale * sum[c];
+    const double scale = (m == n ? 1.0 : 2.0) / n;
+    for (int c = 0; c < kComponents; ++c) panel.coef[c][m] = scale * sum[c];
   }
   bool accepted = true;
   for (int c = 0; c < kComponents; ++c) max_abs_[c] = std::max(max_abs_[c], panel_max[c]);
   for (int c = 0; c < kComponents; ++c) {
     // Interpolation error estimate: the size of the last three coefficients.
-    const double tail = std::abs(panel.coef[n][c]) + std::abs(panel.coef[n - 1][c]) +
-                        std::abs(panel.coef[n - 2][c]);
+    const double tail = std::abs(panel.coef[c][n]) + std::abs(panel.coef[c][n - 1]) +
+                        std::abs(panel.coef[c][n - 2]);
     panel.error[c] = tail;
     // Relative to the panel, with a floor far below the largest value met so far (panels are
     // built from low k up, where the spectrum is largest): values below the floor are
@@ -79,18 +83,11 @@ SpectralTable::Values SpectralTable::operator()(double k) const {
   k = std::clamp(k, k_lo_, k_hi_);
   const Panel& p = Find(k);
   const double t = (2.0 * k - p.lo - p.hi) / (p.hi - p.lo);
-  // Clenshaw recurrence for sum' c_m T_m(t).
-  Values b1{}, b2{};
-  const int n = static_cast<int>(p.coef.size()) - 1;
-  for (int m = n; m >= 1; --m) {
-    for (int c = 0; c < kComponents; ++c) {
-      const double b0 = 2.0 * t * b1[c] - b2[c] + p.coef[m][c];
-      b2[c] = b1[c];
-      b1[c] = b0;
-    }
-  }
+  // Clenshaw recurrence (Boost) for c_0/2 + sum c_m T_m(t): the same operations, in the same
+  // order, as the fused three-component loop it replaced, so the values are bit-identical.
   Values out;
-  for (int c = 0; c < kComponents; ++c) out[c] = t * b1[c] - b2[c] + p.coef[0][c];
+  for (int c = 0; c < kComponents; ++c)
+    out[c] = boost::math::chebyshev_clenshaw_recurrence(p.coef[c].data(), p.coef[c].size(), t);
   return out;
 }
 

@@ -42,7 +42,9 @@ class SpectralTable {
 
   struct Panel {
     double lo, hi;
-    std::vector<Values> coef;  // Chebyshev coefficients c_0..c_n in t = (2k - lo - hi)/(hi - lo)
+    // Per component, Chebyshev coefficients c_0..c_n in t = (2k - lo - hi)/(hi - lo), value
+    // c_0/2 + sum_{m>=1} c_m T_m(t) (Boost's chebyshev_clenshaw_recurrence convention).
+    std::array<std::vector<double>, kComponents> coef;
     Values error;              // estimated interpolation error (absolute)
   };
   const std::vector<Panel>& panels() const { return panels_; }
