@@ -2,44 +2,17 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <cassert>
+#include <boost/math/tools/polynomial.hpp>
+#include <boost/math/tools/rational.hpp>
 #include <cmath>
+#include <stdexcept>
 
 namespace maglev {
 
-Polynomial Add(const Polynomial& a, const Polynomial& b) {
-  Polynomial c(std::max(a.size(), b.size()), 0.0);
-  for (size_t k = 0; k < a.size(); ++k) c[k] += a[k];
-  for (size_t k = 0; k < b.size(); ++k) c[k] += b[k];
-  return c;
-}
-
-Polynomial Scale(const Polynomial& a, double k) {
-  Polynomial c = a;
-  for (double& x : c) x *= k;
-  return c;
-}
-
-Polynomial Multiply(const Polynomial& a, const Polynomial& b) {
-  if (a.empty() || b.empty()) return {};
-  Polynomial c(a.size() + b.size() - 1, 0.0);
-  for (size_t i = 0; i < a.size(); ++i)
-    for (size_t j = 0; j < b.size(); ++j) c[i + j] += a[i] * b[j];
-  return c;
-}
-
-std::complex<double> Evaluate(const Polynomial& a, std::complex<double> s) {
-  std::complex<double> v = 0.0;
-  for (size_t k = a.size(); k-- > 0;) v = v * s + a[k];
-  return v;
-}
-
 namespace {
 
-std::complex<double> EvaluateDerivative(const Polynomial& a, std::complex<double> s) {
-  std::complex<double> v = 0.0;
-  for (size_t k = a.size(); k-- > 1;) v = v * s + static_cast<double>(k) * a[k];
-  return v;
+std::complex<double> Evaluate(const Polynomial& a, std::complex<double> s) {
+  return a.empty() ? 0.0 : boost::math::tools::evaluate_polynomial(a.data(), s, a.size());
 }
 
 }  // namespace
@@ -47,7 +20,7 @@ std::complex<double> EvaluateDerivative(const Polynomial& a, std::complex<double
 std::vector<std::complex<double>> PolynomialRoots(const Polynomial& input) {
   Polynomial a = input;
   while (!a.empty() && a.back() == 0.0) a.pop_back();
-  assert(!a.empty());
+  if (a.empty()) throw std::logic_error("PolynomialRoots: the zero polynomial has no roots");
   // Roots at s = 0 (trailing zero coefficients) are exact.
   std::vector<std::complex<double>> roots;
   size_t lead_zeros = 0;
@@ -65,11 +38,12 @@ std::vector<std::complex<double>> PolynomialRoots(const Polynomial& input) {
     for (int k = 1; k < N; ++k) companion(k, k - 1) = 1.0;
     // First row holds -c_{N-1} ... -c_0 (companion(0, j) = -c_{N-1-j}).
     Eigen::EigenSolver<Eigen::MatrixXd> solver(companion, /*computeEigenvectors=*/false);
+    const Polynomial db = boost::math::tools::polynomial<double>(b.begin(), b.end()).prime().data();
     for (int k = 0; k < N; ++k) {
       std::complex<double> s = solver.eigenvalues()[k] * S;
       double residual = std::abs(Evaluate(b, s));
       for (int it = 0; it < 8 && residual > 0.0; ++it) {
-        const std::complex<double> d = EvaluateDerivative(b, s);
+        const std::complex<double> d = Evaluate(db, s);
         if (d == 0.0) break;
         const std::complex<double> next = s - Evaluate(b, s) / d;
         const double r = std::abs(Evaluate(b, next));
