@@ -1,5 +1,7 @@
 #include "reports/tolerances.h"
 
+#include <fnmatch.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -24,24 +26,8 @@ std::string Tolerance::Describe() const {
 }
 
 bool GlobMatch(const std::string& pattern, const std::string& text) {
-  // Iterative wildcard match with backtracking to the last '*'.
-  size_t p = 0, t = 0, star = std::string::npos, mark = 0;
-  while (t < text.size()) {
-    if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == text[t])) {
-      ++p;
-      ++t;
-    } else if (p < pattern.size() && pattern[p] == '*') {
-      star = p++;
-      mark = t;
-    } else if (star != std::string::npos) {
-      p = star + 1;
-      t = ++mark;
-    } else {
-      return false;
-    }
-  }
-  while (p < pattern.size() && pattern[p] == '*') ++p;
-  return p == pattern.size();
+  // POSIX shell globbing without path semantics: '*' also matches '/' and a leading '.'.
+  return fnmatch(pattern.c_str(), text.c_str(), 0) == 0;
 }
 
 Tolerances Tolerances::Defaults() {

@@ -20,13 +20,18 @@ using maglev::testing::TempDir;
 const std::string kFixture = SourcePath("tests/reports/fixtures/exponential_fit.json");
 
 TEST(Tolerances, GlobMatchesWildcards) {
-  // '*' any run, '?' one character (tolerances.h).
+  // '*' any run, '?' one character, '[...]' a set (tolerances.h).
   EXPECT_TRUE(GlobMatch("*", ""));
   EXPECT_TRUE(GlobMatch("*.std_error", "identify:R1.std_error"));
   EXPECT_TRUE(GlobMatch("identify:?1", "identify:R1"));
   EXPECT_FALSE(GlobMatch("identify:?1", "identify:R12"));
   EXPECT_FALSE(GlobMatch("*.std_error", "identify:R1"));
   EXPECT_TRUE(GlobMatch("*channel[*", "fit:channel[a.csv:M].relative_l2"));
+  // fnmatch(3) classes and escapes; '*' crosses '/' (no FNM_PATHNAME).
+  EXPECT_TRUE(GlobMatch("identify:[RL]1", "identify:L1"));
+  EXPECT_FALSE(GlobMatch("identify:[RL]1", "identify:C1"));
+  EXPECT_TRUE(GlobMatch("*channel\\[a*", "fit:channel[a.csv:M].relative_l2"));
+  EXPECT_TRUE(GlobMatch("fit:*", "fit:channel[traces/a.csv:M].relative_l2"));
 }
 
 TEST(Tolerances, AcceptsWithinTheLargerOfAbsoluteAndRelative) {
@@ -138,7 +143,7 @@ TEST(ReportCli, RegressionBeyondToleranceExitsOne) {
   const std::string bad = PerturbedFixture(other, 1.001);  // 1e-3 > rel 1e-5 of the defaults
   const auto r = RunMaglev("report --no-progress --results " + bad + " --out " + dir.path() +
                            "/b.html --baseline " + base);
-  // design.md: exit 1 on a regression; the verdict table is printed and in the HTML.
+  // docs/reports.md: exit 1 on a regression; the verdict table is printed and in the HTML.
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("exponential_fit:alpha1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("FAIL"), std::string::npos) << r.output;
@@ -171,7 +176,7 @@ TEST(ReportCli, BadInputExitsTwoNamingTheFile) {
   const std::string out = dir.path() + "/r.html";
   const std::string missing = dir.path() + "/nope.json";
   auto r = RunMaglev("report --results " + missing + " --out " + out);
-  // design.md: exit 2 for bad input; the message names the file.
+  // docs/reports.md: exit 2 for bad input; the message names the file.
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find(missing), std::string::npos) << r.output;
 
