@@ -19,12 +19,12 @@ enum class ResultKind {
   kFitSemiEmpirical,   // maglev fit semi-empirical --json
   kFitInductanceGap,   // maglev fit inductance-gap --json
   kIdentify,           // maglev identify --json
-  kFit,                // another results file with a `parameters` table (design.md's format)
+  kFit,                // another results file with a `parameters` table (the format of docs/file_formats.md, "Results")
 };
 
 // "ring_equilibrium", "design", "fit_semi_empirical", ...
 const char* KindName(ResultKind kind);
-// Results that follow design.md's fit format (parameters, correlation, statistics, ...).
+// Results that follow the fit format of docs/file_formats.md (parameters, correlation, statistics, ...).
 bool IsFitKind(ResultKind kind);
 
 // An input file a result names: as recorded, where it is now, and whether it changed.

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const maglev::TunedLcModel model = maglev::LoadTunedLcModel(argv[1]);
-  maglev::design::GainDesignOptions options;  // defaults are the bounds
+  maglev::design::GainDesignOptions options;  // default bounds (TunedLcDesignBounds in src/tuned_lc/model.h)
   options.signs = {-1, 1};
   options.seed = 1;
   double best_seconds = 1e9;

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Gain-design benchmark (issue 5): maglev's NLopt design against SciPy differential_evolution
+# Gain-design benchmark: maglev's NLopt design against SciPy differential_evolution
 # on the same objective and bounds, both signs. Usage: bench/design/run.sh [BUILD_DIR]
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)

@@ -1,5 +1,5 @@
 #!/bin/bash
-# Benchmark of issue 4: identify R1, l1, R2, beta, alpha1, alpha2, beta1, beta2 (l2 fixed) from
+# Identification benchmark: identify R1, l1, R2, beta, alpha1, alpha2, beta1, beta2 (l2 fixed) from
 # the two 2.5 s switch-on traces of datasets/thomson_ring/traces (V_rms 120 and 170 V; i1 and v
 # at 5 kHz, z at 120 fps, with noise), starting from Table 1 -- with maglev and with the SciPy
 # peer (identify_scipy.py: least_squares + solve_ivp, same model, data, weights and start).

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Issue 3 peer baseline: the air part of the coil-ring mutual inductance (eq 9 of seed 000) by
+"""Peer baseline: the air part of the coil-ring mutual inductance (eq 9 of seed 000) by
 plain 4-D Gauss-Legendre quadrature of Maxwell's filament formula (K/E form, scipy.special.ellipk
 and ellipe) over both rectangular cross-sections. For each z the order n per dimension is raised
 through 8, 12, 16, 24, 32, 48, 64, 96 until two successive orders agree to --rtol; the last value

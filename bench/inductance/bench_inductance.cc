@@ -1,4 +1,4 @@
-// Issue 3 benchmark: a 301-point M(z) curve, z = 0 ... 0.3 m, air + core, for the dataset
+// Benchmark: a 301-point M(z) curve, z = 0 ... 0.3 m, air + core, for the dataset
 // geometry at the target accuracy (rel_tol 1e-9 per point), and the air part alone (for the
 // side-by-side with air_scipy.py). Best of 3 runs, in-process, each run from scratch (the
 // spectrum table is rebuilt every time).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 3 benchmark: maglev's 301-point M(z) curve (air + core, z = 0 ... 0.3 m, rel_tol 1e-9)
+# Mutual-inductance benchmark: maglev's 301-point M(z) curve (air + core, z = 0 ... 0.3 m, rel_tol 1e-9)
 # for datasets/thomson_ring/maximov2020_geometry.toml, and the air part beside a plain SciPy
 # 4-D Gauss–Legendre of the filament formula (air_scipy.py, orders raised until two agree to
 # 1e-9) on the same 301 z. Checks agreement of M_air to 1e-8 relative at every z, prints both

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 2 benchmark: maglev vs SciPy solve_ivp(DOP853) on 10 s of the Table 1 ring at 120 V,
+# Simulation benchmark: maglev vs SciPy solve_ivp(DOP853) on 10 s of the Table 1 ring at 120 V,
 # rtol 1e-9, atol 1e-10. Checks agreement of the final mean height to 1e-6 m, prints the ratio,
 # then surveys the other SUNDIALS integrators on the same problem (sundials_methods.cc).
 set -euo pipefail

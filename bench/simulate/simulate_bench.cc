@@ -1,4 +1,4 @@
-// Benchmark: 10 s of the Table 1 ring at V_rms = 120 V, rtol 1e-9 (issue 2). Prints the best
+// Benchmark: 10 s of the Table 1 ring at V_rms = 120 V, rtol 1e-9. Prints the best
 // wall time of several runs and the final mean height; bench/simulate/run.sh compares it with
 // the SciPy DOP853 peer on the same problem.
 #include <algorithm>

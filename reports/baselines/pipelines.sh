@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The jobs run on each bundled dataset, shared by the demo (scripts/demo.sh), the stored
-# baselines in this folder and the regression test (tests/reports/baselines_test.sh).
+# baselines in this folder and the regression test (tests/reports/baseline_test.sh).
 #   pipelines.sh --list                       the dataset names
 #   pipelines.sh MAGLEV DATASET OUTDIR        runs DATASET's jobs, results into OUTDIR;
 #                                             prints the results files, one a line

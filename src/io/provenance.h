@@ -1,6 +1,6 @@
-// What produced a results file (design.md, "Results"): the command line, the tool version and
+// What produced a results file (docs/file_formats.md, "Results"): the command line, the tool version and
 // the FNV-1a hash of every input, under the keys command, version, hash_algorithm and
-// inputs [{path, fnv1a64}] — the same keys identify/fit_report.cc writes.
+// inputs [{path, fnv1a64}] — the same keys src/results/fit_report.cc writes.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,6 +1,6 @@
 // The result of every fit (maglev::identify) (curve fits and trace identification): fitted
 // parameters with standard errors, the correlation matrix, statistics per channel, the
-// termination reason and identifiability warnings; written as the results JSON of design.md.
+// termination reason and identifiability warnings; written as the results JSON of docs/file_formats.md.
 #pragma once
 
 #include <optional>
@@ -89,7 +89,7 @@ struct FitReport {
   std::string Summary() const;
 };
 
-// The results JSON (design.md): command, version, inputs, parameters {value, std_error,
+// The results JSON (docs/file_formats.md, "Results"): command, version, inputs, parameters {value, std_error,
 // unit, fixed, identifiable}, correlation, statistics, termination, identifiability.
 nlohmann::json ToJson(const FitReport& report);
 

@@ -1,4 +1,4 @@
-// Reading and checking tuned-LC model files (format in docs/tuned_lc.md and design.md).
+// Reading and checking tuned-LC model files (format in docs/tuned_lc.md and docs/file_formats.md).
 #include <cmath>
 #include <sstream>
 

@@ -19,7 +19,7 @@ double MaxwellKE(double a, double b, double d) {
          ((2 / k - k) * boost::math::ellint_1(k) - 2 / k * boost::math::ellint_2(k));
 }
 
-// NASA Ames space-settlement design study, Appendix A (reference-values.md): radii 0.2 and
+// NASA Ames space-settlement design study, Appendix A: radii 0.2 and
 // 0.25 m at 0.1 m and 0.2 m: 2.4877e-7 H and 1.23945e-7 H, printed with ~1e-4 relative error
 // (tolerance 1.5e-4); Maxwell's closed form evaluated there gives 2.487874e-7 H and
 // 1.239574e-7 H (7 digits: tolerance 5e-7).

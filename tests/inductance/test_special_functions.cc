@@ -67,7 +67,7 @@ TEST(Struve, DifferenceMatchesQuadratureAndAsymptotics) {
   EXPECT_NEAR(far.d1 * M_PI / 2.0, 1.0, 1e-11);
 }
 
-// The identity int_0^x t K1(t) dt = (pi x/2)[K1 L0 + K0 L1] (reference-values.md), checked
+// The identity int_0^x t K1(t) dt = (pi x/2)[K1 L0 + K0 L1], checked
 // against direct quadrature of t K1(t) (Boost Bessel, Gauss–Kronrod to 1e-14), and the tail
 // form exp(x) int_x^inf t K1 against exp-sinh quadrature. 1e-12: both sides good to ~1e-14.
 TEST(BesselIntegrals, TK1IdentityNumerically) {

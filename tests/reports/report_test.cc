@@ -102,7 +102,7 @@ TEST(Report, SectionsFiguresAndSelfContainment) {
   o.progress = false;
   const ReportOutcome outcome = WriteReport(o);
   const std::string html = ReadFile(o.out);
-  // The outline of report_context.h: one section per part of issue 6.
+  // The outline of report_context.h: one section per part of the report.
   for (const char* id : {"rig", "parameters", "traces", "mz", "heights", "poles", "verification"})
     EXPECT_NE(html.find(std::string("<section id=\"") + id + "\">"), std::string::npos) << id;
   EXPECT_EQ(html.find("<section id=\"regression\">"), std::string::npos);  // no baseline given

@@ -22,7 +22,7 @@ void ExpectSameSpectrum(const TunedLcParameters& p, const std::optional<TunedLcG
   for (const auto& e : ev) {
     double best = HUGE_VAL;
     for (const auto& r : modes.true_roots) best = std::min(best, std::abs(r - e));
-    // Issue 5: agreement to 1e-6 relative (both are double-precision eigenproblems of
+    // Agreement to 1e-6 relative (both are double-precision eigenproblems of
     // well-separated roots, so the actual agreement is ~1e-10).
     EXPECT_LT(best, 1e-6 * std::abs(e)) << "eigenvalue " << e;
   }

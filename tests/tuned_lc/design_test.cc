@@ -25,7 +25,7 @@ TEST(TunedLcDesign, DesignIsStableByRootsAndInTheNonlinearRun) {
   // the search must do at least as well, less a 1 1/s slack for the grid's resolution.
   EXPECT_LT(best.spectral_abscissa, -16.0);
   // Stable in the nonlinear run from a perturbed start, decaying at the predicted rate of
-  // the dominant pair within 15 % (issue 5).
+  // the dominant pair within 15 %.
   const design::Verification v = design::VerifyGains(p, best.gains, TunedLcSimOptions{});
   EXPECT_TRUE(v.decays);
   EXPECT_NEAR(v.measured.rate, v.predicted_rate, 0.15 * std::abs(v.predicted_rate));

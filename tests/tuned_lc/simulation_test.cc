@@ -10,7 +10,7 @@ namespace maglev {
 namespace {
 
 // The nonlinear run (full circuit at 400 Hz, no envelope approximation) against the dominant
-// pair of the polynomial: issue 5 asks for 15 % on the rate and the frequency.
+// pair of the polynomial: within 15 % on the rate and the frequency.
 void ExpectRunMatchesRoots(const std::optional<TunedLcGains>& gains) {
   const TunedLcParameters p = testing::JinHiguchi().nominal;
   const TunedLcModes modes = AnalyseModes(p, gains);
