@@ -53,7 +53,7 @@ struct Setup {
 };
 
 // Chebyshev coefficients (Lobatto interpolation, degree n) of f on [lo, hi], in Boost's
-// convention f = c_0/2 + sum_{m>=1} c_m T_m (as SpectralTable's).
+// convention f = c_0/2 + sum_{m>=1} c_m T_m (chebyshev_clenshaw_recurrence).
 template <class F>
 std::vector<double> Chebyshev(double lo, double hi, int n, const F& f) {
   std::vector<double> v(static_cast<size_t>(n + 1)), c(static_cast<size_t>(n + 1));

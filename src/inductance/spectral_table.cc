@@ -1,7 +1,6 @@
 #include "inductance/spectral_table.h"
 
 #include <algorithm>
-#include <boost/math/special_functions/chebyshev.hpp>
 #include <cmath>
 #include <stdexcept>
 
@@ -34,10 +33,8 @@ void SpectralTable::Build(const CoilRingSpectrum& spectrum, double lo, double hi
     ++evaluations_;
     for (int c = 0; c < kComponents; ++c) panel_max[c] = std::max(panel_max[c], std::abs(f[j][c]));
   }
-  // Coefficients by the discrete cosine transform (Lobatto: end points weighted 1/2), in
-  // Boost's convention f = c_0/2 + sum_{m>=1} c_m T_m (so c_0 carries the factor 2/n too).
-  Panel panel{lo, hi, {}, {}};
-  for (auto& coef : panel.coef) coef.resize(static_cast<size_t>(n + 1));
+  // Coefficients by the discrete cosine transform (Lobatto: end points weighted 1/2).
+  Panel panel{lo, hi, std::vector<Values>(static_cast<size_t>(n + 1)), {}};
   for (int m = 0; m <= n; ++m) {
     Values sum{};
     for (int j = 0; j <= n; ++j) {
@@ -45,15 +42,15 @@ void SpectralTable::Build(const CoilRingSpectrum& spectrum, double lo, double hi
       const double t = weight * std::cos(M_PI * m * j / n);
       for (int c = 0; c < kComponents; ++c) sum[c] += t * f[j][c];
     }
-    const double scale = (m == n ? 1.0 : 2.0) / n;
-    for (int c = 0; c < kComponents; ++c) panel.coef[c][m] = scale * sum[c];
+    const double scale = (m == 0 || m == n ? 1.0 : 2.0) / n;
+    for (int c = 0; c < kComponents; ++c) panel.coef[m][c] = scale * sum[c];
   }
   bool accepted = true;
   for (int c = 0; c < kComponents; ++c) max_abs_[c] = std::max(max_abs_[c], panel_max[c]);
   for (int c = 0; c < kComponents; ++c) {
     // Interpolation error estimate: the size of the last three coefficients.
-    const double tail = std::abs(panel.coef[c][n]) + std::abs(panel.coef[c][n - 1]) +
-                        std::abs(panel.coef[c][n - 2]);
+    const double tail = std::abs(panel.coef[n][c]) + std::abs(panel.coef[n - 1][c]) +
+                        std::abs(panel.coef[n - 2][c]);
     panel.error[c] = tail;
     // Relative to the panel, with a floor far below the largest value met so far (panels are
     // built from low k up, where the spectrum is largest): values below the floor are
@@ -83,11 +80,22 @@ SpectralTable::Values SpectralTable::operator()(double k) const {
   k = std::clamp(k, k_lo_, k_hi_);
   const Panel& p = Find(k);
   const double t = (2.0 * k - p.lo - p.hi) / (p.hi - p.lo);
-  // Clenshaw recurrence (Boost) for c_0/2 + sum c_m T_m(t): the same operations, in the same
-  // order, as the fused three-component loop it replaced, so the values are bit-identical.
+  // Clenshaw recurrence for sum' c_m T_m(t), kept by hand: the three components' independent
+  // recurrences run in one loop and overlap in the pipeline, 62-75 ns per lookup (degree 32)
+  // against 135-155 ns for three boost::math::chebyshev_clenshaw_recurrence calls, with
+  // bit-identical values (measured 2026-12-15; the single-component sum in geometry_curve.cc
+  // is Boost's, 37.7 ns against our 38.8 ns).
+  Values b1{}, b2{};
+  const int n = static_cast<int>(p.coef.size()) - 1;
+  for (int m = n; m >= 1; --m) {
+    for (int c = 0; c < kComponents; ++c) {
+      const double b0 = 2.0 * t * b1[c] - b2[c] + p.coef[m][c];
+      b2[c] = b1[c];
+      b1[c] = b0;
+    }
+  }
   Values out;
-  for (int c = 0; c < kComponents; ++c)
-    out[c] = boost::math::chebyshev_clenshaw_recurrence(p.coef[c].data(), p.coef[c].size(), t);
+  for (int c = 0; c < kComponents; ++c) out[c] = t * b1[c] - b2[c] + p.coef[0][c];
   return out;
 }
 

@@ -42,9 +42,7 @@ class SpectralTable {
 
   struct Panel {
     double lo, hi;
-    // Per component, Chebyshev coefficients c_0..c_n in t = (2k - lo - hi)/(hi - lo), value
-    // c_0/2 + sum_{m>=1} c_m T_m(t) (Boost's chebyshev_clenshaw_recurrence convention).
-    std::array<std::vector<double>, kComponents> coef;
+    std::vector<Values> coef;  // Chebyshev coefficients c_0..c_n in t = (2k - lo - hi)/(hi - lo)
     Values error;              // estimated interpolation error (absolute)
   };
   const std::vector<Panel>& panels() const { return panels_; }
