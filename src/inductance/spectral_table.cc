@@ -1,8 +1,8 @@
 #include "inductance/spectral_table.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
+#include <stdexcept>
 
 namespace maglev {
 namespace {
@@ -17,7 +17,8 @@ SpectralTable::Values Sample(const CoilRingSpectrum& spectrum, double k) {
 SpectralTable::SpectralTable(const CoilRingSpectrum& spectrum, double k_lo, double k_hi,
                              const Options& options)
     : options_(options), k_lo_(k_lo), k_hi_(k_hi) {
-  assert(0.0 < k_lo && k_lo < k_hi);
+  if (!(0.0 < k_lo && k_lo < k_hi))
+    throw std::logic_error("SpectralTable: needs 0 < k_lo < k_hi");
   for (double lo = k_lo; lo < k_hi; lo *= 2.0) Build(spectrum, lo, std::min(2.0 * lo, k_hi), 0);
 }
 
@@ -79,7 +80,11 @@ SpectralTable::Values SpectralTable::operator()(double k) const {
   k = std::clamp(k, k_lo_, k_hi_);
   const Panel& p = Find(k);
   const double t = (2.0 * k - p.lo - p.hi) / (p.hi - p.lo);
-  // Clenshaw recurrence for sum' c_m T_m(t).
+  // Clenshaw recurrence for sum' c_m T_m(t), kept by hand: the three components' independent
+  // recurrences run in one loop and overlap in the pipeline, 62-75 ns per lookup (degree 32)
+  // against 135-155 ns for three boost::math::chebyshev_clenshaw_recurrence calls, with
+  // bit-identical values (measured 2026-12-15; the single-component sum in geometry_curve.cc
+  // is Boost's, 37.7 ns against our 38.8 ns).
   Values b1{}, b2{};
   const int n = static_cast<int>(p.coef.size()) - 1;
   for (int m = n; m >= 1; --m) {
