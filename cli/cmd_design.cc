@@ -5,6 +5,7 @@
 #include <iostream>
 #include <optional>
 
+#include "cli/command_line.h"
 #include "cli/commands.h"
 #include "common/errors.h"
 #include "common/progress.h"
@@ -12,7 +13,8 @@
 #include "design/identified_sets.h"
 #include "design/verify.h"
 #include "io/atomic_file.h"
-#include "io/provenance.h"
+#include "results/results_json.h"
+#include "results/results_text.h"
 #include "tuned_lc/dynamics.h"
 #include "tuned_lc/model.h"
 
@@ -48,16 +50,16 @@ std::pair<double, double> ParseRange(const std::string& option, const std::strin
   }
 }
 
-// The command as the user could retype it (recorded in the results JSON).
-std::string DesignCommandLine(const DesignCliOptions& o) {
+// The command as the user could retype it (recorded in the results JSON): every option that
+// changes the numbers, the search bounds as used (the model file's [design] unless given).
+std::string DesignCommandLine(const DesignCliOptions& o, const design::GainDesignOptions& opt) {
+  const TunedLcDesignBounds& b = opt.bounds;
   std::ostringstream os;
-  os << "maglev design --model " << o.model;
-  if (!o.Kp.empty()) os << " --Kp " << o.Kp;
-  if (!o.T.empty()) os << " --T " << o.T;
-  if (!o.n.empty()) os << " --n " << o.n;
-  if (o.min_damping) os << " --min-damping " << *o.min_damping;
-  if (o.max_gain) os << " --max-gain " << *o.max_gain;
-  if (!o.sign.empty()) os << " --sign " << o.sign;
+  os << "maglev design --model " << o.model << " --Kp " << Exact(b.Kp_min) << ":" << Exact(b.Kp_max)
+     << " --T " << Exact(b.T_min) << ":" << Exact(b.T_max) << " --n " << b.n_min << ":" << b.n_max
+     << " --min-damping " << Exact(b.min_damping);
+  if (b.max_gain) os << " --max-gain " << Exact(*b.max_gain);
+  os << " --sign " << (opt.signs.size() > 1 ? std::string("both") : std::to_string(opt.signs.front()));
   os << " --seed " << o.seed;
   if (o.verify) os << " --verify";
   if (!o.robust_from.empty())
@@ -87,59 +89,37 @@ void RunDesign(const DesignCliOptions& o) {
   else opt.signs = {std::stoi(o.sign)};
   if (const std::string why = opt.Validate(); !why.empty()) throw InputError("design: " + why);
 
+  DesignResult r;
+  r.command = DesignCommandLine(o, opt);
+  r.model = o.model;
+  r.inputs = {o.model};
+  r.seed = o.seed;
   std::vector<TunedLcParameters> sets = {model.nominal};
   for (const auto& s : model.robust_sets) sets.push_back(s.parameters);
-  nlohmann::json drawn = nlohmann::json::array();
   if (!o.robust_from.empty()) {
     const design::IdentifiedUncertainty u =
         design::ReadIdentifiedUncertainty(o.robust_from, model.nominal);
+    RobustDraws draws{o.robust_from, o.robust_samples, u.names, {}};
     for (const TunedLcParameters& p : design::DrawParameterSets(model.nominal, u, o.robust_samples, o.seed)) {
       sets.push_back(p);
-      nlohmann::json values;
-      for (size_t k = 0; k < u.slots.size(); ++k)
-        values[u.names[k]] = TunedLcSlotValue(p, u.slots[k]);
-      drawn.push_back(values);
+      std::vector<double> values;
+      for (int slot : u.slots) values.push_back(TunedLcSlotValue(p, slot));
+      draws.sets.push_back(std::move(values));
     }
+    r.inputs.push_back(o.robust_from);
+    r.robust_from = std::move(draws);
   }
   Progress progress("design");
-  const design::GainDesignResult result = design::DesignGains(sets, opt, &progress);
+  r.search = design::DesignGains(sets, opt, &progress);
+  r.nominal_gains = model.gains;
+  r.nominal_modes = AnalyseModes(model.nominal, model.gains);
+  const GainDesignResult& result = r.search;
+  const SignDesign& best = result.by_sign[result.best];
+  if (o.verify && result.feasible()) r.verify = design::VerifyGains(model.nominal, best.gains, TunedLcSimOptions{});
+  WriteFileAtomically(o.json, ToJsonText(r));
 
-  nlohmann::json j = design::ToJson(result);
-  j["model"] = o.model;
-  std::vector<std::string> inputs = {o.model};
-  if (!o.robust_from.empty()) {
-    inputs.push_back(o.robust_from);
-    j["robust_from"] = {{"results", o.robust_from}, {"samples", o.robust_samples}, {"sets", drawn}};
-  }
-  j.update(Provenance(DesignCommandLine(o), inputs));
-  j["seed"] = o.seed;
-  j["nominal_gains"] = ToJson(AnalyseModes(model.nominal, model.gains), model.gains);
-  j["nominal_gains"]["Kp"] = model.gains.Kp;
-  j["nominal_gains"]["T"] = model.gains.T;
-  j["nominal_gains"]["n"] = model.gains.n;
-  j["nominal_gains"]["sign"] = model.gains.sign;
-  const design::SignDesign& best = result.by_sign[result.best];
-  std::optional<design::Verification> verification;
-  if (o.verify && result.feasible()) {
-    verification = design::VerifyGains(model.nominal, best.gains, TunedLcSimOptions{});
-    j["verify"] = design::ToJson(*verification);
-  }
-  WriteFileAtomically(o.json, j.dump(2) + "\n");
-
-  std::cout << std::setprecision(6);
-  for (const design::SignDesign& d : result.by_sign) {
-    std::cout << "sign " << std::showpos << d.sign << std::noshowpos << ": "
-              << (d.feasible ? "stabilising" : "NOT stabilising") << ", Kp = " << d.gains.Kp
-              << " V/A^2, T = " << d.gains.T << " s, n = " << d.gains.n
-              << ", spectral abscissa " << d.spectral_abscissa << " 1/s"
-              << (result.parameter_sets > 1 ? " (worst of " + std::to_string(result.parameter_sets) + " sets)" : "")
-              << "\n";
-  }
-  if (verification) {
-    std::cout << "verify: dominant pair predicted Re s = " << verification->predicted_rate
-              << " 1/s, measured " << verification->measured.rate << " 1/s in the nonlinear run\n";
-  }
-  std::cout << "design time " << result.seconds << " s; results in " << o.json << "\n";
+  std::cout << Summary(r) << std::setprecision(6) << "design time " << result.seconds << " s; results in "
+            << o.json << "\n";
   if (!result.feasible()) {
     const std::string what = best.spectral_abscissa < 0.0
                                  ? "no gains within the bounds meet the minimum damping ratio " +
@@ -150,7 +130,7 @@ void RunDesign(const DesignCliOptions& o) {
                       std::to_string(best.spectral_abscissa) + " 1/s (sign " +
                       std::to_string(best.sign) + ")");
   }
-  if (verification && !verification->decays)
+  if (r.verify && !r.verify->decays)
     throw SolverError("the nonlinear run with the designed gains does not decay");
 }
 

@@ -3,14 +3,15 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
-#include <nlohmann/json.hpp>
 
+#include "cli/command_line.h"
 #include "cli/commands.h"
 #include "common/errors.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/model_system.h"
-#include "io/provenance.h"
+#include "results/results_json.h"
+#include "results/results_text.h"
 #include "ring/ring_equilibrium.h"
 #include "ring/ring_model.h"
 #include "tuned_lc/static_state.h"
@@ -25,47 +26,31 @@ struct EquilibriumOptions {
   std::string waveform;
 };
 
-void PrintRingEquilibrium(const RingEquilibrium& eq, std::ostream& os) {
-  os.precision(6);
-  os << "V_rms = " << eq.V_rms << " V (weight " << eq.weight << " N)\n";
-  auto height = [&](const char* label, const std::optional<double>& z, const std::string& note) {
-    os << "  " << label;
-    if (z) os << *z << " m\n";
-    else os << "none: " << note << "\n";
-  };
-  height("z0 perturbation (eq 44): ", eq.z0_perturbation, eq.perturbation_note);
-  height("z0 periodic (exact):     ", eq.z0_periodic, eq.periodic_note);
-  os << "  i1_rms " << eq.i1_rms << " A (eq 55), exact " << eq.i1_rms_exact << " A\n"
-     << "  i2_rms " << eq.i2_rms << " A (eq 56), exact " << eq.i2_rms_exact << " A\n"
-     << "  mean force " << eq.mean_force << " N (eq 54), exact " << eq.mean_force_exact << " N\n";
-  if (eq.z0_periodic) os << "  height ripple (2f) amplitude " << eq.ripple_amplitude << " m\n";
-}
-
 // The command as the user could retype it (recorded in the JSON with the model's hash).
 std::string CommandLine(const EquilibriumOptions& o) {
   std::ostringstream os;
   os << "maglev equilibrium --model " << o.model;
   if (!o.V_rms.empty()) os << " --V-rms";
-  for (double v : o.V_rms) os << " " << v;
+  for (double v : o.V_rms) os << " " << Exact(v);
   if (!o.waveform.empty()) os << " --waveform " << o.waveform;
   os << " --json " << o.json;
   return os.str();
 }
 
-// Writes `j` with the provenance keys (io/provenance.h) to stdout ("-") or a file.
-void WriteJson(const EquilibriumOptions& o, nlohmann::json j) {
-  j["model"] = o.model;
-  j.update(Provenance(CommandLine(o), {o.model}));
-  if (o.json == "-") std::cout << j.dump(2) << "\n";
-  else WriteFileAtomically(o.json, j.dump(2) + "\n");
+// Writes `json_text` to stdout ("-") or atomically to the --json file.
+void WriteJson(const EquilibriumOptions& o, const std::string& json_text) {
+  if (o.json == "-") std::cout << json_text;
+  else WriteFileAtomically(o.json, json_text);
 }
 
 void RunEquilibrium(const EquilibriumOptions& o) {
   if (ReadModelSystem(o.model) == "tuned_lc") {
     if (!o.V_rms.empty() || !o.waveform.empty())
       throw InputError("--V-rms and --waveform apply to thomson_ring models only");
-    if (o.json.empty()) PrintTunedLcEquilibrium(o.model, std::cout);
-    else WriteJson(o, ToJson(ComputeTunedLcStatic(LoadTunedLcModel(o.model).nominal)));
+    const TunedLcModel model = LoadTunedLcModel(o.model);
+    TunedLcStaticResult r{CommandLine(o), o.model, {o.model}, ComputeTunedLcStatic(model.nominal)};
+    if (o.json.empty()) std::cout << Summary(r, model.nominal.restoring == TunedLcRestoring::kSpring);
+    else WriteJson(o, ToJsonText(r));
     return;
   }
   RingModel model = LoadRingModel(o.model);
@@ -73,11 +58,11 @@ void RunEquilibrium(const EquilibriumOptions& o) {
   if (voltages.empty()) voltages.push_back(model.supply.V_rms);
   if (!o.waveform.empty() && voltages.size() != 1)
     throw InputError("--waveform needs exactly one --V-rms value");
-  nlohmann::json all = nlohmann::json::array();
+  RingEquilibriumResult result{CommandLine(o), o.model, {o.model}, {}};
   for (double v : voltages) {
     const RingEquilibrium eq = SolveRingEquilibrium(model, v);
-    all.push_back(ToJson(eq));
-    if (o.json != "-") PrintRingEquilibrium(eq, std::cout);
+    result.equilibria.push_back(eq);
+    if (o.json != "-") std::cout << Summary(eq);
     if (!o.waveform.empty()) {
       const RingWaveforms w = EquilibriumWaveforms(model, eq);
       WriteCsv(o.waveform, w.names, w.columns,
@@ -86,7 +71,7 @@ void RunEquilibrium(const EquilibriumOptions& o) {
       if (o.json != "-") std::cout << "waveform written to " << o.waveform << "\n";
     }
   }
-  if (!o.json.empty()) WriteJson(o, {{"equilibria", all}});
+  if (!o.json.empty()) WriteJson(o, ToJsonText(result));
 }
 
 }  // namespace

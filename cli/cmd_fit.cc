@@ -3,14 +3,15 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/command_line.h"
 #include "cli/commands.h"
 #include "common/errors.h"
 #include "identify/curve_fits.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
+#include "results/results_json.h"
 #include "ring/ring_model.h"
 
 namespace maglev::cli {
@@ -42,7 +43,7 @@ void Finish(FitReport& report, const std::string& command, const std::vector<std
   report.inputs = inputs;
   std::cout << report.Summary();
   if (!json.empty()) {
-    WriteFileAtomically(json, ToJson(report).dump(2) + "\n");
+    WriteFileAtomically(json, ToJsonText(report));
     std::cout << "results written to " << json << "\n";
   }
 }
@@ -129,7 +130,7 @@ void RunGap(const GapOptions& o) {
   if (!o.x_e) r.notes.push_back("x_e defaults to the middle of the measured gaps");
   std::ostringstream cmd;
   cmd << "maglev fit inductance-gap --data " << o.data;
-  if (o.x_e) cmd << " --x-e " << *o.x_e;
+  if (o.x_e) cmd << " --x-e " << Exact(*o.x_e);
   Finish(r, cmd.str(), {o.data}, o.json);
 }
 

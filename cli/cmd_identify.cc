@@ -5,7 +5,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli/commands.h"
@@ -17,6 +16,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/model_system.h"
+#include "results/results_json.h"
 #include "ring/ring_model.h"
 #include "tuned_lc/model.h"
 
@@ -116,7 +116,7 @@ void WriteOutputs(const IdentifyCliOptions& o, const FitReport& report,
                   const std::vector<std::string>& names,
                   const std::vector<std::vector<std::vector<double>>>& columns) {
   if (!o.json.empty()) {
-    WriteFileAtomically(o.json, ToJson(report).dump(2) + "\n");
+    WriteFileAtomically(o.json, ToJsonText(report));
     std::cout << "results written to " << o.json << "\n";
   }
   if (!o.out_model.empty()) {

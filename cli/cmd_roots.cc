@@ -1,13 +1,13 @@
 // maglev roots: the closed-loop (or uncontrolled) characteristic roots of a tuned-LC model.
 #include <CLI/CLI.hpp>
-#include <cmath>
-#include <iomanip>
 #include <iostream>
 #include <optional>
 #include <sstream>
 
+#include "cli/command_line.h"
 #include "cli/commands.h"
-#include "io/provenance.h"
+#include "results/results_json.h"
+#include "results/results_text.h"
 #include "tuned_lc/characteristic.h"
 #include "tuned_lc/model.h"
 
@@ -24,53 +24,31 @@ struct RootsOptions {
 
 void RunRoots(const RootsOptions& o) {
   const TunedLcModel model = LoadTunedLcModel(o.model);
-  std::optional<TunedLcGains> gains;
+  RootsResult r;
   if (!o.uncontrolled) {
-    gains = model.gains;  // the model file's [controller], overridden by the options given
-    if (o.Kp) gains->Kp = *o.Kp;
-    if (o.T) gains->T = *o.T;
-    if (o.n) gains->n = *o.n;
-    if (o.sign) gains->sign = *o.sign;
+    r.gains = model.gains;  // the model file's [controller], overridden by the options given
+    if (o.Kp) r.gains->Kp = *o.Kp;
+    if (o.T) r.gains->T = *o.T;
+    if (o.n) r.gains->n = *o.n;
+    if (o.sign) r.gains->sign = *o.sign;
   }
-  const TunedLcModes modes = AnalyseModes(model.nominal, gains);
-  nlohmann::json j = ToJson(modes, gains);
-  if (gains) {
-    j["gains"] = {{"Kp", gains->Kp}, {"T", gains->T}, {"n", gains->n}, {"sign", gains->sign}};
-  } else {
-    j["gains"] = nullptr;
-  }
-  if (o.json) {
-    std::ostringstream command;
-    command << "maglev roots --model " << o.model;
-    if (o.uncontrolled) command << " --uncontrolled";
-    if (gains)
-      command << " --Kp " << gains->Kp << " --T " << gains->T << " --n " << gains->n << " --sign "
-              << gains->sign;
-    command << " --json";
-    j["model"] = o.model;
-    j.update(Provenance(command.str(), {o.model}));
-    std::cout << j.dump(2) << "\n";
+  r.modes = AnalyseModes(model.nominal, r.gains);
+  if (!o.json) {
+    std::cout << Summary(r);
     return;
   }
-  std::cout << std::setprecision(6);
-  if (gains) {
-    std::cout << "closed loop, Kp = " << gains->Kp << " V/A^2, T = " << gains->T
-              << " s, n = " << gains->n << ", sign = " << gains->sign << "\n";
-  } else {
-    std::cout << "uncontrolled (E_c = 0)\n";
-  }
-  std::cout << "roots [1/s] (true modes):\n";
-  for (const auto& r : modes.true_roots) std::cout << "  " << r.real() << " " << std::showpos
-                                                   << r.imag() << std::noshowpos << "i\n";
-  for (const auto& r : modes.spurious_roots)
-    std::cout << "spurious root " << r.real() << " (the zero -1/T of 1 + T s multiplied in by eq 20)\n";
-  std::cout << "spectral abscissa " << modes.spectral_abscissa << " 1/s: "
-            << (modes.spectral_abscissa < 0.0 ? "stable" : "UNSTABLE") << "\n";
-  if (modes.dominant_pair) {
-    const auto r = *modes.dominant_pair;
-    std::cout << "dominant pair " << r.imag() / (2.0 * M_PI) << " Hz, damping ratio "
-              << -r.real() / std::abs(r) << "\n";
-  }
+  // The command with the gains used (the model file's unless given), so it can be retyped.
+  std::ostringstream command;
+  command << "maglev roots --model " << o.model;
+  if (o.uncontrolled) command << " --uncontrolled";
+  if (r.gains)
+    command << " --Kp " << Exact(r.gains->Kp) << " --T " << Exact(r.gains->T) << " --n " << r.gains->n
+            << " --sign " << r.gains->sign;
+  command << " --json";
+  r.command = command.str();
+  r.model = o.model;
+  r.inputs = {o.model};
+  std::cout << ToJsonText(r);
 }
 
 }  // namespace

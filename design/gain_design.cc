@@ -185,26 +185,4 @@ GainDesignResult DesignGains(const std::vector<TunedLcParameters>& sets,
   return result;
 }
 
-nlohmann::json ToJson(const GainDesignResult& r) {
-  auto sign_json = [](const SignDesign& d) {
-    nlohmann::json j = ToJson(d.modes, d.gains);  // roots at the nominal parameters
-    j["nominal_spectral_abscissa"] = j["spectral_abscissa"];
-    j["spectral_abscissa"] = d.spectral_abscissa;  // worst over the parameter sets
-    j["worst_min_slow_damping"] = d.min_slow_damping;
-    j["feasible"] = d.feasible;
-    j["Kp"] = d.gains.Kp;
-    j["T"] = d.gains.T;
-    j["n"] = d.gains.n;
-    j["sign"] = d.sign;
-    j["evaluations"] = d.evaluations;
-    return j;
-  };
-  nlohmann::json j = sign_json(r.by_sign[r.best]);
-  j["by_sign"] = nlohmann::json::array();
-  for (const SignDesign& d : r.by_sign) j["by_sign"].push_back(sign_json(d));
-  j["parameter_sets"] = r.parameter_sets;
-  j["seconds"] = r.seconds;
-  return j;
-}
-
 }  // namespace maglev::design

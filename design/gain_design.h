@@ -2,12 +2,11 @@
 // spectral abscissa of the true closed-loop modes over one or more parameter sets.
 #pragma once
 
-#include <cmath>
 #include <cstdint>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "results/command_results.h"
 #include "tuned_lc/characteristic.h"
 #include "tuned_lc/model.h"
 
@@ -31,24 +30,9 @@ struct GainDesignOptions {
   std::string Validate() const;  // empty if usable
 };
 
-// One sign's outcome. Pessimistic defaults: infeasible until a design is found.
-struct SignDesign {
-  int sign = 0;
-  bool feasible = false;  // worst abscissa < 0 and every damping constraint met
-  TunedLcGains gains;
-  double spectral_abscissa = HUGE_VAL;  // worst over the parameter sets [1/s]
-  double min_slow_damping = 0.0;        // worst over the sets
-  TunedLcModes modes;                   // at the nominal parameters
-  long evaluations = 0;
-};
-
-struct GainDesignResult {
-  std::vector<SignDesign> by_sign;
-  size_t best = 0;  // index into by_sign of the best feasible (else best abscissa)
-  bool feasible() const { return by_sign[best].feasible; }
-  double seconds = 0.0;
-  size_t parameter_sets = 1;
-};
+// The result structs live with the other command results (results/command_results.h).
+using maglev::GainDesignResult;
+using maglev::SignDesign;
 
 // `sets` holds the parameter sets to be robust against (the nominal first). `progress` (may
 // be null) shows the search's steps.
@@ -59,7 +43,5 @@ GainDesignResult DesignGains(const std::vector<TunedLcParameters>& sets,
 // abscissa over `sets`, plus 1e3 [1/s] per unit of damping ratio below `min_damping`.
 double DesignObjective(const std::vector<TunedLcParameters>& sets, const TunedLcGains& gains,
                        double min_damping);
-
-nlohmann::json ToJson(const GainDesignResult& result);
 
 }  // namespace maglev::design

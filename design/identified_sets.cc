@@ -3,79 +3,66 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
 #include "common/errors.h"
+#include "results/results_json.h"
 #include "tuned_lc/dynamics.h"
 
 namespace maglev::design {
 namespace {
 
-using nlohmann::json;
-
 [[noreturn]] void Fail(const std::string& path, const std::string& why) {
   throw InputError(path + ": --robust-from: " + why);
-}
-
-json ReadJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) Fail(path, "cannot read the file");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    Fail(path, std::string("not valid JSON (") + e.what() + ")");
-  }
 }
 
 }  // namespace
 
 IdentifiedUncertainty ReadIdentifiedUncertainty(const std::string& path,
                                                 const TunedLcParameters& nominal) {
-  const json j = ReadJson(path);
-  if (!j.is_object() || j.value("command", std::string()).rfind("maglev identify", 0) != 0 ||
-      !j.contains("parameters") || !j["parameters"].is_object())
-    Fail(path, "not the results of `maglev identify` (no command \"maglev identify ...\" with "
-               "parameters)");
+  ResultsDocument doc;
+  try {
+    doc = ReadResults(path);
+  } catch (const InputError& e) {
+    Fail(path, std::string("not the results of `maglev identify` (") + e.what() + ")");
+  }
+  if (doc.kind != ResultKind::kIdentify)
+    Fail(path, std::string("not the results of `maglev identify` (no command \"maglev identify ...\" with "
+               "parameters; a ") + KindName(doc.kind) + " result)");
+  const FitReport& fit = doc.fit;
   IdentifiedUncertainty u;
   u.source = path;
-  for (const auto& [name, p] : j["parameters"].items()) {
+  for (const FitParameter& p : fit.parameters) {
     const auto slot = std::find_if(kTunedLcSlots.begin(), kTunedLcSlots.end(),
-                                   [&](const TunedLcSlotInfo& s) { return name == s.name; });
+                                   [&](const TunedLcSlotInfo& s) { return p.name == s.name; });
     if (slot == kTunedLcSlots.end())
-      Fail(path, "parameter '" + name + "' is not a tuned_lc parameter (a thomson_ring fit?)");
-    if (!p.is_object() || !p.contains("value") || !p["value"].is_number())
-      Fail(path, "parameter '" + name + "' has no numeric value");
-    if (p.value("fixed", true)) continue;
-    if (!p.contains("std_error") || !p["std_error"].is_number())
-      Fail(path, "free parameter '" + name + "' has no standard error (not identifiable); fix it "
+      Fail(path, "parameter '" + p.name + "' is not a tuned_lc parameter (a thomson_ring fit?)");
+    if (p.fixed) continue;
+    if (!p.std_error || !std::isfinite(*p.std_error))
+      Fail(path, "free parameter '" + p.name + "' has no standard error (not identifiable); fix it "
                  "in the identification or measure what determines it");
-    const double value = p["value"].get<double>();
     const double model_value = TunedLcSlotValue(nominal, slot->slot);
-    if (std::fabs(model_value - value) > 1e-9 * std::fabs(value)) {
+    if (std::fabs(model_value - p.value) > 1e-9 * std::fabs(p.value)) {
       std::ostringstream os;
       os.precision(10);
-      os << "the fitted " << name << " = " << value << " differs from the model's " << model_value
+      os << "the fitted " << p.name << " = " << p.value << " differs from the model's " << model_value
          << "; design from the fitted model (maglev identify --out-model)";
       Fail(path, os.str());
     }
     u.slots.push_back(slot->slot);
-    u.names.push_back(name);
-    u.value.push_back(value);
-    u.std_error.push_back(p["std_error"].get<double>());
+    u.names.push_back(p.name);
+    u.value.push_back(p.value);
+    u.std_error.push_back(*p.std_error);
   }
   if (u.slots.empty()) Fail(path, "the identification has no free parameter");
   const auto n = static_cast<Eigen::Index>(u.slots.size());
   u.correlation = Eigen::MatrixXd::Identity(n, n);
   if (n > 1) {
-    const json& c = j.value("correlation", json::object());
-    const json names = c.value("parameters", json::array());
-    const json matrix = c.value("matrix", json::array());
-    if (names.size() != u.names.size() || matrix.size() != u.names.size())
+    const std::vector<std::string>& names = fit.correlation_names;
+    if (names.size() != u.names.size())
       Fail(path, "the correlation matrix does not list the free parameters");
-    std::vector<Eigen::Index> at;  // row of each free parameter in the JSON matrix
+    std::vector<Eigen::Index> at;  // row of each free parameter in the recorded matrix
     for (const std::string& name : u.names) {
       const auto it = std::find(names.begin(), names.end(), name);
       if (it == names.end()) Fail(path, "the correlation matrix lacks '" + name + "'");
@@ -83,10 +70,9 @@ IdentifiedUncertainty ReadIdentifiedUncertainty(const std::string& path,
     }
     for (Eigen::Index a = 0; a < n; ++a)
       for (Eigen::Index b = 0; b < n; ++b) {
-        const json& rho = matrix.at(static_cast<size_t>(at[static_cast<size_t>(a)]))
-                              .at(static_cast<size_t>(at[static_cast<size_t>(b)]));
-        if (!rho.is_number()) Fail(path, "the correlation matrix has a missing entry");
-        u.correlation(a, b) = rho.get<double>();
+        const double rho = fit.correlation(at[static_cast<size_t>(a)], at[static_cast<size_t>(b)]);
+        if (!std::isfinite(rho)) Fail(path, "the correlation matrix has a missing entry");
+        u.correlation(a, b) = rho;
       }
   }
   return u;

@@ -1,36 +1,22 @@
 #include "reports/quantities.h"
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
 namespace maglev::reports {
 namespace {
 
-using nlohmann::json;
-
 class Collector {
  public:
   explicit Collector(std::string label) : label_(std::move(label)) {}
 
-  void Add(const std::string& name, const json& value, const std::string& unit) {
-    Quantity q{label_ + ":" + name, std::nullopt, unit};
-    if (value.is_boolean()) {
-      q.value = value.get<bool>() ? 1.0 : 0.0;
-      q.unit = "bool";
-    } else if (value.is_number()) {
-      q.value = value.get<double>();
-    } else if (!value.is_null()) {
-      return;  // text: nothing to compare
-    }
-    out_.push_back(std::move(q));
+  // Non-finite values are the nulls of the results file.
+  void Add(const std::string& name, std::optional<double> value, const std::string& unit) {
+    if (value && !std::isfinite(*value)) value.reset();
+    out_.push_back({label_ + ":" + name, value, unit});
   }
-  // The members of `object` listed in `keys`, with their units, under `prefix`.
-  void AddMembers(const std::string& prefix, const json& object,
-                  const std::vector<std::pair<const char*, const char*>>& keys) {
-    if (!object.is_object()) return;
-    for (const auto& [key, unit] : keys)
-      if (object.contains(key)) Add(prefix + key, object[key], unit);
-  }
+  void AddFlag(const std::string& name, bool value) { Add(name, value ? 1.0 : 0.0, "bool"); }
   std::vector<Quantity> Take() { return std::move(out_); }
 
  private:
@@ -44,97 +30,96 @@ std::string Number(double v) {
   return os.str();
 }
 
-void FitQuantities(const json& j, Collector& c) {
-  for (const auto& [name, p] : j["parameters"].items()) {
-    if (p.value("fixed", false)) continue;  // an input, not a result
-    const std::string unit = p.value("unit", std::string());
-    c.Add(name, p["value"], unit);
-    if (p.contains("std_error")) c.Add(name + ".std_error", p["std_error"], unit);
+void FitQuantities(const FitReport& f, const FitSections& sections, Collector& c) {
+  for (const FitParameter& p : f.parameters) {
+    if (p.fixed) continue;  // an input, not a result
+    c.Add(p.name, p.value, p.unit);
+    c.Add(p.name + ".std_error", p.std_error, p.unit);
   }
-  if (j.contains("derived") && j["derived"].is_object()) {
-    for (const auto& [name, d] : j["derived"].items()) {
-      if (!d.is_object()) continue;
-      const std::string unit = d.value("unit", std::string());
-      if (d.contains("value")) c.Add(name, d["value"], unit);
-      if (d.contains("std_error")) c.Add(name + ".std_error", d["std_error"], unit);
+  for (const DerivedQuantity& d : f.derived) {
+    c.Add(d.name, d.value, d.unit);
+    c.Add(d.name + ".std_error", d.std_error, d.unit);
+  }
+  if (sections.statistics) {
+    c.Add("final_cost", f.final_cost, "");
+    c.Add("residual_variance", f.residual_variance, "");
+    for (const ChannelStatistics& ch : f.channels) {
+      const std::string prefix =
+          "channel[" + std::filesystem::path(ch.source).filename().string() + ":" + ch.channel + "].";
+      c.Add(prefix + "rms_residual", ch.rms_residual, ch.unit);
+      c.Add(prefix + "relative_l2", ch.relative_l2, "");
     }
   }
-  if (j.contains("statistics") && j["statistics"].is_object()) {
-    const json& s = j["statistics"];
-    c.AddMembers("", s, {{"final_cost", ""}, {"residual_variance", ""}});
-    if (s.contains("channels") && s["channels"].is_array()) {
-      for (const json& ch : s["channels"]) {
-        if (!ch.is_object()) continue;
-        const std::string source = ch.value("source", std::string());
-        const std::string prefix = "channel[" + std::filesystem::path(source).filename().string() + ":" +
-                                   ch.value("channel", std::string()) + "].";
-        const std::string unit = ch.value("unit", std::string());
-        c.AddMembers(prefix, ch, {{"rms_residual", unit.c_str()}, {"relative_l2", ""}});
-      }
-    }
-  }
-  if (j.contains("termination") && j["termination"].is_object())
-    c.AddMembers("", j["termination"], {{"converged", "bool"}});
+  if (sections.termination) c.AddFlag("converged", f.converged);
 }
 
-void RootsQuantities(const std::string& prefix, const json& j, Collector& c) {
-  c.AddMembers(prefix, j, {{"spectral_abscissa", "1/s"}, {"stable", "bool"},
-                           {"min_slow_damping", ""}});
-  if (j.contains("dominant_pair") && j["dominant_pair"].is_object())
-    c.AddMembers(prefix + "dominant_pair.", j["dominant_pair"],
-                 {{"re", "1/s"}, {"frequency_hz", "Hz"}, {"damping_ratio", ""}});
-}
-
-void DesignQuantities(const json& j, Collector& c) {
-  if (j["by_sign"].is_array()) {
-    for (const json& d : j["by_sign"]) {
-      if (!d.is_object() || !d.contains("sign")) continue;
-      const int sign = d["sign"].get<int>();
-      const std::string prefix = std::string("sign") + (sign > 0 ? "+" : "") +
-                                 std::to_string(sign) + ".";
-      c.AddMembers(prefix, d, {{"feasible", "bool"}, {"Kp", "V/A^2"}, {"T", "s"}, {"n", ""},
-                               {"nominal_spectral_abscissa", "1/s"},
-                               {"worst_min_slow_damping", ""}});
-      RootsQuantities(prefix, d, c);
-    }
-  }
-  if (j.contains("nominal_gains")) RootsQuantities("nominal_gains.", j["nominal_gains"], c);
-  if (j.contains("verify"))
-    c.AddMembers("verify.", j["verify"],
-                 {{"predicted_decay_rate", "1/s"}, {"predicted_frequency_hz", "Hz"},
-                  {"measured_decay_rate", "1/s"}, {"measured_frequency_hz", "Hz"},
-                  {"decays", "bool"}});
-}
-
-void EquilibriumQuantities(const json& j, Collector& c) {
-  for (const json& e : j) {
-    const std::string prefix = "V_rms=" + Number(e["V_rms"].get<double>()) + ".";
-    c.AddMembers(prefix, e,
-                 {{"z0_perturbation", "m"}, {"z0_periodic", "m"}, {"i1_rms", "A"},
-                  {"i2_rms", "A"}, {"i1_rms_exact", "A"}, {"i2_rms_exact", "A"},
-                  {"mean_force", "N"}, {"mean_force_exact", "N"}, {"ripple_amplitude", "m"}});
+// `abscissa` is the loop's recorded spectral abscissa (for a design: the worst over the sets).
+void RootsQuantities(const std::string& prefix, double abscissa, const TunedLcModes& m, Collector& c) {
+  c.Add(prefix + "spectral_abscissa", abscissa, "1/s");
+  c.AddFlag(prefix + "stable", m.spectral_abscissa < 0.0);
+  c.Add(prefix + "min_slow_damping", m.min_slow_damping, "");
+  if (m.dominant_pair) {
+    const std::complex<double> r = *m.dominant_pair;
+    c.Add(prefix + "dominant_pair.re", r.real(), "1/s");
+    c.Add(prefix + "dominant_pair.frequency_hz", r.imag() / (2.0 * M_PI), "Hz");
+    c.Add(prefix + "dominant_pair.damping_ratio", -r.real() / std::abs(r), "");
   }
 }
 
-void LcStaticQuantities(const json& j, Collector& c) {
-  for (const auto& [name, unit] : j["units"].items())
-    if (j.contains(name) && unit.is_string()) c.Add(name, j[name], unit.get<std::string>());
+void DesignQuantities(const DesignResult& d, Collector& c) {
+  for (const SignDesign& s : d.search.by_sign) {
+    const std::string prefix = std::string("sign") + (s.sign > 0 ? "+" : "") + std::to_string(s.sign) + ".";
+    c.AddFlag(prefix + "feasible", s.feasible);
+    c.Add(prefix + "Kp", s.gains.Kp, "V/A^2");
+    c.Add(prefix + "T", s.gains.T, "s");
+    c.Add(prefix + "n", s.gains.n, "");
+    c.Add(prefix + "nominal_spectral_abscissa", s.modes.spectral_abscissa, "1/s");
+    c.Add(prefix + "worst_min_slow_damping", s.min_slow_damping, "");
+    RootsQuantities(prefix, s.spectral_abscissa, s.modes, c);
+  }
+  RootsQuantities("nominal_gains.", d.nominal_modes.spectral_abscissa, d.nominal_modes, c);
+  if (d.verify) {
+    const Verification& v = *d.verify;
+    c.Add("verify.predicted_decay_rate", v.predicted_rate, "1/s");
+    c.Add("verify.predicted_frequency_hz", v.predicted_omega / (2.0 * M_PI), "Hz");
+    c.Add("verify.measured_decay_rate", v.measured.rate, "1/s");
+    c.Add("verify.measured_frequency_hz", v.measured.omega / (2.0 * M_PI), "Hz");
+    c.AddFlag("verify.decays", v.decays);
+  }
+}
+
+void EquilibriumQuantities(const RingEquilibriumResult& r, Collector& c) {
+  for (const RingEquilibrium& e : r.equilibria) {
+    const std::string prefix = "V_rms=" + Number(e.V_rms) + ".";
+    c.Add(prefix + "z0_perturbation", e.z0_perturbation, "m");
+    c.Add(prefix + "z0_periodic", e.z0_periodic, "m");
+    c.Add(prefix + "i1_rms", e.i1_rms, "A");
+    c.Add(prefix + "i2_rms", e.i2_rms, "A");
+    c.Add(prefix + "i1_rms_exact", e.i1_rms_exact, "A");
+    c.Add(prefix + "i2_rms_exact", e.i2_rms_exact, "A");
+    c.Add(prefix + "mean_force", e.mean_force, "N");
+    c.Add(prefix + "mean_force_exact", e.mean_force_exact, "N");
+    c.Add(prefix + "ripple_amplitude", e.ripple_amplitude, "m");
+  }
 }
 
 }  // namespace
 
 std::vector<Quantity> ExtractQuantities(const ResultFile& r) {
   Collector c(r.label);
+  const ResultsDocument& d = r.doc;
   switch (r.kind) {
-    case ResultKind::kRingEquilibrium: EquilibriumQuantities(r.json, c); break;
-    case ResultKind::kLcStatic: LcStaticQuantities(r.json, c); break;
-    case ResultKind::kRoots: RootsQuantities("", r.json, c); break;
-    case ResultKind::kDesign: DesignQuantities(r.json, c); break;
+    case ResultKind::kRingEquilibrium: EquilibriumQuantities(d.ring_equilibrium, c); break;
+    case ResultKind::kLcStatic:
+      for (const StaticStateMember& m : StaticStateMembers()) c.Add(m.name, d.lc_static.state.*m.field, m.unit);
+      break;
+    case ResultKind::kRoots: RootsQuantities("", d.roots.modes.spectral_abscissa, d.roots.modes, c); break;
+    case ResultKind::kDesign: DesignQuantities(d.design, c); break;
     case ResultKind::kFitExponential:
     case ResultKind::kFitSemiEmpirical:
     case ResultKind::kFitInductanceGap:
     case ResultKind::kIdentify:
-    case ResultKind::kFit: FitQuantities(r.json, c); break;
+    case ResultKind::kFit: FitQuantities(d.fit, d.fit_sections, c); break;
   }
   return c.Take();
 }

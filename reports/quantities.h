@@ -10,13 +10,10 @@
 
 namespace maglev::reports {
 
-struct Quantity {
-  // "<result label>:<name>", e.g. "identify:R1", "identify:R1.std_error",
-  // "design:sign+1.spectral_abscissa", "equilibrium:V_rms=120.z0_periodic".
-  std::string key;
-  std::optional<double> value;  // nullopt: the result holds null (e.g. the ring cannot lift)
-  std::string unit;             // SI unit, "" for a pure number, "bool" for a flag
-};
+// Keys "<result label>:<name>", e.g. "identify:R1", "identify:R1.std_error",
+// "design:sign+1.spectral_abscissa", "equilibrium:V_rms=120.z0_periodic"; a null value
+// where the result holds null (e.g. the ring cannot lift).
+using Quantity = BaselineQuantity;
 
 // In a fixed order (the result's own). Wall times and evaluation counts are left out: they
 // are not properties of the rig.

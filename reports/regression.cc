@@ -2,18 +2,14 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <map>
 #include <sstream>
 
-#include "common/errors.h"
 #include "io/atomic_file.h"
 
 namespace maglev::reports {
 namespace {
-
-using nlohmann::json;
 
 std::string Format(const std::optional<double>& v) {
   if (!v) return "null";
@@ -25,47 +21,15 @@ std::string Format(const std::optional<double>& v) {
 }  // namespace
 
 void WriteBaseline(const std::string& path, const std::vector<ResultFile>& results) {
-  json j;
-  j["format"] = "maglev-baseline-1";
-  j["version"] = MAGLEV_VERSION;
-  j["results"] = json::array();
-  j["quantities"] = json::array();
+  Baseline b;
   for (const ResultFile& r : results) {
-    j["results"].push_back({{"file", std::filesystem::path(r.path).filename().string()},
-                            {"kind", KindName(r.kind)}, {"command", r.command},
-                            {"fnv1a64", r.hash}});
-    for (const Quantity& q : ExtractQuantities(r))
-      j["quantities"].push_back(
-          {{"key", q.key}, {"value", q.value ? json(*q.value) : json(nullptr)}, {"unit", q.unit}});
+    b.results.push_back({std::filesystem::path(r.path).filename().string(), KindName(r.kind), r.command, r.hash});
+    for (Quantity& q : ExtractQuantities(r)) b.quantities.push_back(std::move(q));
   }
-  WriteFileAtomically(path, j.dump(2) + "\n");
+  WriteFileAtomically(path, ToJsonText(b));
 }
 
-Baseline LoadBaseline(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot be read (missing baseline file or no permission)");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object() || j.value("format", std::string()) != "maglev-baseline-1" ||
-      !j.contains("quantities") || !j["quantities"].is_array())
-    throw InputError(path + ": not a maglev baseline (expected \"format\": \"maglev-baseline-1\" "
-                            "and a `quantities` array; write one with maglev report --write-baseline)");
-  Baseline b;
-  b.file = path;
-  for (const json& q : j["quantities"]) {
-    if (!q.is_object() || !q.contains("key") || !q["key"].is_string() || !q.contains("value") ||
-        !(q["value"].is_number() || q["value"].is_null()))
-      throw InputError(path + ": every quantity needs a string `key` and a numeric or null `value`");
-    Quantity x{q["key"].get<std::string>(), std::nullopt, q.value("unit", std::string())};
-    if (q["value"].is_number()) x.value = q["value"].get<double>();
-    b.quantities.push_back(std::move(x));
-  }
-  return b;
-}
+Baseline LoadBaseline(const std::string& path) { return ReadBaseline(path); }
 
 std::vector<Verdict> Compare(const Baseline& baseline, const std::vector<Quantity>& current,
                              const Tolerances& tolerances) {

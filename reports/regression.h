@@ -12,15 +12,12 @@
 
 namespace maglev::reports {
 
-struct Baseline {
-  std::string file;
-  std::vector<Quantity> quantities;
-};
+// The baseline file (results/results_json.h: format maglev-baseline-1).
+using maglev::Baseline;
 
-// {"format": "maglev-baseline-1", "results": [{file, kind, command, fnv1a64}...],
-//  "quantities": [{"key", "value" (number or null), "unit"}...]}, written atomically.
+// The quantities of `results`, written atomically as a baseline.
 void WriteBaseline(const std::string& path, const std::vector<ResultFile>& results);
-// InputError naming the file if it is missing, not JSON, or not in the format above.
+// InputError naming the file if it is missing, not JSON, or not a baseline (ReadBaseline).
 Baseline LoadBaseline(const std::string& path);
 
 enum class VerdictStatus { kPass, kFail, kMissing, kNew };

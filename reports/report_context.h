@@ -2,7 +2,6 @@
 // its figures, and the progress line.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,12 +46,6 @@ class ReportContext {
 
 // Each writes one <section> with the id in its name; a section whose data the results lack
 // says so in a note, so every report has the same outline.
-// j[key] when it is a number, else nullopt (results files may lack any key).
-inline std::optional<double> Num(const nlohmann::json& j, const char* key) {
-  if (j.is_object() && j.contains(key) && j[key].is_number()) return j[key].get<double>();
-  return std::nullopt;
-}
-
 void WriteRigSection(ReportContext& ctx);           // id "rig": rigs, results and data files
 void WriteParametersSection(ReportContext& ctx);    // id "parameters"
 void WriteTracesSection(ReportContext& ctx);        // id "traces": measured vs fitted, residuals

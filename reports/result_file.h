@@ -1,31 +1,19 @@
-// A results JSON written by one of maglev's commands, read strictly: which command made it
-// (its kind), what it recorded about its input files, and the document itself.
+// A results file of one of maglev's commands as the report sees it: the document read by the
+// results layer (results/results_json.h), its label and hash, and where the input files it
+// recorded are now.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "results/results_json.h"
 
 namespace maglev::reports {
 
-enum class ResultKind {
-  kRingEquilibrium,    // maglev equilibrium --json, thomson_ring: an array, one object per V_rms
-  kLcStatic,           // maglev equilibrium --json, tuned_lc: A_e, B_e, rho, F_e, ...
-  kRoots,              // maglev roots --json
-  kDesign,             // maglev design --json
-  kFitExponential,     // maglev fit exponential --json
-  kFitSemiEmpirical,   // maglev fit semi-empirical --json
-  kFitInductanceGap,   // maglev fit inductance-gap --json
-  kIdentify,           // maglev identify --json
-  kFit,                // another results file with a `parameters` table (design.md's format)
-};
-
-// "ring_equilibrium", "design", "fit_semi_empirical", ...
-const char* KindName(ResultKind kind);
-// Results that follow design.md's fit format (parameters, correlation, statistics, ...).
-bool IsFitKind(ResultKind kind);
+using maglev::IsFitKind;
+using maglev::KindName;
+using maglev::ResultKind;
 
 // An input file a result names: as recorded, where it is now, and whether it changed.
 struct RecordedInput {
@@ -43,14 +31,14 @@ struct ResultFile {
   std::string command;  // what was run, if recorded
   std::string version;  // maglev version that wrote it, if recorded
   std::vector<RecordedInput> inputs;
-  nlohmann::json json;
+  ResultsDocument doc;  // the contents
 
   // The recorded input whose path ends in `extension` (".toml", ".csv"), in order.
   std::vector<const RecordedInput*> InputsWithExtension(const std::string& extension) const;
 };
 
-// Reads and classifies `path`. InputError naming the file if it is missing, is not JSON, or
-// is not a results file of a known kind (and has no `parameters` table to show generically).
+// Reads and classifies `path` (ReadResults). InputError naming the file (and the key) if it is
+// missing, is not JSON, or is not a results file of a known kind.
 ResultFile LoadResultFile(const std::string& path);
 
 // A path recorded in a result, which is relative to where that command ran: as given

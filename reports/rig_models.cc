@@ -43,17 +43,18 @@ const LcRig* RigSet::FindLc(const std::string& resolved_path) const {
 
 RingModel WithFittedRingParameters(const RingModel& base, const ResultFile& result) {
   RingModel m = base;
-  const nlohmann::json& params = result.json["parameters"];
+  const FitReport& fit = result.doc.fit;
   if (result.kind == ResultKind::kFitSemiEmpirical) {
     m.mutual_inductance = MzModel{};
     m.mutual_inductance.kind = MzKind::kSemiEmpirical;
-    m.parameters[kMz0] = params.at("gamma").at("value").get<double>();
-    m.parameters[kMz1] = params.at("delta").at("value").get<double>();
+    m.parameters[kMz0] = fit.Parameter("gamma").value;
+    m.parameters[kMz1] = fit.Parameter("delta").value;
     m.parameters[kMz2] = m.parameters[kMz3] = 0.0;
     return m;
   }
   for (const ParameterInfo& info : RingParameterInfo(m.mutual_inductance.kind))
-    if (params.contains(info.name)) m.parameters[info.slot] = params[info.name].at("value").get<double>();
+    for (const FitParameter& p : fit.parameters)
+      if (p.name == info.name) m.parameters[info.slot] = p.value;
   return m;
 }
 

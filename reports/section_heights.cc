@@ -42,16 +42,15 @@ void WriteHeightsSection(ReportContext& ctx) {
   for (const ResultFile* r : ctx.OfKind(ResultKind::kRingEquilibrium)) {
     Series pert{"eq 44 (" + r->label + ")", {}, {}, SeriesStyle::kOpenPoints};
     Series per{"periodic (" + r->label + ")", {}, {}, SeriesStyle::kPoints};
-    for (const nlohmann::json& e : r->json) {
-      const double v = e["V_rms"].get<double>();
-      cover(v);
-      if (e["z0_perturbation"].is_number()) {
-        pert.x.push_back(v);
-        pert.y.push_back(e["z0_perturbation"].get<double>());
+    for (const RingEquilibrium& e : r->doc.ring_equilibrium.equilibria) {
+      cover(e.V_rms);
+      if (e.z0_perturbation) {
+        pert.x.push_back(e.V_rms);
+        pert.y.push_back(*e.z0_perturbation);
       }
-      if (e["z0_periodic"].is_number()) {
-        per.x.push_back(v);
-        per.y.push_back(e["z0_periodic"].get<double>());
+      if (e.z0_periodic) {
+        per.x.push_back(e.V_rms);
+        per.y.push_back(*e.z0_periodic);
       }
     }
     p.series.push_back(pert);

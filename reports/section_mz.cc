@@ -66,9 +66,8 @@ void WriteMzSection(ReportContext& ctx) {
       sources.push_back(csv.front()->recorded);
     }
     RingModel eq12;
-    const nlohmann::json& params = r->json["parameters"];
     const char* names[] = {"alpha1", "alpha2", "beta1", "beta2"};
-    for (int k = 0; k < 4; ++k) eq12.parameters[kMz0 + k] = params.at(names[k]).at("value").get<double>();
+    for (int k = 0; k < 4; ++k) eq12.parameters[kMz0 + k] = r->doc.fit.Parameter(names[k]).value;
     p.series.push_back(MzSeries("eq 12 fit (" + r->label + ")", eq12, lo, hi, SeriesStyle::kLine));
     sources.push_back(r->path);
   }

@@ -11,19 +11,6 @@
 namespace maglev::reports {
 namespace {
 
-using nlohmann::json;
-
-Series RootSeries(const std::string& label, const json& roots, SeriesStyle style) {
-  Series s{label, {}, {}, style};
-  if (!roots.is_array()) return s;
-  for (const json& r : roots) {
-    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number()) continue;
-    s.x.push_back(r[0].get<double>());
-    s.y.push_back(r[1].get<double>());
-  }
-  return s;
-}
-
 Series RootSeries(const std::string& label, const std::vector<std::complex<double>>& roots, SeriesStyle style) {
   Series s{label, {}, {}, style};
   for (const auto& r : roots) {
@@ -73,22 +60,19 @@ void WritePolesSection(ReportContext& ctx) {
         caption += "; uncontrolled roots computed now from " + in.recorded;
       }
     }
-    const json& j = r->json;
-    if (j.contains("nominal_gains"))
-      series.push_back(RootSeries("model file's gains", j["nominal_gains"].value("roots", json()), SeriesStyle::kOpenPoints));
-    for (const json& d : j["by_sign"]) {
-      const int sign = d.value("sign", 0);
-      series.push_back(RootSeries(std::string("designed, sign ") + (sign > 0 ? "+1" : "-1") +
-                                      (d.value("feasible", false) ? "" : " (not stabilising)"),
-                                  d.value("roots", json()), SeriesStyle::kPoints));
-    }
+    const DesignResult& d = r->doc.design;
+    series.push_back(RootSeries("model file's gains", d.nominal_modes.true_roots, SeriesStyle::kOpenPoints));
+    for (const SignDesign& s : d.search.by_sign)
+      series.push_back(RootSeries(std::string("designed, sign ") + (s.sign > 0 ? "+1" : "-1") +
+                                      (s.feasible ? "" : " (not stabilising)"),
+                                  s.modes.true_roots, SeriesStyle::kPoints));
     ctx.html.Subheading(r->path);
     PoleMaps(ctx, series, caption + " (the spurious root -1/T of the derivation is left out).");
   }
   for (const ResultFile* r : ctx.OfKind(ResultKind::kRoots)) {
     any = true;
     ctx.html.Subheading(r->path);
-    PoleMaps(ctx, {RootSeries("roots", r->json["roots"], SeriesStyle::kPoints)},
+    PoleMaps(ctx, {RootSeries("roots", r->doc.roots.modes.true_roots, SeriesStyle::kPoints)},
              "True roots recorded in " + r->path + ".");
   }
   if (!any) ctx.html.Note("No design or roots results were given.");

@@ -11,7 +11,6 @@ namespace maglev::reports {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 constexpr size_t kMaxDrawn = 1500;       // markers per series
 constexpr double kCurrentWindow = 0.1;   // s of a current trace drawn (residuals: all of it)
@@ -22,11 +21,8 @@ constexpr double kCarrierWindow = 0.02;  // s of a tuned-LC current (8 periods a
 // the measured trace. "" if none exists.
 std::string FindFittedTrace(const ResultFile& r, const RecordedInput& measured) {
   const fs::path m(measured.recorded);
-  if (r.json.contains("fitted_traces") && r.json["fitted_traces"].is_object()) {
-    const json& f = r.json["fitted_traces"];
-    if (f.contains(measured.recorded) && f[measured.recorded].is_string())
-      return ResolveRecordedPath(r.path, f[measured.recorded].get<std::string>());
-  }
+  for (const auto& [trace, fitted] : r.doc.fit.fitted_traces)
+    if (trace == measured.recorded) return ResolveRecordedPath(r.path, fitted);
   const std::string name = m.stem().string() + "_fit.csv";
   const fs::path dir = fs::path(r.path).parent_path();
   std::error_code ec;
@@ -107,8 +103,7 @@ void TraceFigures(ReportContext& ctx, const ResultFile& r, const RecordedInput& 
 
 // The curve a fit result describes, evaluated at x.
 double FittedCurve(const ResultFile& r, double x) {
-  const json& p = r.json["parameters"];
-  auto v = [&](const char* name) { return p.at(name).at("value").get<double>(); };
+  auto v = [&](const char* name) { return r.doc.fit.Parameter(name).value; };
   switch (r.kind) {
     case ResultKind::kFitExponential: {
       MzModel mz;  // eq 12 needs only its own four parameters

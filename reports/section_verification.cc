@@ -10,18 +10,6 @@
 namespace maglev::reports {
 namespace {
 
-using nlohmann::json;
-
-
-TunedLcGains GainsOf(const json& j) {
-  TunedLcGains g;
-  g.Kp = j.at("Kp").get<double>();
-  g.T = j.at("T").get<double>();
-  g.n = j.at("n").get<int>();
-  g.sign = j.at("sign").get<int>();
-  return g;
-}
-
 struct Run {
   std::string label;
   TunedLcGains gains;
@@ -44,14 +32,15 @@ void WriteVerificationSection(ReportContext& ctx) {
       continue;
     }
     any = true;
-    const json& j = r->json;
-    const json& recorded = j.value("verify", json());
+    const DesignResult& d = r->doc.design;
+    const std::optional<Verification>& recorded = d.verify;
     TunedLcSimOptions options;  // the defaults maglev design --verify uses
-    if (const auto d = Num(recorded, "duration")) options.duration = *d;
-    const double skip = 0.1 * options.duration;  // as in design::VerifyGains
+    if (recorded) options.duration = recorded->duration;
+    const double skip = VerificationSkip(options.duration);
     const TunedLcParameters& p = rig->model.nominal;
-    std::vector<Run> runs = {{"designed gains (sign " + std::to_string(j.at("sign").get<int>()) + ")", GainsOf(j), {}, {}}};
-    if (j.contains("nominal_gains")) runs.push_back({"model file's gains", GainsOf(j["nominal_gains"]), {}, {}});
+    const SignDesign& best = d.search.by_sign.at(d.search.best);
+    std::vector<Run> runs = {{"designed gains (sign " + std::to_string(best.sign) + ")", best.gains, {}, {}},
+                             {"model file's gains", d.nominal_gains, {}, {}}};
     Plot plot;
     plot.title = "gap deviation x - x_e after a " + FormatNumber(options.initial_gap_offset) + " m offset";
     plot.xlabel = "t [s]";
@@ -67,7 +56,7 @@ void WriteVerificationSection(ReportContext& ctx) {
         rows.push_back({{run.label + " — recomputed now"}, {FormatNumber(run.measured.rate), "num"},
                         {FormatNumber(run.measured.omega / (2.0 * M_PI)), "num"},
                         {FormatNumber(run.measured.fit_rms, 3), "num"},
-                        run.measured.rate < 0.0 ? Cell{"decays", "pass"} : Cell{"does not decay", "fail"}});
+                        VerificationPasses(run.measured) ? Cell{"decays", "pass"} : Cell{"does not decay", "fail"}});
       }
     } catch (const SolverError& e) {
       ctx.html.Warning(std::string("The nonlinear simulation failed: ") + e.what());
@@ -75,12 +64,13 @@ void WriteVerificationSection(ReportContext& ctx) {
     }
     // The roots' prediction for the designed loop: an envelope ±A e^(sigma (t - t0)) through
     // the largest deviation in the first predicted period after the skipped start.
-    if (const auto sigma = Num(recorded, "predicted_decay_rate"), fhz = Num(recorded, "predicted_frequency_hz");
-        sigma && fhz && *fhz > 0.0) {
+    const double sigma = recorded ? recorded->predicted_rate : NAN;
+    const double fhz = recorded ? recorded->predicted_omega / (2.0 * M_PI) : NAN;
+    if (std::isfinite(sigma) && fhz > 0.0) {
       const TunedLcTrace& t = runs.front().trace;
       double a0 = 0.0, t0 = skip;
       for (size_t k = 0; k < t.t.size(); ++k)
-        if (t.t[k] >= skip && t.t[k] <= skip + 1.0 / *fhz && std::fabs(t.x[k] - p.x_e) > a0) {
+        if (t.t[k] >= skip && t.t[k] <= skip + 1.0 / fhz && std::fabs(t.x[k] - p.x_e) > a0) {
           a0 = std::fabs(t.x[k] - p.x_e);
           t0 = t.t[k];
         }
@@ -91,20 +81,20 @@ void WriteVerificationSection(ReportContext& ctx) {
       for (double time : t.t) {
         if (time < skip) continue;
         up.x.push_back(time);
-        up.y.push_back(a0 * std::exp(*sigma * (time - t0)));
+        up.y.push_back(a0 * std::exp(sigma * (time - t0)));
       }
       down.x = up.x;
       for (double y : up.y) down.y.push_back(-y);
       plot.series.push_back(up);
       plot.series.push_back(down);
-      rows.insert(rows.begin(), Row{{"designed gains — predicted by the roots"}, {FormatNumber(*sigma), "num"},
-                                    {FormatNumber(*fhz), "num"}, {"—"}, {""}});
+      rows.insert(rows.begin(), Row{{"designed gains — predicted by the roots"}, {FormatNumber(sigma), "num"},
+                                    {FormatNumber(fhz), "num"}, {"—"}, {""}});
       rows.insert(rows.begin() + 1,
                   Row{{"designed gains — measured by maglev design --verify"},
-                      {FormatNumber(Num(recorded, "measured_decay_rate")), "num"},
-                      {FormatNumber(Num(recorded, "measured_frequency_hz")), "num"},
-                      {FormatNumber(Num(recorded, "fit_relative_rms"), 3), "num"},
-                      recorded.value("decays", false) ? Cell{"decays", "pass"} : Cell{"does not decay", "fail"}});
+                      {FormatNumber(recorded->measured.rate), "num"},
+                      {FormatNumber(recorded->measured.omega / (2.0 * M_PI)), "num"},
+                      {FormatNumber(recorded->measured.fit_rms, 3), "num"},
+                      recorded->decays ? Cell{"decays", "pass"} : Cell{"does not decay", "fail"}});
     } else {
       ctx.html.Note(r->path + " has no verify block (run maglev design with --verify); the runs below "
                     "are computed by the report.");

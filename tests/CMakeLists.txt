@@ -5,7 +5,8 @@ include(GoogleTest)
 function(maglev_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE maglev::core ${ARG_LIBS} maglev_warnings GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE maglev::core ${ARG_LIBS} maglev_warnings GTest::gtest_main
+    nlohmann_json::nlohmann_json)  # tests parse the JSON the commands write
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_compile_definitions(${name} PRIVATE
     MAGLEV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -20,3 +21,4 @@ add_subdirectory(tuned_lc)
 add_subdirectory(inductance)
 add_subdirectory(identify)
 add_subdirectory(reports)
+add_subdirectory(results)

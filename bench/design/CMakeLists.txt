@@ -1,2 +1,2 @@
 add_executable(bench_design bench_design.cc)
-target_link_libraries(bench_design PRIVATE maglev::design maglev_warnings)
+target_link_libraries(bench_design PRIVATE maglev::design maglev_warnings nlohmann_json::nlohmann_json)

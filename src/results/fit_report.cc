@@ -1,22 +1,11 @@
 #include "results/fit_report.h"
 
 #include <cmath>
-#include <cstdint>
-#include <fstream>
 #include <iomanip>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
-#include "common/errors.h"
-#include "io/provenance.h"
-
 namespace maglev {
-namespace {
-
-nlohmann::json NumberOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nullptr; }
-
-}  // namespace
 
 const FitParameter& FitReport::Parameter(const std::string& name) const {
   for (const FitParameter& p : parameters)
@@ -68,77 +57,6 @@ std::string FitReport::Summary() const {
     os << "identifiability warning (" << w.kind << "): " << w.message << "\n  remedy: " << w.remedy
        << "\n";
   return os.str();
-}
-
-nlohmann::json ToJson(const FitReport& r) {
-  using nlohmann::json;
-  json j = Provenance(r.command, r.inputs);
-  json params = json::object();
-  for (const FitParameter& p : r.parameters) {
-    params[p.name] = {{"value", p.value},
-                      {"start", p.start},
-                      {"std_error", p.std_error ? NumberOrNull(*p.std_error) : json(nullptr)},
-                      {"unit", p.unit},
-                      {"fixed", p.fixed},
-                      {"identifiable", p.identifiable}};
-  }
-  j["parameters"] = params;
-  json derived = json::object();
-  for (const DerivedQuantity& d : r.derived)
-    derived[d.name] = {{"value", d.value},
-                       {"std_error", d.std_error ? NumberOrNull(*d.std_error) : json(nullptr)},
-                       {"unit", d.unit}};
-  j["derived"] = derived;
-  json matrix = json::array();
-  for (Eigen::Index a = 0; a < r.correlation.rows(); ++a) {
-    json row = json::array();
-    for (Eigen::Index b = 0; b < r.correlation.cols(); ++b)
-      row.push_back(NumberOrNull(r.correlation(a, b)));
-    matrix.push_back(row);
-  }
-  j["correlation"] = {{"parameters", r.correlation_names}, {"matrix", matrix}};
-  json channels = json::array();
-  for (const ChannelStatistics& c : r.channels) {
-    channels.push_back({{"source", c.source},
-                        {"channel", c.channel},
-                        {"unit", c.unit},
-                        {"samples", c.samples},
-                        {"sigma", NumberOrNull(c.sigma)},
-                        {"sigma_estimated", c.sigma_estimated},
-                        {"rms_residual", c.rms_residual},
-                        {"chi2_per_sample", c.chi2_per_sample},
-                        {"relative_l2", c.relative_l2}});
-  }
-  j["statistics"] = {{"initial_cost", r.initial_cost},
-                     {"final_cost", r.final_cost},
-                     {"residuals", r.residuals},
-                     {"residual_variance", NumberOrNull(r.residual_variance)},
-                     {"seconds", r.seconds},
-                     {"channels", channels}};
-  j["termination"] = {{"type", r.termination},
-                      {"converged", r.converged},
-                      {"message", r.message},
-                      {"iterations", r.iterations}};
-  json warnings = json::array();
-  for (const IdentifiabilityWarning& w : r.identifiability)
-    warnings.push_back({{"kind", w.kind},
-                        {"parameters", w.parameters},
-                        {"message", w.message},
-                        {"remedy", w.remedy}});
-  j["identifiability"] = warnings;
-  j["notes"] = r.notes;
-  if (!r.starts.empty()) {
-    json list = json::array();
-    for (const StartOutcome& s : r.starts)
-      list.push_back({{"start", s.start},
-                      {"final", s.final},
-                      {"initial_cost", s.initial_cost},
-                      {"final_cost", s.final_cost},
-                      {"termination", s.termination},
-                      {"iterations", s.iterations}});
-    j["starts"] = list;
-  }
-  return j;
 }
 
 }  // namespace maglev

@@ -1,14 +1,15 @@
 // The result of every fit (maglev::identify) (curve fits and trace identification): fitted
 // parameters with standard errors, the correlation matrix, statistics per channel, the
-// termination reason and identifiability warnings; written as the results JSON of design.md.
+// termination reason and identifiability warnings; written as the results JSON of design.md
+// by results/results_json.h.
 #pragma once
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json_fwd.hpp>
 
 namespace maglev {
 
@@ -65,7 +66,7 @@ struct StartOutcome {
 // filled in says so.
 struct FitReport {
   std::string command;                   // the command line that produced it
-  std::vector<std::string> inputs;  // input files, hashed into the JSON (io/provenance.h)
+  std::vector<std::string> inputs;       // input files, hashed into the JSON (results_json.h)
   bool converged = false;
   std::string termination = "FAILURE";   // CONVERGENCE | NO_CONVERGENCE | FAILURE
   std::string message = "the fit was not run";
@@ -82,16 +83,13 @@ struct FitReport {
   std::vector<IdentifiabilityWarning> identifiability;
   std::vector<std::string> notes;  // e.g. estimated noise levels, ignored columns
   std::vector<StartOutcome> starts;  // trace fits: every start of the multi-start search
+  // Trace fits: (measured trace, file of its fitted trace), recorded when written.
+  std::vector<std::pair<std::string, std::string>> fitted_traces;
 
   const FitParameter& Parameter(const std::string& name) const;  // std::out_of_range if absent
   const DerivedQuantity& Derived(const std::string& name) const;  // std::out_of_range if absent
   // A multi-line human-readable summary (parameters ± std errors, statistics, warnings).
   std::string Summary() const;
 };
-
-// The results JSON (design.md): command, version, inputs, parameters {value, std_error,
-// unit, fixed, identifiable}, correlation, statistics, termination, identifiability.
-nlohmann::json ToJson(const FitReport& report);
-
 
 }  // namespace maglev

@@ -3,7 +3,6 @@
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "common/errors.h"
@@ -124,24 +123,6 @@ RingEquilibrium SolveRingEquilibrium(const RingModel& model, double V_rms) {
     eq.ripple_amplitude = std::abs(R);
   }
   return eq;
-}
-
-nlohmann::json ToJson(const RingEquilibrium& eq) {
-  nlohmann::json j;
-  j["V_rms"] = eq.V_rms;
-  j["weight"] = eq.weight;
-  j["z0_perturbation"] = eq.z0_perturbation ? nlohmann::json(*eq.z0_perturbation) : nullptr;
-  j["z0_periodic"] = eq.z0_periodic ? nlohmann::json(*eq.z0_periodic) : nullptr;
-  if (!eq.perturbation_note.empty()) j["perturbation_note"] = eq.perturbation_note;
-  if (!eq.periodic_note.empty()) j["periodic_note"] = eq.periodic_note;
-  j["i1_rms"] = eq.i1_rms;
-  j["i2_rms"] = eq.i2_rms;
-  j["i1_rms_exact"] = eq.i1_rms_exact;
-  j["i2_rms_exact"] = eq.i2_rms_exact;
-  j["mean_force"] = eq.mean_force;
-  j["mean_force_exact"] = eq.mean_force_exact;
-  j["ripple_amplitude"] = eq.ripple_amplitude;
-  return j;
 }
 
 RingWaveforms EquilibriumWaveforms(const RingModel& model, const RingEquilibrium& eq,

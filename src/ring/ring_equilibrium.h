@@ -10,8 +10,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
-
 #include "ring/ring_model.h"
 
 namespace maglev {
@@ -44,7 +42,6 @@ struct RingEquilibrium {
 };
 
 RingEquilibrium SolveRingEquilibrium(const RingModel& model, double V_rms);
-nlohmann::json ToJson(const RingEquilibrium& eq);
 
 // One supply period of both solutions, sampled at `samples` points: columns
 // t, v, i1_perturbation, i2_perturbation, z_perturbation, i1_exact, i2_exact, z_exact.

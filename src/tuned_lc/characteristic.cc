@@ -75,33 +75,4 @@ TunedLcModes AnalyseModes(const TunedLcParameters& p, const std::optional<TunedL
   return m;
 }
 
-nlohmann::json ToJson(const TunedLcModes& m, const std::optional<TunedLcGains>& gains) {
-  auto pair = [](std::complex<double> r) { return nlohmann::json::array({r.real(), r.imag()}); };
-  nlohmann::json j;
-  j["roots"] = nlohmann::json::array();
-  for (const auto& r : m.true_roots) j["roots"].push_back(pair(r));
-  j["spectral_abscissa"] = m.spectral_abscissa;
-  j["stable"] = m.spectral_abscissa < 0.0;
-  if (m.dominant_pair) {
-    const auto r = *m.dominant_pair;
-    j["dominant_pair"] = {{"re", r.real()},
-                          {"im", r.imag()},
-                          {"frequency_hz", r.imag() / (2.0 * M_PI)},
-                          {"damping_ratio", -r.real() / std::abs(r)}};
-  } else {
-    j["dominant_pair"] = nullptr;
-  }
-  j["min_slow_damping"] = m.min_slow_damping;
-  j["spurious_roots"] = nlohmann::json::array();
-  for (const auto& r : m.spurious_roots) {
-    j["spurious_roots"].push_back(
-        {{"root", pair(r)},
-         {"expected", pair({-1.0 / gains->T, 0.0})},
-         {"origin", "zero of 1 + T s, multiplied into eq 20 to clear the lead filter's denominator"}});
-  }
-  j["all_roots"] = nlohmann::json::array();
-  for (const auto& r : m.roots) j["all_roots"].push_back(pair(r));
-  return j;
-}
-
 }  // namespace maglev

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <complex>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
 
@@ -44,9 +43,5 @@ struct TunedLcModes {
 
 // Roots of the characteristic polynomial, with the spurious ones identified.
 TunedLcModes AnalyseModes(const TunedLcParameters& p, const std::optional<TunedLcGains>& gains);
-
-// {"roots": [[re, im], ...], "spectral_abscissa", "dominant_pair": {re, im, frequency_hz,
-//  damping_ratio}, "spurious_roots": [{"root": [re, im], "origin": ...}], "min_slow_damping"}
-nlohmann::json ToJson(const TunedLcModes& modes, const std::optional<TunedLcGains>& gains);
 
 }  // namespace maglev

@@ -1,9 +1,6 @@
 // The static (equilibrium) state of the tuned-LC suspension, eqs 7-11.
 #pragma once
 
-#include <iosfwd>
-#include <nlohmann/json.hpp>
-#include <string>
 
 #include "tuned_lc/model.h"
 
@@ -23,10 +20,5 @@ struct TunedLcStatic {
 };
 
 TunedLcStatic ComputeTunedLcStatic(const TunedLcParameters& p);
-nlohmann::json ToJson(const TunedLcStatic& s);
-
-// `maglev equilibrium` for a tuned_lc model: prints A_e, B_e, rho and F_e (and the spring's
-// relaxed gap) to `out`; the --json form is ToJson.
-void PrintTunedLcEquilibrium(const std::string& model_path, std::ostream& out);
 
 }  // namespace maglev

@@ -83,7 +83,8 @@ TEST(Tolerances, BadOverrideFileNamesFileAndLine) {
 TEST(Compare, VerdictPerQuantity) {
   const Baseline base{"b.json",
                       {{"r:a", 1.0, "m"}, {"r:b", 1.0, "m"}, {"r:gone", 2.0, ""}, {"r:none", std::nullopt, "m"},
-                       {"r:became_null", 3.0, "m"}}};
+                       {"r:became_null", 3.0, "m"}},
+                      {}};
   const std::vector<Quantity> now = {{"r:a", 1.0 + 1e-7, "m"},     // within rel 1e-5
                                      {"r:b", 1.0 + 1e-3, "m"},     // beyond
                                      {"r:none", std::nullopt, "m"},

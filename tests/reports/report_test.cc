@@ -49,8 +49,10 @@ TEST(ResultFile, ReadsBothEquilibriumForms) {
   const ResultFile a = LoadResultFile(now), b = LoadResultFile(old);
   EXPECT_EQ(a.kind, ResultKind::kRingEquilibrium);
   EXPECT_EQ(b.kind, ResultKind::kRingEquilibrium);
-  ASSERT_TRUE(a.json.is_array());
-  EXPECT_EQ(a.json, b.json);
+  // The same equilibria: written again without provenance, the two are the same text.
+  ASSERT_EQ(a.doc.ring_equilibrium.equilibria.size(), 2u);
+  EXPECT_EQ(ToJsonText(RingEquilibriumResult{"", "", {}, a.doc.ring_equilibrium.equilibria}),
+            ToJsonText(RingEquilibriumResult{"", "", {}, b.doc.ring_equilibrium.equilibria}));
   ASSERT_EQ(a.inputs.size(), 1u);
   EXPECT_EQ(a.inputs[0].current_hash, a.inputs[0].recorded_hash);
   EXPECT_TRUE(b.inputs.empty());

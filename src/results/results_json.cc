@@ -1,0 +1,694 @@
+// The only file that knows nlohmann::json: every results file is written and read here.
+#include "results/results_json.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common/errors.h"
+#include "io/file_hash.h"
+
+namespace maglev {
+namespace {
+
+using nlohmann::json;
+using cd = std::complex<double>;
+
+// ---------------------------------------------------------------------------------------
+// Writing
+
+json NumberOrNull(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+json NumberOrNull(const std::optional<double>& x) { return x ? NumberOrNull(*x) : json(nullptr); }
+json Pair(cd r) { return json::array({r.real(), r.imag()}); }
+
+// command, version, hash_algorithm and inputs [{path, fnv1a64}], hashed now.
+json Provenance(const std::string& command, const std::vector<std::string>& inputs) {
+  json j;
+  j["command"] = command;
+  j["version"] = MAGLEV_VERSION;
+  j["hash_algorithm"] = "FNV-1a 64-bit of the file bytes";
+  json files = json::array();
+  for (const std::string& path : inputs) {
+    const auto hash = HashFile(path);
+    if (!hash) throw InputError(path + ": cannot be read");
+    files.push_back({{"path", path}, {"fnv1a64", *hash}});
+  }
+  j["inputs"] = files;
+  return j;
+}
+
+std::string Text(const json& j) { return j.dump(2) + "\n"; }
+
+json GainsJson(const TunedLcGains& g) {
+  return {{"Kp", g.Kp}, {"T", g.T}, {"n", g.n}, {"sign", g.sign}};
+}
+
+// {"roots": [[re, im], ...] (true roots), "spectral_abscissa", "stable", "dominant_pair":
+//  {re, im, frequency_hz, damping_ratio} | null, "min_slow_damping", "spurious_roots":
+//  [{root, expected, origin}], "all_roots"}
+json ModesJson(const TunedLcModes& m, const std::optional<TunedLcGains>& gains) {
+  json j;
+  j["roots"] = json::array();
+  for (const cd& r : m.true_roots) j["roots"].push_back(Pair(r));
+  j["spectral_abscissa"] = m.spectral_abscissa;
+  j["stable"] = m.spectral_abscissa < 0.0;
+  if (m.dominant_pair) {
+    const cd r = *m.dominant_pair;
+    j["dominant_pair"] = {{"re", r.real()},
+                          {"im", r.imag()},
+                          {"frequency_hz", r.imag() / (2.0 * M_PI)},
+                          {"damping_ratio", -r.real() / std::abs(r)}};
+  } else {
+    j["dominant_pair"] = nullptr;
+  }
+  j["min_slow_damping"] = m.min_slow_damping;
+  j["spurious_roots"] = json::array();
+  for (const cd& r : m.spurious_roots) {
+    j["spurious_roots"].push_back(
+        {{"root", Pair(r)},
+         {"expected", Pair({-1.0 / gains->T, 0.0})},
+         {"origin", "zero of 1 + T s, multiplied into eq 20 to clear the lead filter's denominator"}});
+  }
+  j["all_roots"] = json::array();
+  for (const cd& r : m.roots) j["all_roots"].push_back(Pair(r));
+  return j;
+}
+
+// The modes at the nominal parameters plus the gains and the worst case over the sets.
+json SignJson(const SignDesign& d) {
+  json j = ModesJson(d.modes, d.gains);
+  j["nominal_spectral_abscissa"] = j["spectral_abscissa"];
+  j["spectral_abscissa"] = d.spectral_abscissa;  // worst over the parameter sets
+  j["worst_min_slow_damping"] = d.min_slow_damping;
+  j["feasible"] = d.feasible;
+  j.update(GainsJson(d.gains));
+  j["sign"] = d.sign;
+  j["evaluations"] = d.evaluations;
+  return j;
+}
+
+json VerificationJson(const Verification& v) {
+  return {{"predicted_decay_rate", v.predicted_rate},
+          {"predicted_frequency_hz", v.predicted_omega / (2.0 * M_PI)},
+          {"spectral_abscissa", v.spectral_abscissa},
+          {"measured_decay_rate", v.measured.rate},
+          {"measured_frequency_hz", v.measured.omega / (2.0 * M_PI)},
+          {"measured_oscillatory", v.measured.oscillatory},
+          {"fit_relative_rms", v.measured.fit_rms},
+          {"duration", v.duration},
+          {"decays", v.decays},
+          {"note", "rates are Re s [1/s] of the dominant complex pair; negative means decay"}};
+}
+
+json EquilibriumJson(const RingEquilibrium& eq) {
+  json j;
+  j["V_rms"] = eq.V_rms;
+  j["weight"] = eq.weight;
+  j["z0_perturbation"] = eq.z0_perturbation ? json(*eq.z0_perturbation) : json(nullptr);
+  j["z0_periodic"] = eq.z0_periodic ? json(*eq.z0_periodic) : json(nullptr);
+  if (!eq.perturbation_note.empty()) j["perturbation_note"] = eq.perturbation_note;
+  if (!eq.periodic_note.empty()) j["periodic_note"] = eq.periodic_note;
+  j["i1_rms"] = eq.i1_rms;
+  j["i2_rms"] = eq.i2_rms;
+  j["i1_rms_exact"] = eq.i1_rms_exact;
+  j["i2_rms_exact"] = eq.i2_rms_exact;
+  j["mean_force"] = eq.mean_force;
+  j["mean_force_exact"] = eq.mean_force_exact;
+  j["ripple_amplitude"] = eq.ripple_amplitude;
+  return j;
+}
+
+// ---------------------------------------------------------------------------------------
+// Reading: a node of the document with its key path, for errors naming file and key.
+
+class Node {
+ public:
+  Node(const json& j, std::string key, const std::string& file) : j_(j), key_(std::move(key)), file_(file) {}
+
+  [[noreturn]] void Fail(const std::string& why) const {
+    throw InputError(file_ + ": " + (key_.empty() ? "" : key_ + ": ") + why);
+  }
+  const json& raw() const { return j_; }
+  bool Has(const char* k) const { return j_.is_object() && j_.contains(k); }
+  Node At(const std::string& k) const {
+    if (!j_.is_object()) Fail("expected an object, got " + std::string(j_.type_name()));
+    if (!j_.contains(k)) Node(j_, Child(k), file_).Fail("missing");
+    return Node(j_[k], Child(k), file_);
+  }
+  std::vector<Node> Elements() const {
+    if (!j_.is_array()) Fail("expected an array, got " + std::string(j_.type_name()));
+    std::vector<Node> out;
+    for (size_t i = 0; i < j_.size(); ++i) out.emplace_back(j_[i], key_ + "[" + std::to_string(i) + "]", file_);
+    return out;
+  }
+  std::vector<std::pair<std::string, Node>> Members() const {
+    if (!j_.is_object()) Fail("expected an object, got " + std::string(j_.type_name()));
+    std::vector<std::pair<std::string, Node>> out;
+    for (const auto& [k, v] : j_.items()) out.emplace_back(k, Node(v, Child(k), file_));
+    return out;
+  }
+  double Num() const {
+    if (!j_.is_number()) Fail("expected a number, got " + std::string(j_.type_name()));
+    return j_.get<double>();
+  }
+  double NumOrNaN() const { return j_.is_null() ? NAN : Num(); }  // null: written for NaN/inf
+  std::optional<double> OptNum() const {
+    if (j_.is_null()) return std::nullopt;
+    return Num();
+  }
+  long Int() const {
+    const double v = Num();
+    if (v != std::floor(v)) Fail("expected an integer");
+    return j_.is_number_integer() ? j_.get<long>() : static_cast<long>(v);
+  }
+  bool Bool() const {
+    if (!j_.is_boolean()) Fail("expected true or false, got " + std::string(j_.type_name()));
+    return j_.get<bool>();
+  }
+  std::string Str() const {
+    if (!j_.is_string()) Fail("expected a string, got " + std::string(j_.type_name()));
+    return j_.get<std::string>();
+  }
+  std::vector<std::string> Strings() const {
+    std::vector<std::string> out;
+    for (const Node& e : Elements()) out.push_back(e.Str());
+    return out;
+  }
+  std::vector<double> Numbers() const {
+    std::vector<double> out;
+    for (const Node& e : Elements()) out.push_back(e.NumOrNaN());
+    return out;
+  }
+  cd Complex() const {
+    const std::vector<Node> e = Elements();
+    if (e.size() != 2) Fail("expected [re, im]");
+    return {e[0].Num(), e[1].Num()};
+  }
+  std::vector<cd> Complexes() const {
+    std::vector<cd> out;
+    for (const Node& e : Elements()) out.push_back(e.Complex());
+    return out;
+  }
+  // Member `k` if present, else `otherwise`.
+  double NumOr(const char* k, double otherwise) const { return Has(k) ? At(k).NumOrNaN() : otherwise; }
+  bool BoolOr(const char* k, bool otherwise) const { return Has(k) ? At(k).Bool() : otherwise; }
+  std::string StrOr(const char* k, const std::string& otherwise) const { return Has(k) ? At(k).Str() : otherwise; }
+
+ private:
+  std::string Child(const std::string& k) const { return key_.empty() ? k : key_ + "." + k; }
+  const json& j_;
+  std::string key_;
+  const std::string& file_;
+};
+
+json ParseFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot be read (missing file or no permission)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return json::parse(text.str());
+  } catch (const json::parse_error& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+}
+
+bool StartsWith(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+std::vector<RecordedFile> ReadInputs(const Node& root) {
+  std::vector<RecordedFile> inputs;
+  if (root.Has("inputs")) {
+    for (const Node& e : root.At("inputs").Elements()) {
+      RecordedFile f{e.At("path").Str(), std::nullopt};
+      if (e.Has("fnv1a64")) f.fnv1a64 = e.At("fnv1a64").Str();
+      inputs.push_back(std::move(f));
+    }
+  } else if (root.Has("model") && root.raw()["model"].is_string()) {  // without provenance keys
+    inputs.push_back({root.At("model").Str(), std::nullopt});
+  }
+  return inputs;
+}
+
+// The command, model and input paths every command result records.
+template <typename Result>
+void ReadRun(const Node& root, const std::vector<RecordedFile>& inputs, Result* r) {
+  r->command = root.StrOr("command", "");
+  r->model = root.StrOr("model", "");
+  for (const RecordedFile& f : inputs) r->inputs.push_back(f.path);
+}
+
+TunedLcGains ReadGains(const Node& g) {
+  TunedLcGains out;
+  out.Kp = g.At("Kp").Num();
+  out.T = g.At("T").Num();
+  out.n = static_cast<int>(g.At("n").Int());
+  out.sign = static_cast<int>(g.At("sign").Int());
+  return out;
+}
+
+// ModesJson read back; `abscissa` names the key holding the modes' own spectral abscissa.
+TunedLcModes ReadModes(const Node& m, const char* abscissa = "spectral_abscissa") {
+  TunedLcModes out;
+  out.true_roots = m.At("roots").Complexes();
+  out.roots = m.Has("all_roots") ? m.At("all_roots").Complexes() : out.true_roots;
+  if (m.Has("spurious_roots"))
+    for (const Node& s : m.At("spurious_roots").Elements()) out.spurious_roots.push_back(s.At("root").Complex());
+  out.spectral_abscissa = m.At(abscissa).NumOrNaN();
+  if (m.Has("dominant_pair") && !m.At("dominant_pair").raw().is_null()) {
+    const Node p = m.At("dominant_pair");
+    out.dominant_pair = cd(p.At("re").Num(), p.At("im").Num());
+  }
+  out.min_slow_damping = m.NumOr("min_slow_damping", 1.0);
+  return out;
+}
+
+FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, FitSections* sections) {
+  FitReport r;
+  r.command = root.StrOr("command", "");
+  for (const RecordedFile& f : inputs) r.inputs.push_back(f.path);
+  const Node params = root.At("parameters");
+  if (params.Members().empty()) params.Fail("no parameter");
+  for (const auto& [name, p] : params.Members()) {
+    FitParameter fp;
+    fp.name = name;
+    fp.value = p.At("value").Num();
+    fp.start = p.NumOr("start", NAN);
+    if (p.Has("std_error")) fp.std_error = p.At("std_error").OptNum();
+    fp.unit = p.StrOr("unit", "");
+    fp.fixed = p.BoolOr("fixed", false);
+    fp.identifiable = p.BoolOr("identifiable", true);
+    r.parameters.push_back(std::move(fp));
+  }
+  if (root.Has("derived")) {
+    for (const auto& [name, d] : root.At("derived").Members()) {
+      DerivedQuantity q;
+      q.name = name;
+      q.value = d.At("value").NumOrNaN();
+      if (d.Has("std_error")) q.std_error = d.At("std_error").OptNum();
+      q.unit = d.StrOr("unit", "");
+      r.derived.push_back(std::move(q));
+    }
+  }
+  if (root.Has("correlation")) {
+    const Node c = root.At("correlation");
+    r.correlation_names = c.At("parameters").Strings();
+    const auto n = static_cast<Eigen::Index>(r.correlation_names.size());
+    const std::vector<Node> rows = c.At("matrix").Elements();
+    if (static_cast<Eigen::Index>(rows.size()) != n)
+      c.At("matrix").Fail("expected " + std::to_string(n) + " rows, one per name in correlation.parameters");
+    r.correlation.resize(n, n);
+    for (Eigen::Index a = 0; a < n; ++a) {
+      const std::vector<double> row = rows[static_cast<size_t>(a)].Numbers();
+      if (static_cast<Eigen::Index>(row.size()) != n)
+        rows[static_cast<size_t>(a)].Fail("expected " + std::to_string(n) + " entries");
+      for (Eigen::Index b = 0; b < n; ++b) r.correlation(a, b) = row[static_cast<size_t>(b)];
+    }
+  }
+  if (root.Has("statistics")) {
+    sections->statistics = true;
+    const Node s = root.At("statistics");
+    r.initial_cost = s.NumOr("initial_cost", NAN);
+    r.final_cost = s.NumOr("final_cost", NAN);
+    r.residuals = s.Has("residuals") ? static_cast<size_t>(s.At("residuals").Int()) : 0;
+    r.residual_variance = s.NumOr("residual_variance", NAN);
+    r.seconds = s.NumOr("seconds", NAN);
+    if (s.Has("channels")) {
+      for (const Node& ch : s.At("channels").Elements()) {
+        ChannelStatistics c;
+        c.source = ch.StrOr("source", "");
+        c.channel = ch.StrOr("channel", "");
+        c.unit = ch.StrOr("unit", "");
+        c.samples = ch.Has("samples") ? static_cast<size_t>(ch.At("samples").Int()) : 0;
+        c.sigma = ch.NumOr("sigma", NAN);
+        c.sigma_estimated = ch.BoolOr("sigma_estimated", false);
+        c.rms_residual = ch.NumOr("rms_residual", NAN);
+        c.chi2_per_sample = ch.NumOr("chi2_per_sample", NAN);
+        c.relative_l2 = ch.NumOr("relative_l2", NAN);
+        r.channels.push_back(std::move(c));
+      }
+    }
+  }
+  if (root.Has("termination")) {
+    sections->termination = true;
+    const Node t = root.At("termination");
+    r.termination = t.StrOr("type", "");
+    r.converged = t.BoolOr("converged", false);
+    r.message = t.StrOr("message", "");
+    r.iterations = t.Has("iterations") ? static_cast<int>(t.At("iterations").Int()) : 0;
+  }
+  if (root.Has("identifiability")) {
+    sections->identifiability = true;
+    for (const Node& w : root.At("identifiability").Elements())
+      r.identifiability.push_back({w.StrOr("kind", ""),
+                                   w.Has("parameters") ? w.At("parameters").Strings() : std::vector<std::string>{},
+                                   w.StrOr("message", ""), w.StrOr("remedy", "")});
+  }
+  if (root.Has("notes")) r.notes = root.At("notes").Strings();
+  if (root.Has("starts")) {
+    for (const Node& s : root.At("starts").Elements()) {
+      StartOutcome o;
+      o.start = s.At("start").Numbers();
+      o.final = s.At("final").Numbers();
+      o.initial_cost = s.At("initial_cost").NumOrNaN();
+      o.final_cost = s.At("final_cost").NumOrNaN();
+      o.termination = s.At("termination").Str();
+      o.converged = o.termination == "CONVERGENCE";  // `converged` and `message` are not recorded
+      o.message = "";
+      o.iterations = static_cast<int>(s.At("iterations").Int());
+      r.starts.push_back(std::move(o));
+    }
+  }
+  if (root.Has("fitted_traces"))
+    for (const auto& [measured, fitted] : root.At("fitted_traces").Members()) r.fitted_traces.emplace_back(measured, fitted.Str());
+  return r;
+}
+
+RingEquilibrium ReadEquilibrium(const Node& e) {
+  RingEquilibrium eq;
+  eq.V_rms = e.At("V_rms").Num();
+  eq.weight = e.At("weight").Num();
+  eq.z0_perturbation = e.At("z0_perturbation").OptNum();
+  eq.z0_periodic = e.At("z0_periodic").OptNum();
+  eq.perturbation_note = e.StrOr("perturbation_note", "");
+  eq.periodic_note = e.StrOr("periodic_note", "");
+  eq.i1_rms = e.At("i1_rms").NumOrNaN();
+  eq.i2_rms = e.At("i2_rms").NumOrNaN();
+  eq.i1_rms_exact = e.At("i1_rms_exact").NumOrNaN();
+  eq.i2_rms_exact = e.At("i2_rms_exact").NumOrNaN();
+  eq.mean_force = e.At("mean_force").NumOrNaN();
+  eq.mean_force_exact = e.At("mean_force_exact").NumOrNaN();
+  eq.ripple_amplitude = e.At("ripple_amplitude").NumOrNaN();
+  return eq;
+}
+
+SignDesign ReadSign(const Node& d) {
+  SignDesign s;
+  s.sign = static_cast<int>(d.At("sign").Int());
+  s.feasible = d.At("feasible").Bool();
+  s.gains = ReadGains(d);
+  s.spectral_abscissa = d.At("spectral_abscissa").NumOrNaN();
+  s.min_slow_damping = d.At("worst_min_slow_damping").NumOrNaN();
+  s.modes = ReadModes(d, "nominal_spectral_abscissa");
+  s.evaluations = d.At("evaluations").Int();
+  return s;
+}
+
+Verification ReadVerification(const Node& v) {
+  Verification out;
+  out.predicted_rate = v.At("predicted_decay_rate").NumOrNaN();
+  out.predicted_omega = 2.0 * M_PI * v.At("predicted_frequency_hz").NumOrNaN();
+  out.spectral_abscissa = v.At("spectral_abscissa").NumOrNaN();
+  out.measured.rate = v.At("measured_decay_rate").NumOrNaN();
+  out.measured.omega = 2.0 * M_PI * v.At("measured_frequency_hz").NumOrNaN();
+  out.measured.oscillatory = v.At("measured_oscillatory").Bool();
+  out.measured.fit_rms = v.At("fit_relative_rms").NumOrNaN();
+  out.duration = v.At("duration").Num();
+  out.decays = v.At("decays").Bool();
+  return out;
+}
+
+DesignResult ReadDesign(const Node& root, const std::vector<RecordedFile>& inputs) {
+  DesignResult r;
+  ReadRun(root, inputs, &r);
+  r.seed = static_cast<uint64_t>(root.At("seed").Int());
+  for (const Node& d : root.At("by_sign").Elements()) r.search.by_sign.push_back(ReadSign(d));
+  if (r.search.by_sign.empty()) root.At("by_sign").Fail("no sign designed");
+  const long best = root.At("sign").Int();  // the top level repeats the best sign's design
+  for (size_t k = 0; k < r.search.by_sign.size(); ++k)
+    if (r.search.by_sign[k].sign == best) r.search.best = k;
+  r.search.parameter_sets = static_cast<size_t>(root.At("parameter_sets").Int());
+  r.search.seconds = root.NumOr("seconds", NAN);
+  const Node nominal = root.At("nominal_gains");
+  r.nominal_gains = ReadGains(nominal);
+  r.nominal_modes = ReadModes(nominal);
+  if (root.Has("robust_from")) {
+    const Node rf = root.At("robust_from");
+    RobustDraws draws;
+    draws.results = rf.At("results").Str();
+    draws.samples = static_cast<int>(rf.At("samples").Int());
+    for (const Node& set : rf.At("sets").Elements()) {
+      std::vector<std::string> names;
+      std::vector<double> values;
+      for (const auto& [name, v] : set.Members()) {
+        names.push_back(name);
+        values.push_back(v.Num());
+      }
+      if (draws.sets.empty()) draws.names = names;
+      else if (names != draws.names) set.Fail("the drawn sets name different parameters");
+      draws.sets.push_back(std::move(values));
+    }
+    r.robust_from = std::move(draws);
+  }
+  if (root.Has("verify")) r.verify = ReadVerification(root.At("verify"));
+  return r;
+}
+
+bool IsEquilibriumArray(const json& j) {
+  if (!j.is_array() || j.empty()) return false;
+  for (const auto& e : j)
+    if (!e.is_object() || !e.contains("V_rms") || !e.contains("z0_perturbation")) return false;
+  return true;
+}
+
+// Which command wrote `j` (the keys each writer above always writes).
+ResultKind Classify(const std::string& path, const json& j) {
+  if (IsEquilibriumArray(j) || (j.is_object() && j.contains("equilibria"))) return ResultKind::kRingEquilibrium;
+  if (!j.is_object())
+    throw InputError(path + ": unknown result kind: expected a JSON object or the array of "
+                            "`maglev equilibrium --json`");
+  const std::string command = j.contains("command") && j["command"].is_string() ? j["command"].get<std::string>() : "";
+  if (StartsWith(command, "maglev design") && j.contains("by_sign")) return ResultKind::kDesign;
+  if (j.contains("parameters")) {
+    if (StartsWith(command, "maglev fit exponential")) return ResultKind::kFitExponential;
+    if (StartsWith(command, "maglev fit semi-empirical")) return ResultKind::kFitSemiEmpirical;
+    if (StartsWith(command, "maglev fit inductance-gap")) return ResultKind::kFitInductanceGap;
+    if (StartsWith(command, "maglev identify")) return ResultKind::kIdentify;
+    return ResultKind::kFit;
+  }
+  if (j.contains("roots") && j.contains("spectral_abscissa") && j.contains("gains")) return ResultKind::kRoots;
+  if (j.contains("A_e") && j.contains("B_e") && j.contains("rho") && j.contains("units"))
+    return ResultKind::kLcStatic;
+  throw InputError(path + ": unknown result kind: not the JSON of maglev equilibrium, roots, "
+                          "design, fit or identify, and no `parameters` table");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+std::string ToJsonText(const FitReport& r) {
+  json j = Provenance(r.command, r.inputs);
+  json params = json::object();
+  for (const FitParameter& p : r.parameters) {
+    params[p.name] = {{"value", p.value},
+                      {"start", p.start},
+                      {"std_error", NumberOrNull(p.std_error)},
+                      {"unit", p.unit},
+                      {"fixed", p.fixed},
+                      {"identifiable", p.identifiable}};
+  }
+  j["parameters"] = params;
+  json derived = json::object();
+  for (const DerivedQuantity& d : r.derived)
+    derived[d.name] = {{"value", d.value}, {"std_error", NumberOrNull(d.std_error)}, {"unit", d.unit}};
+  j["derived"] = derived;
+  json matrix = json::array();
+  for (Eigen::Index a = 0; a < r.correlation.rows(); ++a) {
+    json row = json::array();
+    for (Eigen::Index b = 0; b < r.correlation.cols(); ++b) row.push_back(NumberOrNull(r.correlation(a, b)));
+    matrix.push_back(row);
+  }
+  j["correlation"] = {{"parameters", r.correlation_names}, {"matrix", matrix}};
+  json channels = json::array();
+  for (const ChannelStatistics& c : r.channels) {
+    channels.push_back({{"source", c.source},
+                        {"channel", c.channel},
+                        {"unit", c.unit},
+                        {"samples", c.samples},
+                        {"sigma", NumberOrNull(c.sigma)},
+                        {"sigma_estimated", c.sigma_estimated},
+                        {"rms_residual", c.rms_residual},
+                        {"chi2_per_sample", c.chi2_per_sample},
+                        {"relative_l2", c.relative_l2}});
+  }
+  j["statistics"] = {{"initial_cost", r.initial_cost},
+                     {"final_cost", r.final_cost},
+                     {"residuals", r.residuals},
+                     {"residual_variance", NumberOrNull(r.residual_variance)},
+                     {"seconds", r.seconds},
+                     {"channels", channels}};
+  j["termination"] = {{"type", r.termination},
+                      {"converged", r.converged},
+                      {"message", r.message},
+                      {"iterations", r.iterations}};
+  json warnings = json::array();
+  for (const IdentifiabilityWarning& w : r.identifiability)
+    warnings.push_back({{"kind", w.kind}, {"parameters", w.parameters}, {"message", w.message}, {"remedy", w.remedy}});
+  j["identifiability"] = warnings;
+  j["notes"] = r.notes;
+  if (!r.starts.empty()) {
+    json list = json::array();
+    for (const StartOutcome& s : r.starts)
+      list.push_back({{"start", s.start},
+                      {"final", s.final},
+                      {"initial_cost", s.initial_cost},
+                      {"final_cost", s.final_cost},
+                      {"termination", s.termination},
+                      {"iterations", s.iterations}});
+    j["starts"] = list;
+  }
+  if (!r.fitted_traces.empty()) {
+    json traces = json::object();
+    for (const auto& [measured, fitted] : r.fitted_traces) traces[measured] = fitted;
+    j["fitted_traces"] = traces;
+  }
+  return Text(j);
+}
+
+std::string ToJsonText(const RingEquilibriumResult& r) {
+  json all = json::array();
+  for (const RingEquilibrium& eq : r.equilibria) all.push_back(EquilibriumJson(eq));
+  json j = {{"equilibria", all}, {"model", r.model}};
+  j.update(Provenance(r.command, r.inputs));
+  return Text(j);
+}
+
+std::string ToJsonText(const TunedLcStaticResult& r) {
+  json j, units;
+  for (const StaticStateMember& m : StaticStateMembers()) {
+    j[m.name] = r.state.*m.field;
+    units[m.name] = m.unit;
+  }
+  j["units"] = units;
+  j["model"] = r.model;
+  j.update(Provenance(r.command, r.inputs));
+  return Text(j);
+}
+
+std::string ToJsonText(const RootsResult& r) {
+  json j = ModesJson(r.modes, r.gains);
+  j["gains"] = r.gains ? GainsJson(*r.gains) : json(nullptr);
+  j["model"] = r.model;
+  j.update(Provenance(r.command, r.inputs));
+  return Text(j);
+}
+
+std::string ToJsonText(const DesignResult& r) {
+  const GainDesignResult& s = r.search;
+  json j = SignJson(s.by_sign.at(s.best));
+  j["by_sign"] = json::array();
+  for (const SignDesign& d : s.by_sign) j["by_sign"].push_back(SignJson(d));
+  j["parameter_sets"] = s.parameter_sets;
+  j["seconds"] = s.seconds;
+  j["model"] = r.model;
+  if (r.robust_from) {
+    json sets = json::array();
+    for (const std::vector<double>& set : r.robust_from->sets) {
+      json values;
+      for (size_t k = 0; k < r.robust_from->names.size(); ++k) values[r.robust_from->names[k]] = set.at(k);
+      sets.push_back(values);
+    }
+    j["robust_from"] = {{"results", r.robust_from->results}, {"samples", r.robust_from->samples}, {"sets", sets}};
+  }
+  j.update(Provenance(r.command, r.inputs));
+  j["seed"] = r.seed;
+  j["nominal_gains"] = ModesJson(r.nominal_modes, r.nominal_gains);
+  j["nominal_gains"].update(GainsJson(r.nominal_gains));
+  if (r.verify) j["verify"] = VerificationJson(*r.verify);
+  return Text(j);
+}
+
+const char* KindName(ResultKind kind) {
+  switch (kind) {
+    case ResultKind::kRingEquilibrium: return "ring_equilibrium";
+    case ResultKind::kLcStatic: return "lc_static";
+    case ResultKind::kRoots: return "roots";
+    case ResultKind::kDesign: return "design";
+    case ResultKind::kFitExponential: return "fit_exponential";
+    case ResultKind::kFitSemiEmpirical: return "fit_semi_empirical";
+    case ResultKind::kFitInductanceGap: return "fit_inductance_gap";
+    case ResultKind::kIdentify: return "identify";
+    case ResultKind::kFit: return "fit";
+  }
+  return "unknown";
+}
+
+bool IsFitKind(ResultKind kind) {
+  return kind == ResultKind::kFitExponential || kind == ResultKind::kFitSemiEmpirical ||
+         kind == ResultKind::kFitInductanceGap || kind == ResultKind::kIdentify || kind == ResultKind::kFit;
+}
+
+ResultsDocument ReadResults(const std::string& path) {
+  const json j = ParseFile(path);
+  ResultsDocument doc;
+  doc.path = path;
+  doc.kind = Classify(path, j);
+  const Node root(j, "", path);
+  if (j.is_object()) {
+    doc.command = root.StrOr("command", "");
+    doc.version = root.StrOr("version", "");
+    doc.inputs = ReadInputs(root);
+  }
+  switch (doc.kind) {
+    case ResultKind::kRingEquilibrium: {
+      // {command, ..., equilibria: [...]}, or the bare array of maglev before 2026-12-12.
+      RingEquilibriumResult& r = doc.ring_equilibrium;
+      if (j.is_object()) ReadRun(root, doc.inputs, &r);
+      for (const Node& e : (j.is_array() ? root : root.At("equilibria")).Elements())
+        r.equilibria.push_back(ReadEquilibrium(e));
+      break;
+    }
+    case ResultKind::kLcStatic: {
+      ReadRun(root, doc.inputs, &doc.lc_static);
+      TunedLcStatic& s = doc.lc_static.state;
+      for (const StaticStateMember& m : StaticStateMembers()) s.*m.field = root.At(m.name).Num();
+      break;
+    }
+    case ResultKind::kRoots: {
+      ReadRun(root, doc.inputs, &doc.roots);
+      if (!j["gains"].is_null()) doc.roots.gains = ReadGains(root.At("gains"));
+      doc.roots.modes = ReadModes(root);
+      break;
+    }
+    case ResultKind::kDesign: doc.design = ReadDesign(root, doc.inputs); break;
+    default: doc.fit = ReadFit(root, doc.inputs, &doc.fit_sections); break;
+  }
+  return doc;
+}
+
+std::string ToJsonText(const Baseline& b) {
+  json j;
+  j["format"] = "maglev-baseline-1";
+  j["version"] = MAGLEV_VERSION;
+  j["results"] = json::array();
+  for (const BaselineResultEntry& r : b.results)
+    j["results"].push_back({{"file", r.file}, {"kind", r.kind}, {"command", r.command}, {"fnv1a64", r.fnv1a64}});
+  j["quantities"] = json::array();
+  for (const BaselineQuantity& q : b.quantities)
+    j["quantities"].push_back({{"key", q.key}, {"value", q.value ? json(*q.value) : json(nullptr)}, {"unit", q.unit}});
+  return Text(j);
+}
+
+Baseline ReadBaseline(const std::string& path) {
+  std::ifstream probe(path);
+  if (!probe) throw InputError(path + ": cannot be read (missing baseline file or no permission)");
+  const json j = ParseFile(path);
+  if (!j.is_object() || !j.contains("format") || j["format"] != "maglev-baseline-1" ||
+      !j.contains("quantities") || !j["quantities"].is_array())
+    throw InputError(path + ": not a maglev baseline (expected \"format\": \"maglev-baseline-1\" "
+                            "and a `quantities` array; write one with maglev report --write-baseline)");
+  const Node root(j, "", path);
+  Baseline b;
+  b.file = path;
+  if (root.Has("results"))
+    for (const Node& r : root.At("results").Elements())
+      b.results.push_back({r.StrOr("file", ""), r.StrOr("kind", ""), r.StrOr("command", ""), r.StrOr("fnv1a64", "")});
+  for (const Node& q : root.At("quantities").Elements())
+    b.quantities.push_back({q.At("key").Str(), q.At("value").OptNum(), q.StrOr("unit", "")});
+  return b;
+}
+
+}  // namespace maglev

@@ -1,0 +1,80 @@
+#include "results/results_text.h"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace maglev {
+
+std::string Summary(const RingEquilibrium& eq) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "V_rms = " << eq.V_rms << " V (weight " << eq.weight << " N)\n";
+  auto height = [&](const char* label, const std::optional<double>& z, const std::string& note) {
+    os << "  " << label;
+    if (z) os << *z << " m\n";
+    else os << "none: " << note << "\n";
+  };
+  height("z0 perturbation (eq 44): ", eq.z0_perturbation, eq.perturbation_note);
+  height("z0 periodic (exact):     ", eq.z0_periodic, eq.periodic_note);
+  os << "  i1_rms " << eq.i1_rms << " A (eq 55), exact " << eq.i1_rms_exact << " A\n"
+     << "  i2_rms " << eq.i2_rms << " A (eq 56), exact " << eq.i2_rms_exact << " A\n"
+     << "  mean force " << eq.mean_force << " N (eq 54), exact " << eq.mean_force_exact << " N\n";
+  if (eq.z0_periodic) os << "  height ripple (2f) amplitude " << eq.ripple_amplitude << " m\n";
+  return os.str();
+}
+
+std::string Summary(const TunedLcStaticResult& r, bool spring) {
+  const TunedLcStatic& s = r.state;
+  std::ostringstream os;
+  os << std::setprecision(6) << "tuned-LC static state (eqs 7-11), " << r.model << "\n"
+     << "  A_e = " << s.A_e << " A   (coefficient of sin wt)\n"
+     << "  B_e = " << s.B_e << " A   (coefficient of cos wt)\n"
+     << "  rho = " << s.rho << " ohm (1/(C w) - L_e w)\n"
+     << "  F_e = " << s.F_e << " N   (mean attraction)\n";
+  if (spring) os << "  x_0 = " << s.x_0 << " m   (gap at which the leaf spring is relaxed)\n";
+  return os.str();
+}
+
+std::string Summary(const RootsResult& r) {
+  const TunedLcModes& modes = r.modes;
+  std::ostringstream os;
+  os << std::setprecision(6);
+  if (r.gains) {
+    os << "closed loop, Kp = " << r.gains->Kp << " V/A^2, T = " << r.gains->T << " s, n = " << r.gains->n
+       << ", sign = " << r.gains->sign << "\n";
+  } else {
+    os << "uncontrolled (E_c = 0)\n";
+  }
+  os << "roots [1/s] (true modes):\n";
+  for (const auto& z : modes.true_roots)
+    os << "  " << z.real() << " " << std::showpos << z.imag() << std::noshowpos << "i\n";
+  for (const auto& z : modes.spurious_roots)
+    os << "spurious root " << z.real() << " (the zero -1/T of 1 + T s multiplied in by eq 20)\n";
+  os << "spectral abscissa " << modes.spectral_abscissa << " 1/s: "
+     << (modes.spectral_abscissa < 0.0 ? "stable" : "UNSTABLE") << "\n";
+  if (modes.dominant_pair) {
+    const auto z = *modes.dominant_pair;
+    os << "dominant pair " << z.imag() / (2.0 * M_PI) << " Hz, damping ratio " << -z.real() / std::abs(z) << "\n";
+  }
+  return os.str();
+}
+
+std::string Summary(const DesignResult& r) {
+  const GainDesignResult& s = r.search;
+  std::ostringstream os;
+  os << std::setprecision(6);
+  for (const SignDesign& d : s.by_sign) {
+    os << "sign " << std::showpos << d.sign << std::noshowpos << ": "
+       << (d.feasible ? "stabilising" : "NOT stabilising") << ", Kp = " << d.gains.Kp
+       << " V/A^2, T = " << d.gains.T << " s, n = " << d.gains.n << ", spectral abscissa "
+       << d.spectral_abscissa << " 1/s"
+       << (s.parameter_sets > 1 ? " (worst of " + std::to_string(s.parameter_sets) + " sets)" : "") << "\n";
+  }
+  if (r.verify)
+    os << "verify: dominant pair predicted Re s = " << r.verify->predicted_rate << " 1/s, measured "
+       << r.verify->measured.rate << " 1/s in the nonlinear run\n";
+  return os.str();
+}
+
+}  // namespace maglev

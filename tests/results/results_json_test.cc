@@ -1,0 +1,400 @@
+// The results layer (results/results_json.h): each result kind written by ToJsonText and
+// read back by ReadResults gives the struct it was written from; bad files are named with
+// the key at fault.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/errors.h"
+#include "results/results_json.h"
+#include "test_support.h"
+
+namespace maglev {
+namespace {
+
+using testing::TempDir;
+
+// Writes `text` into `dir` as `name` and reads it back.
+ResultsDocument RoundTrip(const TempDir& dir, const std::string& name, const std::string& text) {
+  return ReadResults(dir.File(name, text));
+}
+
+std::string InputFile(const TempDir& dir) { return dir.File("model.toml", "system = \"tuned_lc\"\n"); }
+
+void ExpectRootsEqual(const std::vector<std::complex<double>>& a, const std::vector<std::complex<double>>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_DOUBLE_EQ(a[k].real(), b[k].real());
+    EXPECT_DOUBLE_EQ(a[k].imag(), b[k].imag());
+  }
+}
+
+// Every recorded member of the modes (omega is not recorded).
+void ExpectModesEqual(const TunedLcModes& a, const TunedLcModes& b) {
+  ExpectRootsEqual(a.roots, b.roots);
+  ExpectRootsEqual(a.true_roots, b.true_roots);
+  ExpectRootsEqual(a.spurious_roots, b.spurious_roots);
+  EXPECT_DOUBLE_EQ(a.spectral_abscissa, b.spectral_abscissa);
+  ASSERT_EQ(a.dominant_pair.has_value(), b.dominant_pair.has_value());
+  if (a.dominant_pair) ExpectRootsEqual({*a.dominant_pair}, {*b.dominant_pair});
+  EXPECT_DOUBLE_EQ(a.min_slow_damping, b.min_slow_damping);
+}
+
+void ExpectGainsEqual(const TunedLcGains& a, const TunedLcGains& b) {
+  EXPECT_DOUBLE_EQ(a.Kp, b.Kp);
+  EXPECT_DOUBLE_EQ(a.T, b.T);
+  EXPECT_EQ(a.n, b.n);
+  EXPECT_EQ(a.sign, b.sign);
+}
+
+TunedLcModes SampleModes(double T) {
+  TunedLcModes m;
+  m.true_roots = {{-3.5, 80.25}, {-3.5, -80.25}, {-120.0, 0.0}};
+  m.spurious_roots = {{-1.0 / T, 0.0}};
+  m.roots = {m.true_roots[0], m.true_roots[1], m.spurious_roots[0], m.true_roots[2]};
+  m.spectral_abscissa = -3.5;
+  m.dominant_pair = m.true_roots[0];
+  m.min_slow_damping = 0.0436;
+  return m;
+}
+
+TEST(ResultsJson, FitReportRoundTrip) {
+  TempDir dir;
+  FitReport r;
+  r.command = "maglev identify --model m.toml --free R1,beta";
+  r.inputs = {InputFile(dir)};
+  r.converged = true;
+  r.termination = "CONVERGENCE";
+  r.message = "Function tolerance reached";
+  r.iterations = 7;
+  r.initial_cost = 12.5;
+  r.final_cost = 0.125;
+  r.residuals = 400;
+  r.residual_variance = 6.3e-4;
+  r.seconds = 1.5;
+  // The JSON's parameter table is keyed by name: it is read back in name order.
+  r.parameters = {{"R1", "Ohm", 10.2, 9.0, 0.01, false, true},
+                  {"beta", "kg/s", 0.404, 0.5, std::nullopt, false, false},
+                  {"m", "kg", 0.053, 0.053, std::nullopt, true, true}};
+  r.correlation_names = {"R1", "beta"};
+  r.correlation.resize(2, 2);
+  r.correlation << 1.0, NAN, NAN, 1.0;
+  r.channels = {{"a.csv", "i1", "A", 200, 0.05, true, 0.049, 0.96, 0.012}};
+  r.derived = {{"L_e", "H", 0.0192, 1e-5}};
+  r.identifiability = {{"no_effect", {"beta"}, "beta has no effect", "measure z"}};
+  r.notes = {"estimated noise of i1"};
+  StartOutcome s;
+  s.start = {9.0, 0.5};
+  s.final = {10.2, 0.404};
+  s.initial_cost = 12.5;
+  s.final_cost = 0.125;
+  s.converged = true;
+  s.termination = "CONVERGENCE";
+  s.message = "";
+  s.iterations = 7;
+  r.starts = {s};
+
+  const ResultsDocument doc = RoundTrip(dir, "fit.json", ToJsonText(r));
+  EXPECT_EQ(doc.kind, ResultKind::kIdentify);
+  EXPECT_EQ(doc.command, r.command);
+  EXPECT_EQ(doc.version, MAGLEV_VERSION);
+  ASSERT_EQ(doc.inputs.size(), 1u);
+  EXPECT_EQ(doc.inputs[0].path, r.inputs[0]);
+  EXPECT_TRUE(doc.inputs[0].fnv1a64.has_value());
+  EXPECT_TRUE(doc.fit_sections.statistics && doc.fit_sections.termination && doc.fit_sections.identifiability);
+  const FitReport& b = doc.fit;
+  EXPECT_EQ(b.command, r.command);
+  EXPECT_EQ(b.inputs, r.inputs);
+  EXPECT_EQ(b.converged, r.converged);
+  EXPECT_EQ(b.termination, r.termination);
+  EXPECT_EQ(b.message, r.message);
+  EXPECT_EQ(b.iterations, r.iterations);
+  EXPECT_DOUBLE_EQ(b.initial_cost, r.initial_cost);
+  EXPECT_DOUBLE_EQ(b.final_cost, r.final_cost);
+  EXPECT_EQ(b.residuals, r.residuals);
+  EXPECT_DOUBLE_EQ(b.residual_variance, r.residual_variance);
+  EXPECT_DOUBLE_EQ(b.seconds, r.seconds);
+  ASSERT_EQ(b.parameters.size(), r.parameters.size());
+  for (size_t k = 0; k < r.parameters.size(); ++k) {
+    const FitParameter &x = r.parameters[k], &y = b.parameters[k];
+    EXPECT_EQ(y.name, x.name);
+    EXPECT_EQ(y.unit, x.unit);
+    EXPECT_DOUBLE_EQ(y.value, x.value);
+    EXPECT_DOUBLE_EQ(y.start, x.start);
+    EXPECT_EQ(y.std_error, x.std_error);
+    EXPECT_EQ(y.fixed, x.fixed);
+    EXPECT_EQ(y.identifiable, x.identifiable);
+  }
+  EXPECT_EQ(b.correlation_names, r.correlation_names);
+  ASSERT_EQ(b.correlation.rows(), 2);
+  ASSERT_EQ(b.correlation.cols(), 2);
+  EXPECT_DOUBLE_EQ(b.correlation(0, 0), 1.0);
+  EXPECT_TRUE(std::isnan(b.correlation(0, 1)));  // not identifiable: null in the JSON
+  ASSERT_EQ(b.channels.size(), 1u);
+  const ChannelStatistics &c = r.channels[0], &d = b.channels[0];
+  EXPECT_EQ(d.source, c.source);
+  EXPECT_EQ(d.channel, c.channel);
+  EXPECT_EQ(d.unit, c.unit);
+  EXPECT_EQ(d.samples, c.samples);
+  EXPECT_DOUBLE_EQ(d.sigma, c.sigma);
+  EXPECT_EQ(d.sigma_estimated, c.sigma_estimated);
+  EXPECT_DOUBLE_EQ(d.rms_residual, c.rms_residual);
+  EXPECT_DOUBLE_EQ(d.chi2_per_sample, c.chi2_per_sample);
+  EXPECT_DOUBLE_EQ(d.relative_l2, c.relative_l2);
+  ASSERT_EQ(b.derived.size(), 1u);
+  EXPECT_EQ(b.derived[0].name, "L_e");
+  EXPECT_EQ(b.derived[0].unit, "H");
+  EXPECT_DOUBLE_EQ(b.derived[0].value, 0.0192);
+  EXPECT_EQ(b.derived[0].std_error, r.derived[0].std_error);
+  ASSERT_EQ(b.identifiability.size(), 1u);
+  EXPECT_EQ(b.identifiability[0].kind, "no_effect");
+  EXPECT_EQ(b.identifiability[0].parameters, r.identifiability[0].parameters);
+  EXPECT_EQ(b.identifiability[0].message, r.identifiability[0].message);
+  EXPECT_EQ(b.identifiability[0].remedy, r.identifiability[0].remedy);
+  EXPECT_EQ(b.notes, r.notes);
+  ASSERT_EQ(b.starts.size(), 1u);
+  EXPECT_EQ(b.starts[0].start, s.start);
+  EXPECT_EQ(b.starts[0].final, s.final);
+  EXPECT_DOUBLE_EQ(b.starts[0].initial_cost, s.initial_cost);
+  EXPECT_DOUBLE_EQ(b.starts[0].final_cost, s.final_cost);
+  EXPECT_EQ(b.starts[0].converged, s.converged);
+  EXPECT_EQ(b.starts[0].termination, s.termination);
+  EXPECT_EQ(b.starts[0].iterations, s.iterations);
+  // Written again, the document is the same text.
+  EXPECT_EQ(ToJsonText(b), ToJsonText(r));
+}
+
+TEST(ResultsJson, CurveFitKindsFollowTheCommand) {
+  TempDir dir;
+  FitReport r;
+  r.parameters = {{"gamma", "V/m", 500.0, 400.0, 2.0, false, true}};
+  r.inputs = {InputFile(dir)};
+  const std::pair<const char*, ResultKind> kinds[] = {
+      {"maglev fit exponential --curve c.csv", ResultKind::kFitExponential},
+      {"maglev fit semi-empirical --heights h.csv", ResultKind::kFitSemiEmpirical},
+      {"maglev fit inductance-gap --data l.csv", ResultKind::kFitInductanceGap},
+      {"lab-tool calibrate", ResultKind::kFit}};
+  for (const auto& [command, kind] : kinds) {
+    r.command = command;
+    EXPECT_EQ(RoundTrip(dir, "f.json", ToJsonText(r)).kind, kind) << command;
+  }
+}
+
+TEST(ResultsJson, RingEquilibriumRoundTrip) {
+  TempDir dir;
+  RingEquilibriumResult r;
+  r.command = "maglev equilibrium --model m.toml --V-rms 20 120 --json e.json";
+  r.model = InputFile(dir);
+  r.inputs = {r.model};
+  RingEquilibrium low;  // cannot lift: no heights, notes say why
+  low.V_rms = 20.0;
+  low.weight = 0.52;
+  low.perturbation_note = "cannot lift the ring";
+  low.periodic_note = "cannot lift the ring (exact)";
+  low.i1_rms = 0.5;
+  low.i2_rms = 120.0;
+  low.i1_rms_exact = 0.51;
+  low.i2_rms_exact = 121.0;
+  low.mean_force = 0.01;
+  low.mean_force_exact = 0.011;
+  RingEquilibrium high = low;
+  high.V_rms = 120.0;
+  high.z0_perturbation = 0.031;
+  high.z0_periodic = 0.0305;
+  high.perturbation_note = high.periodic_note = "";
+  high.ripple_amplitude = 2.5e-6;
+  r.equilibria = {low, high};
+
+  const ResultsDocument doc = RoundTrip(dir, "eq.json", ToJsonText(r));
+  ASSERT_EQ(doc.kind, ResultKind::kRingEquilibrium);
+  const RingEquilibriumResult& b = doc.ring_equilibrium;
+  EXPECT_EQ(b.command, r.command);
+  EXPECT_EQ(b.model, r.model);
+  EXPECT_EQ(b.inputs, r.inputs);
+  ASSERT_EQ(b.equilibria.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    const RingEquilibrium &x = r.equilibria[k], &y = b.equilibria[k];
+    EXPECT_DOUBLE_EQ(y.V_rms, x.V_rms);
+    EXPECT_DOUBLE_EQ(y.weight, x.weight);
+    EXPECT_EQ(y.z0_perturbation, x.z0_perturbation);
+    EXPECT_EQ(y.z0_periodic, x.z0_periodic);
+    EXPECT_EQ(y.perturbation_note, x.perturbation_note);
+    EXPECT_EQ(y.periodic_note, x.periodic_note);
+    EXPECT_DOUBLE_EQ(y.i1_rms, x.i1_rms);
+    EXPECT_DOUBLE_EQ(y.i2_rms, x.i2_rms);
+    EXPECT_DOUBLE_EQ(y.i1_rms_exact, x.i1_rms_exact);
+    EXPECT_DOUBLE_EQ(y.i2_rms_exact, x.i2_rms_exact);
+    EXPECT_DOUBLE_EQ(y.mean_force, x.mean_force);
+    EXPECT_DOUBLE_EQ(y.mean_force_exact, x.mean_force_exact);
+    EXPECT_DOUBLE_EQ(y.ripple_amplitude, x.ripple_amplitude);
+  }
+  EXPECT_EQ(ToJsonText(b), ToJsonText(r));
+}
+
+TEST(ResultsJson, TunedLcStaticRoundTrip) {
+  TempDir dir;
+  TunedLcStaticResult r;
+  r.command = "maglev equilibrium --model lc.toml --json s.json";
+  r.model = InputFile(dir);
+  r.inputs = {r.model};
+  r.state = {2513.27, 0.0192, -5.75, 5000.0, -9.1, 1.2, -0.7, 2.77, 1.6e-3, 0.0};
+  const ResultsDocument doc = RoundTrip(dir, "s.json", ToJsonText(r));
+  ASSERT_EQ(doc.kind, ResultKind::kLcStatic);
+  EXPECT_EQ(doc.lc_static.command, r.command);
+  EXPECT_EQ(doc.lc_static.model, r.model);
+  for (const StaticStateMember& m : StaticStateMembers())
+    EXPECT_DOUBLE_EQ(doc.lc_static.state.*m.field, r.state.*m.field) << m.name;
+  EXPECT_EQ(ToJsonText(doc.lc_static), ToJsonText(r));
+}
+
+TEST(ResultsJson, RootsRoundTrip) {
+  TempDir dir;
+  RootsResult r;
+  r.command = "maglev roots --model lc.toml --Kp 0.94 --T 0.01 --n 5 --sign -1 --json";
+  r.model = InputFile(dir);
+  r.inputs = {r.model};
+  r.gains = TunedLcGains{0.94, 0.01, 5, -1};
+  r.modes = SampleModes(0.01);
+  ResultsDocument doc = RoundTrip(dir, "r.json", ToJsonText(r));
+  ASSERT_EQ(doc.kind, ResultKind::kRoots);
+  EXPECT_EQ(doc.roots.command, r.command);
+  ASSERT_TRUE(doc.roots.gains.has_value());
+  ExpectGainsEqual(*doc.roots.gains, *r.gains);
+  ExpectModesEqual(doc.roots.modes, r.modes);
+  EXPECT_EQ(ToJsonText(doc.roots), ToJsonText(r));
+  // Uncontrolled: no gains, no spurious root, no dominant pair.
+  r.gains.reset();
+  r.modes.spurious_roots.clear();
+  r.modes.roots = r.modes.true_roots = {{-120.0, 0.0}};
+  r.modes.dominant_pair.reset();
+  r.modes.min_slow_damping = 1.0;
+  doc = RoundTrip(dir, "u.json", ToJsonText(r));
+  ASSERT_EQ(doc.kind, ResultKind::kRoots);
+  EXPECT_FALSE(doc.roots.gains.has_value());
+  ExpectModesEqual(doc.roots.modes, r.modes);
+}
+
+TEST(ResultsJson, DesignRoundTrip) {
+  TempDir dir;
+  DesignResult r;
+  r.command = "maglev design --model lc.toml --sign both --seed 3 --verify --json d.json";
+  r.model = InputFile(dir);
+  r.inputs = {r.model};
+  r.seed = 3;
+  for (int sign : {-1, 1}) {
+    SignDesign d;
+    d.sign = sign;
+    d.feasible = sign > 0;
+    d.gains = {4.5 + sign, 0.02, 7, sign};
+    d.spectral_abscissa = sign > 0 ? -2.5 : 0.2;
+    d.min_slow_damping = sign > 0 ? 0.03 : -0.002;
+    d.modes = SampleModes(0.02);
+    d.evaluations = 1234;
+    r.search.by_sign.push_back(d);
+  }
+  r.search.best = 1;
+  r.search.seconds = 2.25;
+  r.search.parameter_sets = 3;
+  r.nominal_gains = {0.94, 0.01, 5, -1};
+  r.nominal_modes = SampleModes(0.01);
+  r.robust_from = RobustDraws{"identify.json", 2, {"R", "m"}, {{16.9, 1.11}, {17.2, 1.13}}};
+  Verification v;
+  v.predicted_rate = -2.5;
+  v.predicted_omega = 2.0 * M_PI * 12.5;
+  v.spectral_abscissa = -2.5;
+  v.measured = {true, -2.45, 2.0 * M_PI * 12.4, 0.003};
+  v.duration = 0.4;
+  v.decays = true;
+  r.verify = v;
+
+  const ResultsDocument doc = RoundTrip(dir, "d.json", ToJsonText(r));
+  ASSERT_EQ(doc.kind, ResultKind::kDesign);
+  const DesignResult& b = doc.design;
+  EXPECT_EQ(b.command, r.command);
+  EXPECT_EQ(b.model, r.model);
+  EXPECT_EQ(b.inputs, r.inputs);
+  EXPECT_EQ(b.seed, r.seed);
+  ASSERT_EQ(b.search.by_sign.size(), 2u);
+  EXPECT_EQ(b.search.best, r.search.best);
+  EXPECT_DOUBLE_EQ(b.search.seconds, r.search.seconds);
+  EXPECT_EQ(b.search.parameter_sets, r.search.parameter_sets);
+  for (size_t k = 0; k < 2; ++k) {
+    const SignDesign &x = r.search.by_sign[k], &y = b.search.by_sign[k];
+    EXPECT_EQ(y.sign, x.sign);
+    EXPECT_EQ(y.feasible, x.feasible);
+    ExpectGainsEqual(y.gains, x.gains);
+    EXPECT_DOUBLE_EQ(y.spectral_abscissa, x.spectral_abscissa);
+    EXPECT_DOUBLE_EQ(y.min_slow_damping, x.min_slow_damping);
+    ExpectModesEqual(y.modes, x.modes);
+    EXPECT_EQ(y.evaluations, x.evaluations);
+  }
+  ExpectGainsEqual(b.nominal_gains, r.nominal_gains);
+  ExpectModesEqual(b.nominal_modes, r.nominal_modes);
+  ASSERT_TRUE(b.robust_from.has_value());
+  EXPECT_EQ(b.robust_from->results, r.robust_from->results);
+  EXPECT_EQ(b.robust_from->samples, r.robust_from->samples);
+  EXPECT_EQ(b.robust_from->names, r.robust_from->names);
+  EXPECT_EQ(b.robust_from->sets, r.robust_from->sets);
+  ASSERT_TRUE(b.verify.has_value());
+  EXPECT_DOUBLE_EQ(b.verify->predicted_rate, v.predicted_rate);
+  EXPECT_DOUBLE_EQ(b.verify->predicted_omega, v.predicted_omega);
+  EXPECT_DOUBLE_EQ(b.verify->spectral_abscissa, v.spectral_abscissa);
+  EXPECT_EQ(b.verify->measured.oscillatory, v.measured.oscillatory);
+  EXPECT_DOUBLE_EQ(b.verify->measured.rate, v.measured.rate);
+  EXPECT_DOUBLE_EQ(b.verify->measured.omega, v.measured.omega);
+  EXPECT_DOUBLE_EQ(b.verify->measured.fit_rms, v.measured.fit_rms);
+  EXPECT_DOUBLE_EQ(b.verify->duration, v.duration);
+  EXPECT_EQ(b.verify->decays, v.decays);
+}
+
+TEST(ResultsJson, BaselineRoundTrip) {
+  TempDir dir;
+  Baseline base;
+  base.results = {{"identify.json", "identify", "maglev identify --model m.toml", "0123456789abcdef"}};
+  base.quantities = {{"identify:R1", 10.2, "Ohm"}, {"identify:beta.std_error", std::nullopt, "kg/s"},
+                     {"identify:converged", 1.0, "bool"}};
+  const std::string path = dir.File("base.json", ToJsonText(base));
+  const Baseline b = ReadBaseline(path);
+  EXPECT_EQ(b.file, path);
+  ASSERT_EQ(b.results.size(), 1u);
+  EXPECT_EQ(b.results[0].file, "identify.json");
+  EXPECT_EQ(b.results[0].kind, "identify");
+  EXPECT_EQ(b.results[0].command, base.results[0].command);
+  EXPECT_EQ(b.results[0].fnv1a64, base.results[0].fnv1a64);
+  ASSERT_EQ(b.quantities.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(b.quantities[k].key, base.quantities[k].key);
+    EXPECT_EQ(b.quantities[k].value, base.quantities[k].value);
+    EXPECT_EQ(b.quantities[k].unit, base.quantities[k].unit);
+  }
+}
+
+// InputError whose message contains every one of `parts`.
+void ExpectInputError(const std::string& path, const std::vector<std::string>& parts) {
+  try {
+    ReadResults(path);
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const InputError& e) {
+    for (const std::string& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
+TEST(ResultsJson, BadValuesNameTheFileAndTheKey) {
+  TempDir dir;
+  const std::string head = "{\"command\": \"maglev identify --model m.toml\", \"parameters\": {\"R1\": {\"value\": ";
+  ExpectInputError(dir.File("s.json", head + "\"10.2\"}}}"),
+                   {dir.path() + "/s.json", "parameters.R1.value", "expected a number, got string"});
+  ExpectInputError(dir.File("n.json", head + "null}}}"), {dir.path() + "/n.json", "parameters.R1.value", "null"});
+  ExpectInputError(dir.File("m.json", "{\"command\": \"maglev identify\", \"parameters\": {\"R1\": {}}}"),
+                   {"parameters.R1.value: missing"});
+  ExpectInputError(dir.File("c.json", head + "1.0}}, \"correlation\": {\"parameters\": [\"R1\"], \"matrix\": []}}"),
+                   {"correlation.matrix", "expected 1 rows"});
+  ExpectInputError(dir.File("e.json", "{\"equilibria\": [{\"V_rms\": 120, \"weight\": true}]}"),
+                   {"equilibria[0].weight", "expected a number, got boolean"});
+  ExpectInputError(dir.File("u.json", "{\"hello\": 1}"), {dir.path() + "/u.json", "unknown result kind"});
+  ExpectInputError(dir.File("j.json", "{\"parameters\": "), {"not valid JSON"});
+  ExpectInputError(dir.path() + "/missing.json", {dir.path() + "/missing.json", "cannot be read"});
+}
+
+}  // namespace
+}  // namespace maglev
