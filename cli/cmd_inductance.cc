@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/command_line.h"
 #include "cli/commands.h"
 #include "inductance/geometry.h"
 #include "inductance/geometry_curve.h"
@@ -39,7 +40,7 @@ void RunInductance(const InductanceOptions& o) {
   err.precision(3);
   err << "max estimated relative error " << curve.max_rel_error << " (target " << o.rel_tol << ")";
   std::vector<std::string> comments = {
-      "maglev inductance --geometry " + o.geometry + " --z " + o.z,
+      "maglev inductance --geometry " + o.geometry + " --z " + o.z + " --rel-tol " + Exact(o.rel_tol),
       "units: z m, M H, dM_dz H/m; M = M_air + M_core (eq 8), M_core = Re of eq 11",
       err.str()};
   if (curve.lossy_core) {

@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "cli/command_line.h"
 #include "cli/commands.h"
 #include "common/errors.h"
 #include "common/progress.h"
@@ -58,13 +59,24 @@ identify::MeasurementOptions MeasurementFromCli(const SimulateOptions& o) {
   return mo;
 }
 
-// Writes the measured columns with the run's description and the measurement's as comments.
+// The command as the user could retype it, with every option that changes the trace:
+// `run` holds the rig's own options, e.g. " --duration 2.5 --rate 5000 --rtol 1e-08".
+std::string CommandLine(const SimulateOptions& o, const std::string& run) {
+  std::string c = "command: maglev simulate --model " + o.model + run;
+  if (!o.noise.empty()) c += " --noise " + o.noise;
+  if (Measured(o)) c += " --seed " + std::to_string(o.seed);
+  if (o.z_rate > 0.0) c += " --z-rate " + Exact(o.z_rate);
+  if (!o.channels.empty()) c += " --channels " + o.channels;
+  return c;
+}
+
+// Writes the measured columns with the run's description (`comments`) and the measurement's.
 void WriteMeasured(const SimulateOptions& o, const identify::MeasuredColumns& m,
-                   const std::string& what) {
-  WriteCsv(o.out, m.names, m.columns,
-           {what, "synthetic measurement: --noise " + (o.noise.empty() ? std::string("none") : o.noise) +
-                      " --seed " + std::to_string(o.seed) + " --z-rate " + std::to_string(o.z_rate) +
-                      " Hz (empty cell = not sampled)"});
+                   std::vector<std::string> comments) {
+  comments.push_back("synthetic measurement: --noise " + (o.noise.empty() ? std::string("none") : o.noise) +
+                     " --seed " + std::to_string(o.seed) + " --z-rate " + std::to_string(o.z_rate) +
+                     " Hz (empty cell = not sampled)");
+  WriteCsv(o.out, m.names, m.columns, comments);
 }
 
 // `maglev simulate` for a tuned_lc model: SimulateTunedLc sampled at --rate (an integer
@@ -101,9 +113,12 @@ void RunSimulateTunedLc(const SimulateOptions& o) {
   what << "maglev simulate --model " << o.model << " (tuned_lc, "
        << (o.uncontrolled ? "uncontrolled" : "controller of the model file") << ", gap offset "
        << sim.initial_gap_offset << " m, " << rate << " Hz)";
-  if (!o.out.empty() && !Measured(o))
-    WriteCsv(o.out, {"t", "e", "i", "x"}, {t.t, t.e, t.i, t.x}, {what.str()});
-  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(t, measurement), what.str());
+  std::ostringstream run;
+  run << " --duration " << Exact(sim.duration) << " --rate " << Exact(rate) << " --gap-offset "
+      << Exact(sim.initial_gap_offset) << (o.uncontrolled ? " --uncontrolled" : "");
+  const std::vector<std::string> comments = {what.str(), CommandLine(o, run.str())};
+  if (!o.out.empty() && !Measured(o)) WriteCsv(o.out, {"t", "e", "i", "x"}, {t.t, t.e, t.i, t.x}, comments);
+  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(t, measurement), comments);
   double peak = 0.0;
   for (double x : t.x) peak = std::max(peak, std::fabs(x - model.nominal.x_e));
   std::cout << what.str() << "\n  duration " << sim.duration << " s, " << t.t.size()
@@ -132,11 +147,15 @@ void RunSimulate(const SimulateOptions& o) {
   const RingSimulationResult r = SimulateRing(model, sim, &progress);
   const std::string what = "maglev simulate --model " + o.model + " (V_rms = " +
                            std::to_string(model.supply.V_rms) + " V, rtol = " + std::to_string(o.rtol) + ")";
+  std::string run = o.supply_trace.empty() ? " --V-rms " + Exact(model.supply.V_rms) : " --supply-trace " + o.supply_trace;
+  run += " --duration " + Exact(sim.duration) + " --rate " + Exact(sim.rate) + " --rtol " + Exact(o.rtol) +
+         " --atol " + Exact(o.atol) + " --method " + o.method;
+  const std::vector<std::string> comments = {what, CommandLine(o, run)};
   if (!o.out.empty() && !Measured(o)) {
     const RingTrace& t = r.trace;
-    WriteCsv(o.out, {"t", "v", "i1", "i2", "z", "zdot"}, {t.t, t.v, t.i1, t.i2, t.z, t.zdot}, {what});
+    WriteCsv(o.out, {"t", "v", "i1", "i2", "z", "zdot"}, {t.t, t.v, t.i1, t.i2, t.z, t.zdot}, comments);
   }
-  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(r.trace, measurement), what);
+  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(r.trace, measurement), comments);
   std::cout << "model " << o.model << ", V_rms = " << model.supply.V_rms << " V, f = "
             << model.supply.f << " Hz, M(z) " << MzKindName(model.mutual_inductance.kind) << "\n"
             << r.Summary();
