@@ -162,6 +162,10 @@ class Node {
     if (v != std::floor(v)) Fail("expected an integer");
     return j_.is_number_integer() ? j_.get<long>() : static_cast<long>(v);
   }
+  uint64_t Unsigned() const {
+    if (!j_.is_number_unsigned()) Fail("expected a non-negative integer, got " + std::string(j_.type_name()));
+    return j_.get<uint64_t>();
+  }
   bool Bool() const {
     if (!j_.is_boolean()) Fail("expected true or false, got " + std::string(j_.type_name()));
     return j_.get<bool>();
@@ -270,8 +274,9 @@ FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, Fit
   r.command = root.StrOr("command", "");
   for (const RecordedFile& f : inputs) r.inputs.push_back(f.path);
   const Node params = root.At("parameters");
-  if (params.Members().empty()) params.Fail("no parameter");
-  for (const auto& [name, p] : params.Members()) {
+  const auto members = params.Members();
+  if (members.empty()) params.Fail("no parameter");
+  for (const auto& [name, p] : members) {
     FitParameter fp;
     fp.name = name;
     fp.value = p.At("value").Num();
@@ -413,7 +418,7 @@ Verification ReadVerification(const Node& v) {
 DesignResult ReadDesign(const Node& root, const std::vector<RecordedFile>& inputs) {
   DesignResult r;
   ReadRun(root, inputs, &r);
-  r.seed = static_cast<uint64_t>(root.At("seed").Int());
+  r.seed = root.At("seed").Unsigned();
   for (const Node& d : root.At("by_sign").Elements()) r.search.by_sign.push_back(ReadSign(d));
   if (r.search.by_sign.empty()) root.At("by_sign").Fail("no sign designed");
   const long best = root.At("sign").Int();  // the top level repeats the best sign's design

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "common/errors.h"
 #include "results/results_json.h"
@@ -394,6 +395,30 @@ TEST(ResultsJson, BadValuesNameTheFileAndTheKey) {
   ExpectInputError(dir.File("u.json", "{\"hello\": 1}"), {dir.path() + "/u.json", "unknown result kind"});
   ExpectInputError(dir.File("j.json", "{\"parameters\": "), {"not valid JSON"});
   ExpectInputError(dir.path() + "/missing.json", {dir.path() + "/missing.json", "cannot be read"});
+}
+
+bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+TEST(ResultsJson, CommandsRecordEveryOptionThatChangesTheNumbers) {
+  // The recorded command can be retyped to get the same numbers: options left at their
+  // defaults (the model file's [design] bounds, seed 1) are written out as used.
+  TempDir dir;
+  const std::string lc = testing::SourcePath("datasets/tuned_lc/jin_higuchi1996.toml");
+  const std::string design = dir.File("d.json");
+  const auto d = testing::RunMaglev("design --model " + lc + " --Kp 0:10 --max-gain 30 --sign 1 --json " + design);
+  ASSERT_EQ(d.status, 0) << d.output;
+  const std::string command = ReadResults(design).command;
+  for (const char* part : {" --Kp 0:10 ", " --T 0.0001:1 ", " --n 2:20 ", " --min-damping ", " --max-gain 30 ",
+                           " --sign 1 ", " --seed 1"})
+    EXPECT_TRUE(Contains(command, part)) << part << " not in " << command;
+  const std::string roots = dir.File("r.json");
+  ASSERT_EQ(std::system(("'" + std::string(MAGLEV_CLI) + "' roots --model " + lc + " --Kp 1.25 --json > " + roots).c_str()), 0);
+  EXPECT_TRUE(Contains(ReadResults(roots).command, " --Kp 1.25 --T 0.01 --n 5 --sign -1")) << ReadResults(roots).command;
+  const std::string trace = dir.File("t.csv");
+  ASSERT_EQ(testing::RunMaglev("simulate --model " + testing::SourcePath("datasets/thomson_ring/maximov2020.toml") +
+                               " --duration 0.01 --rtol 1e-9 --method bdf --out " + trace).status, 0);
+  EXPECT_TRUE(Contains(testing::ReadFile(trace), " --duration 0.01 --rate 5000 --rtol 1e-09 --atol 1e-10 --method bdf"))
+      << testing::ReadFile(trace).substr(0, 300);
 }
 
 }  // namespace
