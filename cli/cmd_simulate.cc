@@ -147,7 +147,8 @@ void RunSimulate(const SimulateOptions& o) {
   const RingSimulationResult r = SimulateRing(model, sim, &progress);
   const std::string what = "maglev simulate --model " + o.model + " (V_rms = " +
                            std::to_string(model.supply.V_rms) + " V, rtol = " + std::to_string(o.rtol) + ")";
-  std::string run = o.supply_trace.empty() ? " --V-rms " + Exact(model.supply.V_rms) : " --supply-trace " + o.supply_trace;
+  std::string run = o.supply_trace.empty() ? " --V-rms " + Exact(model.supply.V_rms)
+                                           : " --supply-trace " + o.supply_trace;
   run += " --duration " + Exact(sim.duration) + " --rate " + Exact(sim.rate) + " --rtol " + Exact(o.rtol) +
          " --atol " + Exact(o.atol) + " --method " + o.method;
   const std::vector<std::string> comments = {what, CommandLine(o, run)};

@@ -367,7 +367,8 @@ FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, Fit
     }
   }
   if (root.Has("fitted_traces"))
-    for (const auto& [measured, fitted] : root.At("fitted_traces").Members()) r.fitted_traces.emplace_back(measured, fitted.Str());
+    for (const auto& [measured, fitted] : root.At("fitted_traces").Members())
+      r.fitted_traces.emplace_back(measured, fitted.Str());
   return r;
 }
 

@@ -55,7 +55,7 @@ TEST(Cli, EquilibriumJsonHasTheDocumentedKeys) {
   const auto r = RunMaglev("equilibrium --model " + kModel + " --V-rms 120 170 --json");
   ASSERT_EQ(r.status, 0) << r.output;
   const auto all = nlohmann::json::parse(r.output);
-  // What was run: the command and the model file with its hash (io/provenance.h).
+  // What was run: the command and the model file with its hash (results/results_json.h).
   EXPECT_EQ(all["command"].get<std::string>().rfind("maglev equilibrium --model", 0), 0u);
   ASSERT_EQ(all["inputs"].size(), 1u);
   EXPECT_EQ(all["inputs"][0]["path"], kModel);

@@ -21,7 +21,7 @@ TEST(TunedLcCli, RootsJson) {
   EXPECT_TRUE(j["spurious_roots"].empty());
   EXPECT_GT(j["spectral_abscissa"].get<double>(), 0.0);
   EXPECT_TRUE(j.contains("dominant_pair"));
-  // What was run (io/provenance.h): the command and the model file with its hash.
+  // What was run (results/results_json.h): the command and the model file with its hash.
   EXPECT_EQ(j["command"].get<std::string>().rfind("maglev roots --model", 0), 0u);
   ASSERT_EQ(j["inputs"].size(), 1u);
   EXPECT_EQ(j["inputs"][0]["path"], testing::JinHiguchiPath());

@@ -20,7 +20,7 @@ using testing::ReadFile;
 using testing::RunMaglev;
 using testing::TempDir;
 
-// A results file as `maglev identify` writes it (identify/fit_report.cc): R and m free.
+// A results file as `maglev identify` writes it (results/results_json.h): R and m free.
 std::string Results(double R, double sigma_R, double m, double sigma_m, double rho) {
   nlohmann::json j;
   j["command"] = "maglev identify --model lc.toml --trace a.csv --free R,m";
