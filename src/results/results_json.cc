@@ -655,7 +655,7 @@ ResultsDocument ReadResults(const std::string& path) {
     }
     case ResultKind::kRoots: {
       ReadRun(root, doc.inputs, &doc.roots);
-      if (!j["gains"].is_null()) doc.roots.gains = ReadGains(root.At("gains"));
+      if (!root.At("gains").raw().is_null()) doc.roots.gains = ReadGains(root.At("gains"));
       doc.roots.modes = ReadModes(root);
       break;
     }
