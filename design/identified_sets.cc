@@ -24,8 +24,10 @@ IdentifiedUncertainty ReadIdentifiedUncertainty(const std::string& path,
   ResultsDocument doc;
   try {
     doc = ReadResults(path);
-  } catch (const InputError& e) {
+  } catch (const UnknownResultKind& e) {
     Fail(path, std::string("not the results of `maglev identify` (") + e.what() + ")");
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + " (--robust-from)");
   }
   if (doc.kind != ResultKind::kIdentify)
     Fail(path, std::string("not the results of `maglev identify` (no command \"maglev identify ...\" with "

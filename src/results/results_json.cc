@@ -463,7 +463,7 @@ bool IsEquilibriumArray(const json& j) {
 ResultKind Classify(const std::string& path, const json& j) {
   if (IsEquilibriumArray(j) || (j.is_object() && j.contains("equilibria"))) return ResultKind::kRingEquilibrium;
   if (!j.is_object())
-    throw InputError(path + ": unknown result kind: expected a JSON object or the array of "
+    throw UnknownResultKind(path + ": unknown result kind: expected a JSON object or the array of "
                             "`maglev equilibrium --json`");
   const std::string command = j.contains("command") && j["command"].is_string() ? j["command"].get<std::string>() : "";
   if (StartsWith(command, "maglev design") && j.contains("by_sign")) return ResultKind::kDesign;
@@ -477,7 +477,7 @@ ResultKind Classify(const std::string& path, const json& j) {
   if (j.contains("roots") && j.contains("spectral_abscissa") && j.contains("gains")) return ResultKind::kRoots;
   if (j.contains("A_e") && j.contains("B_e") && j.contains("rho") && j.contains("units"))
     return ResultKind::kLcStatic;
-  throw InputError(path + ": unknown result kind: not the JSON of maglev equilibrium, roots, "
+  throw UnknownResultKind(path + ": unknown result kind: not the JSON of maglev equilibrium, roots, "
                           "design, fit or identify, and no `parameters` table");
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "results/command_results.h"
 #include "results/fit_report.h"
 
@@ -63,6 +64,12 @@ struct ResultsDocument {
   TunedLcStaticResult lc_static;
   RootsResult roots;
   DesignResult design;
+};
+
+// ReadResults' error for a JSON file of no known result kind (other errors are InputError).
+class UnknownResultKind : public InputError {
+ public:
+  using InputError::InputError;
 };
 
 // Reads and classifies `path`. InputError naming the file, and the key where one is at fault,

@@ -97,6 +97,10 @@ TEST(IdentifiedSets, BadResultsAreNamed) {
   j["parameters"]["alpha1"] = {{"value", 4.6e-4}, {"fixed", false}};
   ExpectInputError(dir.File("c.json", j.dump()), nominal, "'alpha1' is not a tuned_lc parameter");
   ExpectInputError(dir.File("d.json", "[1, 2]"), nominal, "not the results of `maglev identify`");
+  // A value of the wrong type is named by its key (results/results_json.h).
+  j = nlohmann::json::parse(Results(17.1, 0.2, 1.12, 0.01, 0.5));
+  j["parameters"]["R"]["value"] = "17.1";
+  ExpectInputError(dir.File("e.json", j.dump()), nominal, "parameters.R.value: expected a number, got string");
 }
 
 TEST(IdentifiedSets, DesignCommandIsRobustAgainstTheSetsItReports) {
