@@ -459,6 +459,16 @@ bool IsEquilibriumArray(const json& j) {
   return true;
 }
 
+// The parameters of the curve each curve-fit kind describes (eqs 12, 50 and 5).
+std::vector<const char*> CurveParameters(ResultKind kind) {
+  switch (kind) {
+    case ResultKind::kFitExponential: return {"alpha1", "alpha2", "beta1", "beta2"};
+    case ResultKind::kFitSemiEmpirical: return {"gamma", "delta"};
+    case ResultKind::kFitInductanceGap: return {"L_inf", "k1", "k2"};
+    default: return {};
+  }
+}
+
 // Which command wrote `j` (the keys each writer above always writes).
 ResultKind Classify(const std::string& path, const json& j) {
   if (IsEquilibriumArray(j) || (j.is_object() && j.contains("equilibria"))) return ResultKind::kRingEquilibrium;
@@ -660,7 +670,13 @@ ResultsDocument ReadResults(const std::string& path) {
       break;
     }
     case ResultKind::kDesign: doc.design = ReadDesign(root, doc.inputs); break;
-    default: doc.fit = ReadFit(root, doc.inputs, &doc.fit_sections); break;
+    default: {
+      doc.fit = ReadFit(root, doc.inputs, &doc.fit_sections);
+      // The curve a curve fit describes needs all of its parameters.
+      for (const char* name : CurveParameters(doc.kind))
+        root.At("parameters").At(name);  // InputError "parameters.<name>: missing"
+      break;
+    }
   }
   return doc;
 }

@@ -168,7 +168,8 @@ TEST(ResultsJson, FitReportRoundTrip) {
 TEST(ResultsJson, CurveFitKindsFollowTheCommand) {
   TempDir dir;
   FitReport r;
-  r.parameters = {{"gamma", "V/m", 500.0, 400.0, 2.0, false, true}};
+  for (const char* name : {"L_inf", "alpha1", "alpha2", "beta1", "beta2", "delta", "gamma", "k1", "k2"})
+    r.parameters.push_back({name, "", 1.0, 1.0, 0.1, false, true});  // the curves' parameters
   r.inputs = {InputFile(dir)};
   const std::pair<const char*, ResultKind> kinds[] = {
       {"maglev fit exponential --curve c.csv", ResultKind::kFitExponential},
@@ -390,6 +391,9 @@ TEST(ResultsJson, BadValuesNameTheFileAndTheKey) {
                    {"parameters.R1.value: missing"});
   ExpectInputError(dir.File("c.json", head + "1.0}}, \"correlation\": {\"parameters\": [\"R1\"], \"matrix\": []}}"),
                    {"correlation.matrix", "expected 1 rows"});
+  ExpectInputError(dir.File("x.json", "{\"command\": \"maglev fit semi-empirical\", \"parameters\": "
+                                      "{\"gamma\": {\"value\": 500}}}"),
+                   {"parameters.delta: missing"});
   ExpectInputError(dir.File("e.json", "{\"equilibria\": [{\"V_rms\": 120, \"weight\": true}]}"),
                    {"equilibria[0].weight", "expected a number, got boolean"});
   ExpectInputError(dir.File("u.json", "{\"hello\": 1}"), {dir.path() + "/u.json", "unknown result kind"});
