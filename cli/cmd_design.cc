@@ -115,7 +115,8 @@ void RunDesign(const DesignCliOptions& o) {
   r.nominal_modes = AnalyseModes(model.nominal, model.gains);
   const GainDesignResult& result = r.search;
   const SignDesign& best = result.by_sign[result.best];
-  if (o.verify && result.feasible()) r.verify = design::VerifyGains(model.nominal, best.gains, TunedLcSimOptions{});
+  if (o.verify && result.feasible())
+    r.verify = design::VerifyGains(model.nominal, best.gains, TunedLcSimOptions{});
   WriteFileAtomically(o.json, ToJsonText(r));
 
   std::cout << Summary(r) << std::setprecision(6) << "design time " << result.seconds << " s; results in "
