@@ -5,7 +5,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
@@ -18,6 +17,7 @@
 #include "io/csv.h"
 #include "io/trace_reader.h"
 #include "rig/registry.h"
+#include "results/results_json.h"
 
 namespace maglev::cli {
 namespace {
@@ -115,13 +115,14 @@ void ExpectOutputs(const IdentifyCliOptions& o, OutputSet* outputs) {
 // Writes them all together.
 void WriteOutputs(const IdentifyCliOptions& o, const Rig& rig,
                   const identify::TraceIdentifyResult& r, OutputSet* outputs) {
-  if (!o.json.empty()) outputs->Add(o.json, ToJson(r.report).dump(2) + "\n");
+  if (!o.json.empty()) outputs->Add(o.json, ToJsonText(r.report));
   if (!o.out_model.empty())
     outputs->Add(o.out_model, rig.FormatModel(r.fitted, {"fitted by " + r.report.command}));
   for (size_t k = 0; k < o.traces.size() && !o.fitted_traces.empty(); ++k) {
     const identify::FittedTrace& f = r.fitted_traces[k];
     outputs->Add(FittedTracePath(o, k), FormatCsv(f.names, f.columns,
                                                   {"fitted model at the rows of " + o.traces[k], r.report.command}));
+#include "results/results_json.h"
   }
   outputs->Commit();
   if (!o.json.empty()) std::cout << "results written to " << o.json << "\n";
@@ -178,6 +179,8 @@ void RunIdentify(const IdentifyCliOptions& o) {
   r.report.command = CommandLine(o, io.rtol);
   r.report.inputs.push_back(o.model);
   r.report.inputs.insert(r.report.inputs.end(), o.traces.begin(), o.traces.end());
+  for (size_t k = 0; k < o.traces.size() && !o.fitted_traces.empty(); ++k)
+    r.report.fitted_traces.emplace_back(o.traces[k], FittedTracePath(o, k));
   std::cout << r.report.Summary() << "wall time " << r.report.seconds << " s\n";
   WriteOutputs(o, *rig, r, &outputs);
 }
