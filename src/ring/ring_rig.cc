@@ -13,8 +13,6 @@
 namespace maglev {
 namespace {
 
-enum RingOutput { kOutV, kOutI1, kOutI2, kOutZ, kOutZdot, kNumOutputs };
-
 const RigDescription& Describe() {
   static const RigDescription d = [] {
     RigDescription r;
@@ -153,8 +151,9 @@ void RingRig::Prepare(std::vector<TraceData>& traces, double rtol, std::vector<s
       throw SolverError("the model cannot be simulated at its starting values (" + model_.file +
                         ") for " + trace.file + ": " + e.what());
     }
-    for (size_t k = 0; k < sim.states.size(); ++k)
-      peak[k % kRingStates] = std::max(peak[k % kRingStates], std::fabs(sim.states[k]));
+    for (size_t k = 0; k < trace.t.size(); ++k)
+      for (size_t i = 0; i < kRingStates; ++i)
+        peak[i] = std::max(peak[i], std::fabs(sim.outputs.Value(k, RingOutputOfState(i))));
   }
   const double floors[kRingStates] = {1e-3, 1e-3, 1e-4, 1e-3};  // A, A, m, m/s
   atol_.clear();
@@ -190,24 +189,7 @@ OutputRun RingRig::Simulate(const TraceData& trace, const FreeParameters& p,
     slots.push_back(p.slots[j].slot);
     options.free_scale.push_back(ParameterScale(p.slots[j].coordinate, p.values[j]));
   }
-  const RingSensitivityResult sim = SimulateRingSensitivities(model, slots, times, options);
-  const size_t P = sensitivities ? slots.size() : 0;
-  OutputRun run;
-  run.num_outputs = kNumOutputs;
-  run.num_free = P;
-  run.values.resize(times.size() * kNumOutputs);
-  run.sensitivities.assign(times.size() * kNumOutputs * P, 0.0);  // v does not depend on θ
-  const int state_of[kNumOutputs] = {-1, kI1, kI2, kZ, kZdot};
-  for (size_t k = 0; k < times.size(); ++k) {
-    run.values[kNumOutputs * k + kOutV] = model.supply.Voltage(times[k]);
-    for (size_t c = kOutI1; c < kNumOutputs; ++c) {
-      const size_t state = kRingStates * k + static_cast<size_t>(state_of[c]);
-      run.values[kNumOutputs * k + c] = sim.states[state];
-      std::copy_n(sim.sensitivities.begin() + static_cast<std::ptrdiff_t>(state * P), P,
-                  run.sensitivities.begin() + static_cast<std::ptrdiff_t>((kNumOutputs * k + c) * P));
-    }
-  }
-  return run;
+  return SimulateRingSensitivities(model, slots, times, options).outputs;
 }
 
 std::string RingRig::FormatModel(const FreeParameters& p,

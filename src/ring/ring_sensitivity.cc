@@ -117,7 +117,6 @@ RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
   };
 
   RingSensitivityResult result;
-  result.num_free = P;
   auto handle_event = [&](const std::vector<int>& fired, double time) {
     double x_minus[kRingStates];
     std::copy(X.begin(), X.begin() + kRingStates, x_minus);
@@ -143,16 +142,21 @@ RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
     integrator.Reset(time, X.data());
   };
 
-  result.states.reserve(times.size() * kRingStates);
-  if (with_sens) result.sensitivities.reserve(times.size() * kRingStates * P);
+  OutputRun& run = result.outputs;
+  run.num_outputs = kNumRingOutputs;
+  run.num_free = with_sens ? P : 0;
+  run.values.reserve(times.size() * kNumRingOutputs);
+  if (with_sens) run.sensitivities.reserve(times.size() * kNumRingOutputs * P);
   std::vector<int> fired;
   for (double tk : times) {
     while (tk > t && !integrator.AdvanceTo(tk, &t, X.data(), nullptr, &fired))
       handle_event(fired, t);
-    result.states.insert(result.states.end(), X.begin(), X.begin() + kRingStates);
-    if (with_sens)
-      for (size_t i = 0; i < kRingStates; ++i)
-        for (size_t j = 0; j < P; ++j) result.sensitivities.push_back(X[SensIndex(i, j)]);
+    run.values.push_back(supply.Voltage(tk));
+    run.values.insert(run.values.end(), X.begin(), X.begin() + kRingStates);
+    if (!with_sens) continue;
+    run.sensitivities.insert(run.sensitivities.end(), P, 0.0);  // v does not depend on θ
+    for (size_t i = 0; i < kRingStates; ++i)
+      for (size_t j = 0; j < P; ++j) run.sensitivities.push_back(X[SensIndex(i, j)]);
   }
   result.statistics = integrator.Statistics();
   return result;

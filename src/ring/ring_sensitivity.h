@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "rig/rig.h"
 #include "ring/ring_model.h"
 #include "sim/ode_integrator.h"
 
@@ -26,11 +27,13 @@ struct RingSensitivityOptions {
   std::vector<double> free_scale;
 };
 
+// The outputs of the ring's experiment, in this order: the supply v [V] and the states.
+enum RingOutput { kOutV, kOutI1, kOutI2, kOutZ, kOutZdot, kNumRingOutputs };
+constexpr size_t RingOutputOfState(size_t state) { return 1 + state; }  // RingState → RingOutput
+
 struct RingSensitivityResult {
-  size_t num_free = 0;
-  // At output time k: state x_i(t_k) = states[4k + i]; ∂x_i(t_k)/∂θ_j = sens[(4k + i) P + j].
-  std::vector<double> states;
-  std::vector<double> sensitivities;
+  // At output time k: v, i1, i2, z, zdot; their sensitivities (those of v are 0).
+  OutputRun outputs;
   std::optional<double> liftoff_time;
   int liftoffs = 0, landings = 0;
   OdeStatistics statistics;

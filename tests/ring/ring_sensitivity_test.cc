@@ -47,12 +47,12 @@ void CheckAgainstFiniteDifferences(const RingModel& model, double duration, int 
     const RingSensitivityResult b = SimulateRingSensitivities(minus, kAllSlots, times, Tight(false));
     for (size_t i = 0; i < kRingStates; ++i) {
       double scale = 0.0;  // peak |x_i| over the run
-      for (size_t k = 0; k < times.size(); ++k) scale = std::max(scale, std::fabs(s.states[4 * k + i]));
+      for (size_t k = 0; k < times.size(); ++k) scale = std::max(scale, std::fabs(s.outputs.Value(k, RingOutputOfState(i))));
       double peak = 0.0, worst = 0.0;
       size_t worst_k = 0;
       for (size_t k = 0; k < times.size(); ++k) {
-        const double fd = (a.states[4 * k + i] - b.states[4 * k + i]) / (2.0 * h);
-        const double exact = s.sensitivities[(4 * k + i) * P + j];
+        const double fd = (a.outputs.Value(k, RingOutputOfState(i)) - b.outputs.Value(k, RingOutputOfState(i))) / (2.0 * h);
+        const double exact = s.outputs.Sensitivity(k, RingOutputOfState(i))[j];
         peak = std::max(peak, std::fabs(fd));
         if (std::fabs(exact - fd) > worst) {
           worst = std::fabs(exact - fd);
@@ -100,8 +100,8 @@ TEST(RingSensitivity, StatesMatchSimulateRing) {
   EXPECT_EQ(s.liftoffs, ref.liftoffs);
   EXPECT_EQ(s.landings, ref.landings);
   for (size_t k = 0; k < ref.trace.t.size(); ++k) {
-    EXPECT_NEAR(s.states[4 * k + kZ], ref.trace.z[k], 1e-7) << ref.trace.t[k];
-    EXPECT_NEAR(s.states[4 * k + kI1], ref.trace.i1[k], 1e-5) << ref.trace.t[k];
+    EXPECT_NEAR(s.outputs.Value(k, kOutZ), ref.trace.z[k], 1e-7) << ref.trace.t[k];
+    EXPECT_NEAR(s.outputs.Value(k, kOutI1), ref.trace.i1[k], 1e-5) << ref.trace.t[k];
   }
 }
 
