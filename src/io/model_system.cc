@@ -17,4 +17,12 @@ std::string ReadModelSystem(const std::string& path) {
   return system;
 }
 
+TomlSection ParseModelFile(const std::string& path, const std::string& system) {
+  TomlSection root = TomlSection::ParseFile(path);
+  const std::string found = root.String("system");
+  if (found != system)
+    root.Fail("system", "is \"" + found + "\"; this command needs a \"" + system + "\" model");
+  return root;
+}
+
 }  // namespace maglev

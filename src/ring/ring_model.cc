@@ -8,6 +8,7 @@
 #include "inductance/geometry.h"
 #include "inductance/geometry_curve.h"
 #include "io/csv.h"
+#include "io/model_system.h"
 #include "io/toml_reader.h"
 
 namespace maglev {
@@ -83,10 +84,7 @@ MzModel ReadMutualInductance(TomlSection& s, RingParameters<double>& p) {
 }  // namespace
 
 RingModel LoadRingModel(const std::string& path) {
-  TomlSection root = TomlSection::ParseFile(path);
-  const std::string system = root.String("system");
-  if (system != "thomson_ring")
-    root.Fail("system", "expected \"thomson_ring\" for this command (got \"" + system + "\")");
+  TomlSection root = ParseModelFile(path, "thomson_ring");
   RingModel model;
   model.file = path;
   RingParameters<double>& p = model.parameters;

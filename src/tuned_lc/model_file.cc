@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "io/model_system.h"
 #include "io/toml_reader.h"
 #include "tuned_lc/model.h"
 
@@ -108,10 +109,7 @@ TunedLcParameters ReadOverrides(TomlSection& s, const TunedLcParameters& nominal
 }  // namespace
 
 TunedLcModel LoadTunedLcModel(const std::string& path) {
-  TomlSection root = TomlSection::ParseFile(path);
-  const std::string system = root.String("system");
-  if (system != "tuned_lc")
-    root.Fail("system", "is \"" + system + "\"; this command needs a \"tuned_lc\" model");
+  TomlSection root = ParseModelFile(path, "tuned_lc");
   TunedLcModel model;
   model.file = path;
   TunedLcParameters& p = model.nominal;

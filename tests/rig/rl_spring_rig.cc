@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "io/toml_reader.h"
+#include "io/model_system.h"
 #include "rig/registry.h"
 #include "sim/forward_sensitivity.h"
 
@@ -66,8 +66,7 @@ const RigDescription& Describe() {
 class RlSpringRig final : public Rig {
  public:
   explicit RlSpringRig(const std::string& path) : file_(path) {
-    TomlSection root = TomlSection::ParseFile(path);
-    root.String("system");
+    TomlSection root = ParseModelFile(path, "rl_spring");
     TomlSection s = root.Section("parameters");
     for (const ParameterSlot& slot : Parameters())
       values_[static_cast<size_t>(slot.slot)] =
