@@ -115,6 +115,23 @@ TEST(TraceReader, EveryAcceptedDialectGivesTheCanonicalTrace) {
   }
 }
 
+TEST(TraceReader, TheBundledDialectExamplesReadAsTheirCanonicalFile) {
+  // datasets/thomson_ring/traces/dialects/ (make_dialects.py): the same 850 rows in each
+  // dialect of docs/file_formats.md, each read with the options its header comment names.
+  const std::string dir = testing::SourcePath("datasets/thomson_ring/traces/dialects/");
+  const TraceData canonical = ReadTrace(dir + "canonical.csv", Ring());
+  TraceFormat comma, plain, mapped;
+  comma.dialect.decimal_comma = true;
+  mapped.columns = ParseColumnSources("t=Zeit:ms,v=Spannung,i1=I_coil,z=hoehe:mm");
+  const std::pair<const char*, const TraceFormat*> files[] = {
+      {"semicolon_decimal_comma.csv", &comma}, {"tab.csv", &plain}, {"units.csv", &plain},
+      {"mapped.csv", &mapped}};
+  for (const auto& [name, format] : files) {
+    SCOPED_TRACE(name);
+    ExpectSameTrace(ReadTrace(dir + name, Ring(), *format), canonical);
+  }
+}
+
 // InputError whose message holds every fragment.
 void ExpectInputError(const std::function<void()>& f, std::initializer_list<std::string> fragments) {
   try {
