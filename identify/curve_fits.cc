@@ -88,7 +88,7 @@ FitReport Describe(ceres::Problem* problem, std::vector<double>& theta,
   for (size_t j = 0; j < theta.size(); ++j)
     r.parameters.push_back({spec.names[j], spec.units[j], Physical(spec, theta, j),
                             spec.log[j] ? std::exp(start[j]) : start[j], std::nullopt, false,
-                            true});
+                            true, ""});
   ComputeUncertainty(problem, theta.data(), spec.log, remedy, UncertaintyOptions{}, &r);
   return r;
 }

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/errors.h"
+#include "identify/goodness_of_fit.h"
 #include "identify/missing_channels.h"
 #include "identify/uncertainty.h"
 #include "signal/noise_estimate.h"
@@ -246,6 +247,44 @@ std::vector<UnmeasuredChannel> Unmeasured(const Rig& rig, const std::vector<Trac
   return missing;
 }
 
+// The goodness of fit of channel `ch` of `trace` at the optimum `run`.
+ChannelGoodness Goodness(const TraceData& trace, const MeasuredChannel& ch, const OutputRun& run,
+                         double parameter_share) {
+  std::vector<double> residuals(ch.values.size()), input;
+  for (size_t k = 0; k < ch.values.size(); ++k)
+    residuals[k] = (run.Value(ch.rows[k], ch.output) - ch.values[k]) / ch.sigma;
+  if (trace.input)
+    for (size_t r : ch.rows) input.push_back(trace.input->Evaluate(trace.t[r]));
+  return AssessChannelFit(residuals, input, parameter_share, ch.sigma_estimated);
+}
+
+// Marks the free parameters that ended on a bound (to 1e-6 relative) and warns of them and of
+// every channel whose goodness of fit rejects the model.
+void FlagBoundsAndMisfit(const FreeSet& free, FitReport* report) {
+  for (size_t j = 0; j < free.boxes.size(); ++j) {
+    FitParameter& p = report->parameters[j];
+    const FitBox& box = free.boxes[j];
+    auto on = [&](double bound) { return std::fabs(p.value - bound) <= 1e-6 * std::max(std::fabs(bound), 1e-300); };
+    p.at_bound = on(box.lower) ? "lower" : on(box.upper) ? "upper" : "";
+    if (p.at_bound.empty()) continue;
+    std::ostringstream os;
+    os << p.name << " ended on its " << p.at_bound << " bound " << p.value << " " << p.unit
+       << ": the optimum may lie beyond it, and its standard error is no two-sided interval";
+    report->identifiability.push_back(
+        {"at_bound", {p.name}, os.str(),
+         "widen its bounds (--bounds " + p.name + "=lower:upper) if the physics allows, or fix it at "
+         "an independently measured value"});
+  }
+  for (const ChannelStatistics& c : report->channels) {
+    if (!c.goodness || !c.goodness->misfit) continue;
+    report->identifiability.push_back(
+        {"misfit", {}, c.source + " " + c.channel + ": the model does not explain the data to the noise level (" +
+                           c.goodness->reason + "), so the standard errors understate the error",
+         "check the channel's unit and sensor (offset, gain, delay), the fixed parameters and the model; "
+         "give the true noise with --noise if it is known"});
+  }
+}
+
 FittedTrace ToFittedTrace(const Rig& rig, const TraceData& trace, const OutputRun& run) {
   FittedTrace f;
   f.file = trace.file;
@@ -327,12 +366,12 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   const std::vector<double>& fitted = result.fitted.values;
   for (size_t j = 0; j < P; ++j)
     report.parameters.push_back({free.slots[j].name, free.slots[j].unit, fitted[j],
-                                 free.boxes[j].start, std::nullopt, false, true});
+                                 free.boxes[j].start, std::nullopt, false, true, ""});
   for (const ParameterSlot& s : rig.Parameters()) {
     if (std::any_of(free.slots.begin(), free.slots.end(), [&](const ParameterSlot& f) { return f.slot == s.slot; }))
       continue;
     const double v = rig.Value(s.slot);
-    report.parameters.push_back({s.name, s.unit, v, v, std::nullopt, true, true});
+    report.parameters.push_back({s.name, s.unit, v, v, std::nullopt, true, true, ""});
   }
 
   // The fitted model at every row of every trace, with sensitivities for the unmeasured
@@ -356,6 +395,9 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
     for (const MeasuredChannel& ch : trace.channels) {
       report.channels.push_back(ChannelFitStatistics(
           trace.file, ch, [&](size_t k) { return run.Value(ch.rows[k], ch.output); }));
+      report.channels.back().goodness = Goodness(trace, ch, run, static_cast<double>(P) *
+                                                     static_cast<double>(ch.values.size()) /
+                                                     static_cast<double>(residuals));
       check.AddMeasured(ch.values.size(), ch.sigma,
                         [&](size_t k) { return run.Sensitivity(ch.rows[k], ch.output); });
     }
@@ -377,6 +419,7 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   std::vector<bool> log_coordinate;
   for (const ParameterSlot& s : free.slots) log_coordinate.push_back(s.coordinate == FitCoordinate::kLog);
   ComputeUncertainty(search.problem.get(), search.theta.data(), log_coordinate, remedy, uopt, &report);
+  FlagBoundsAndMisfit(free, &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return result;
 }

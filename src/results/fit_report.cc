@@ -31,6 +31,7 @@ std::string FitReport::Summary() const {
     os << "  " << std::left << std::setw(8) << p.name << std::right << std::setw(14) << p.value
        << " " << p.unit;
     if (p.fixed) os << "  (fixed)";
+    else if (!p.at_bound.empty()) os << "  (on its " << p.at_bound << " bound: no two-sided interval)";
     else if (!p.identifiable) os << "  +- ? (not identifiable from these data)";
     else if (p.std_error) os << "  +- " << *p.std_error << " (" << std::setprecision(3)
                              << 100.0 * *p.std_error / std::fabs(p.value) << " %)"
@@ -51,11 +52,22 @@ std::string FitReport::Summary() const {
       os << ", sigma " << c.sigma << " " << c.unit << (c.sigma_estimated ? " (estimated)" : "")
          << ", chi2/n " << c.chi2_per_sample;
     os << ", relative L2 " << 100.0 * c.relative_l2 << " %\n";
+    if (!c.goodness) continue;
+    const ChannelGoodness& g = *c.goodness;
+    os << "    goodness of fit: " << (g.misfit ? "MISFIT" : "consistent with the noise") << " (";
+    if (g.chi2_p_value) os << "chi2 p = " << std::setprecision(3) << *g.chi2_p_value;
+    if (g.noise_ratio) os << "rms/noise " << std::setprecision(4) << *g.noise_ratio << ", limit " << *g.noise_ratio_limit;
+    os << std::setprecision(3) << "; whiteness p = " << g.whiteness_p << ", " << g.lags_outside_band << "/"
+       << g.lags << " lags outside the 99 % band";
+    if (g.input_p) os << "; input correlation p = " << *g.input_p;
+    os << ")\n" << std::setprecision(6);
   }
   for (const std::string& n : notes) os << "note: " << n << "\n";
-  for (const IdentifiabilityWarning& w : identifiability)
-    os << "identifiability warning (" << w.kind << "): " << w.message << "\n  remedy: " << w.remedy
-       << "\n";
+  for (const IdentifiabilityWarning& w : identifiability) {
+    const bool fit = w.kind == "misfit" || w.kind == "at_bound";
+    os << (fit ? "fit warning (" : "identifiability warning (") << w.kind << "): " << w.message
+       << "\n  remedy: " << w.remedy << "\n";
+  }
   return os.str();
 }
 

@@ -21,6 +21,27 @@ struct FitParameter {
   std::optional<double> std_error;    // absent when fixed or not identifiable
   bool fixed = false;
   bool identifiable = true;           // false: the data do not determine it (no std_error)
+  std::string at_bound;               // "lower" or "upper": ended on that bound (to 1e-6 relative); ""
+};
+
+// Whether one measured channel's residuals at the optimum look like the noise they are weighted
+// by (identify/goodness_of_fit.h): the size of the residuals, their whiteness, and their
+// independence from the input. Each test rejects at p < alpha.
+struct ChannelGoodness {
+  double alpha = 1e-3;
+  double dof = 0.0;                       // samples less the channel's share of the free parameters
+  std::optional<double> chi2_p_value;     // σ given: P(χ²_dof >= Σ r²)
+  std::optional<double> noise_ratio;      // σ estimated: rms residual / σ̂
+  std::optional<double> noise_ratio_limit;  // its 1 − alpha quantile under the model
+  int lags = 0;                           // autocorrelation lags 1..lags tested
+  double band = 0.0;                      // 99 % band of one lag's autocorrelation, ±2.576/√N
+  double max_autocorrelation = 0.0;       // max |r_k| over the lags
+  int lags_outside_band = 0;
+  double whiteness_p = 1.0;               // Ljung–Box portmanteau test over the lags
+  std::optional<double> input_max_correlation;  // max |r_εu(k)|, k = 0..lags
+  std::optional<double> input_p;          // its test (decorrelated by the input's own correlation)
+  bool misfit = false;
+  std::string reason;                     // which tests rejected, in words
 };
 
 // Fit statistics of one measured channel (or one curve), in the channel's own unit.
@@ -34,10 +55,13 @@ struct ChannelStatistics {
   double rms_residual = 0.0;      // sqrt(mean((model − data)²))
   double chi2_per_sample = 0.0;   // mean(((model − data)/sigma)²)
   double relative_l2 = 0.0;       // sqrt(Σ(model − data)² / Σ data²)
+  std::optional<ChannelGoodness> goodness;  // trace fits
 };
 
 struct IdentifiabilityWarning {
-  std::string kind;                     // no_effect | rank_deficient | correlated | poorly_determined
+  // no_effect | rank_deficient | correlated | poorly_determined (identifiability); misfit (a
+  // channel's residuals are not noise); at_bound (a parameter ended on a bound)
+  std::string kind;
   std::vector<std::string> parameters;  // the parameters involved
   std::string message;                  // what the data cannot determine
   std::string remedy;                   // which measurement or fixed value would resolve it

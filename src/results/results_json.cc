@@ -285,6 +285,9 @@ FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, Fit
     fp.unit = p.StrOr("unit", "");
     fp.fixed = p.BoolOr("fixed", false);
     fp.identifiable = p.BoolOr("identifiable", true);
+    fp.at_bound = p.StrOr("at_bound", "");
+    if (!fp.at_bound.empty() && fp.at_bound != "lower" && fp.at_bound != "upper")
+      p.At("at_bound").Fail("expected \"lower\" or \"upper\"");
     r.parameters.push_back(std::move(fp));
   }
   if (root.Has("derived")) {
@@ -332,6 +335,24 @@ FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, Fit
         c.rms_residual = ch.NumOr("rms_residual", NAN);
         c.chi2_per_sample = ch.NumOr("chi2_per_sample", NAN);
         c.relative_l2 = ch.NumOr("relative_l2", NAN);
+        if (ch.Has("goodness")) {
+          const Node g = ch.At("goodness");
+          ChannelGoodness& q = c.goodness.emplace();
+          q.alpha = g.NumOr("alpha", 1e-3);
+          q.dof = g.NumOr("dof", NAN);
+          if (g.Has("chi2_p_value")) q.chi2_p_value = g.At("chi2_p_value").OptNum();
+          if (g.Has("noise_ratio")) q.noise_ratio = g.At("noise_ratio").OptNum();
+          if (g.Has("noise_ratio_limit")) q.noise_ratio_limit = g.At("noise_ratio_limit").OptNum();
+          q.lags = g.Has("lags") ? static_cast<int>(g.At("lags").Int()) : 0;
+          q.band = g.NumOr("band", NAN);
+          q.max_autocorrelation = g.NumOr("max_autocorrelation", NAN);
+          q.lags_outside_band = g.Has("lags_outside_band") ? static_cast<int>(g.At("lags_outside_band").Int()) : 0;
+          q.whiteness_p = g.NumOr("whiteness_p", NAN);
+          if (g.Has("input_max_correlation")) q.input_max_correlation = g.At("input_max_correlation").OptNum();
+          if (g.Has("input_p")) q.input_p = g.At("input_p").OptNum();
+          q.misfit = g.BoolOr("misfit", false);
+          q.reason = g.StrOr("reason", "");
+        }
         r.channels.push_back(std::move(c));
       }
     }
@@ -505,6 +526,7 @@ std::string ToJsonText(const FitReport& r) {
                       {"unit", p.unit},
                       {"fixed", p.fixed},
                       {"identifiable", p.identifiable}};
+    if (!p.at_bound.empty()) params[p.name]["at_bound"] = p.at_bound;
   }
   j["parameters"] = params;
   json derived = json::object();
@@ -529,6 +551,23 @@ std::string ToJsonText(const FitReport& r) {
                         {"rms_residual", c.rms_residual},
                         {"chi2_per_sample", c.chi2_per_sample},
                         {"relative_l2", c.relative_l2}});
+    if (c.goodness) {
+      const ChannelGoodness& g = *c.goodness;
+      channels.back()["goodness"] = {{"alpha", g.alpha},
+                                     {"dof", g.dof},
+                                     {"chi2_p_value", NumberOrNull(g.chi2_p_value)},
+                                     {"noise_ratio", NumberOrNull(g.noise_ratio)},
+                                     {"noise_ratio_limit", NumberOrNull(g.noise_ratio_limit)},
+                                     {"lags", g.lags},
+                                     {"band", g.band},
+                                     {"max_autocorrelation", g.max_autocorrelation},
+                                     {"lags_outside_band", g.lags_outside_band},
+                                     {"whiteness_p", g.whiteness_p},
+                                     {"input_max_correlation", NumberOrNull(g.input_max_correlation)},
+                                     {"input_p", NumberOrNull(g.input_p)},
+                                     {"misfit", g.misfit},
+                                     {"reason", g.reason}};
+    }
   }
   j["statistics"] = {{"initial_cost", r.initial_cost},
                      {"final_cost", r.final_cost},

@@ -74,13 +74,26 @@ TEST(ResultsJson, FitReportRoundTrip) {
   r.residual_variance = 6.3e-4;
   r.seconds = 1.5;
   // The JSON's parameter table is keyed by name: it is read back in name order.
-  r.parameters = {{"R1", "Ohm", 10.2, 9.0, 0.01, false, true},
-                  {"beta", "kg/s", 0.404, 0.5, std::nullopt, false, false},
-                  {"m", "kg", 0.053, 0.053, std::nullopt, true, true}};
+  r.parameters = {{"R1", "Ohm", 10.2, 9.0, 0.01, false, true, "lower"},
+                  {"beta", "kg/s", 0.404, 0.5, std::nullopt, false, false, ""},
+                  {"m", "kg", 0.053, 0.053, std::nullopt, true, true, ""}};
   r.correlation_names = {"R1", "beta"};
   r.correlation.resize(2, 2);
   r.correlation << 1.0, NAN, NAN, 1.0;
-  r.channels = {{"a.csv", "i1", "A", 200, 0.05, true, 0.049, 0.96, 0.012}};
+  ChannelGoodness g;
+  g.dof = 198.5;
+  g.noise_ratio = 0.98;
+  g.noise_ratio_limit = 1.1;
+  g.lags = 20;
+  g.band = 0.18;
+  g.max_autocorrelation = 0.21;
+  g.lags_outside_band = 1;
+  g.whiteness_p = 0.2;
+  g.input_max_correlation = 0.05;
+  g.input_p = 0.6;
+  g.misfit = true;
+  g.reason = "a reason";
+  r.channels = {{"a.csv", "i1", "A", 200, 0.05, true, 0.049, 0.96, 0.012, g}};
   r.derived = {{"L_e", "H", 0.0192, 1e-5}};
   r.identifiability = {{"no_effect", {"beta"}, "beta has no effect", "measure z"}};
   r.notes = {"estimated noise of i1"};
@@ -125,6 +138,7 @@ TEST(ResultsJson, FitReportRoundTrip) {
     EXPECT_EQ(y.std_error, x.std_error);
     EXPECT_EQ(y.fixed, x.fixed);
     EXPECT_EQ(y.identifiable, x.identifiable);
+    EXPECT_EQ(y.at_bound, x.at_bound);
   }
   EXPECT_EQ(b.correlation_names, r.correlation_names);
   ASSERT_EQ(b.correlation.rows(), 2);
@@ -142,6 +156,20 @@ TEST(ResultsJson, FitReportRoundTrip) {
   EXPECT_DOUBLE_EQ(d.rms_residual, c.rms_residual);
   EXPECT_DOUBLE_EQ(d.chi2_per_sample, c.chi2_per_sample);
   EXPECT_DOUBLE_EQ(d.relative_l2, c.relative_l2);
+  ASSERT_TRUE(d.goodness.has_value());
+  EXPECT_DOUBLE_EQ(d.goodness->dof, g.dof);
+  EXPECT_EQ(d.goodness->chi2_p_value, g.chi2_p_value);  // absent: sigma was estimated
+  EXPECT_EQ(d.goodness->noise_ratio, g.noise_ratio);
+  EXPECT_EQ(d.goodness->noise_ratio_limit, g.noise_ratio_limit);
+  EXPECT_EQ(d.goodness->lags, g.lags);
+  EXPECT_DOUBLE_EQ(d.goodness->band, g.band);
+  EXPECT_DOUBLE_EQ(d.goodness->max_autocorrelation, g.max_autocorrelation);
+  EXPECT_EQ(d.goodness->lags_outside_band, g.lags_outside_band);
+  EXPECT_DOUBLE_EQ(d.goodness->whiteness_p, g.whiteness_p);
+  EXPECT_EQ(d.goodness->input_max_correlation, g.input_max_correlation);
+  EXPECT_EQ(d.goodness->input_p, g.input_p);
+  EXPECT_EQ(d.goodness->misfit, g.misfit);
+  EXPECT_EQ(d.goodness->reason, g.reason);
   ASSERT_EQ(b.derived.size(), 1u);
   EXPECT_EQ(b.derived[0].name, "L_e");
   EXPECT_EQ(b.derived[0].unit, "H");
@@ -169,7 +197,7 @@ TEST(ResultsJson, CurveFitKindsFollowTheCommand) {
   TempDir dir;
   FitReport r;
   for (const char* name : {"L_inf", "alpha1", "alpha2", "beta1", "beta2", "delta", "gamma", "k1", "k2"})
-    r.parameters.push_back({name, "", 1.0, 1.0, 0.1, false, true});  // the curves' parameters
+    r.parameters.push_back({name, "", 1.0, 1.0, 0.1, false, true, ""});  // the curves' parameters
   r.inputs = {InputFile(dir)};
   const std::pair<const char*, ResultKind> kinds[] = {
       {"maglev fit exponential --curve c.csv", ResultKind::kFitExponential},

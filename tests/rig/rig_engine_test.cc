@@ -60,7 +60,7 @@ TraceData InputOnly() {
 
 // The truth simulated by the engine (SimulateTrace), with seeded noise on i and y.
 std::string WriteNoisyTrace(const std::string& model, double sigma_i, double sigma_y,
-                            const std::string& path) {
+                            const std::string& path, uint64_t seed = 3) {
   std::unique_ptr<Rig> truth = LoadRig(model);
   std::vector<TraceData> input = {InputOnly()};
   std::vector<std::string> notes;
@@ -68,7 +68,7 @@ std::string WriteNoisyTrace(const std::string& model, double sigma_i, double sig
   const FittedTrace sim = SimulateTrace(*truth, input[0], {});
   EXPECT_EQ(sim.names, (std::vector<std::string>{"t", "u", "i", "y"}));
   std::vector<std::vector<double>> columns = sim.columns;
-  std::mt19937_64 rng(3);
+  std::mt19937_64 rng(seed);
   std::normal_distribution<double> ni(0.0, sigma_i), ny(0.0, sigma_y);
   for (double& v : columns[2]) v += ni(rng);
   for (double& v : columns[3]) v += ny(rng);
@@ -121,6 +121,65 @@ TEST(RigEngine, IdentifiesTheTestRigWithinFourSigmaAndWritesItsTraces) {
   const std::string fitted = dir.File("fitted.toml", rig->FormatModel(r.fitted, {"fitted"}));
   std::unique_ptr<Rig> again = LoadRig(fitted);
   EXPECT_EQ(again->Value(0), rep.Parameter("R").value);
+}
+
+// The fit of `model_text` (free R, L0, x0, k, c, y_offset) to `csv` with the true noise given.
+FitReport Fit(const TempDir& dir, const std::string& model_text, const std::string& csv,
+              const BoundsMap& bounds = {{"y_offset", {-0.01, 0.01}}}) {
+  std::unique_ptr<Rig> rig = LoadRig(dir.File("model.toml", model_text));
+  TraceIdentifyOptions o = DefaultIdentifyOptions(rig->Description());
+  o.free = {"R", "L0", "x0", "k", "c", "y_offset"};
+  o.bounds = bounds;
+  o.noise = {{"i", 2e-3}, {"y", 2e-6}};
+  return IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, o).report;
+}
+
+bool HasWarning(const FitReport& r, const std::string& kind) {
+  for (const IdentifiabilityWarning& w : r.identifiability)
+    if (w.kind == kind) return true;
+  return false;
+}
+
+TEST(RigEngine, TheTrueModelRarelyRaisesMisfitAndAWrongFixedMassDoes) {
+  // 20 seeded experiments of the truth: each channel's three tests at alpha = 1e-3 make a false
+  // misfit in ~0.6 % of fits; at most 1 of 20 is allowed (P(>= 2) < 1 % at that rate). The same
+  // data fitted with the mass fixed 10 % off (the audit's case): the residuals of y carry the
+  // wrong natural frequency, and every fit raises misfit.
+  TempDir dir;
+  const std::string truth = dir.File("truth.toml", kTruth);
+  std::string heavy = kStart;
+  heavy.replace(heavy.find("m = 0.05"), 8, "m = 0.055");
+  int false_alarms = 0, detected = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const std::string csv = WriteNoisyTrace(truth, 2e-3, 2e-6, dir.File("trace.csv"), seed);
+    false_alarms += HasWarning(Fit(dir, kStart, csv), "misfit");
+    if (seed <= 5) {
+      const FitReport wrong = Fit(dir, heavy, csv);
+      detected += HasWarning(wrong, "misfit");
+      if (seed == 1) {
+        std::string message;
+        for (const IdentifiabilityWarning& w : wrong.identifiability)
+          if (w.kind == "misfit") message = w.message;
+        EXPECT_NE(message.find("trace.csv y"), std::string::npos) << message;
+        EXPECT_NE(message.find("standard errors understate"), std::string::npos) << message;
+      }
+    }
+  }
+  EXPECT_LE(false_alarms, 1);
+  EXPECT_EQ(detected, 5);
+}
+
+TEST(RigEngine, AParameterEndingOnABoundIsFlagged) {
+  // R's truth is 2.0 Ohm; bounds [2.1, 3] force the fit onto the lower bound, which it must
+  // report (at_bound "lower", a warning naming R) instead of a two-sided interval.
+  TempDir dir;
+  const std::string csv = WriteNoisyTrace(dir.File("truth.toml", kTruth), 2e-3, 2e-6, dir.File("trace.csv"));
+  const FitReport r = Fit(dir, kStart, csv, {{"y_offset", {-0.01, 0.01}}, {"R", {2.1, 3.0}}});
+  EXPECT_EQ(r.Parameter("R").at_bound, "lower");
+  EXPECT_NEAR(r.Parameter("R").value, 2.1, 1e-6 * 2.1);
+  EXPECT_TRUE(HasWarning(r, "at_bound"));
+  EXPECT_EQ(r.Parameter("L0").at_bound, "");
+  EXPECT_NE(r.Summary().find("on its lower bound"), std::string::npos) << r.Summary();
 }
 
 TEST(RigEngine, SensitivitiesOfTheTestRigMatchCentralDifferences) {
