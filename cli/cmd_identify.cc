@@ -216,7 +216,11 @@ void RegisterIdentify(CLI::App& app) {
                   "trace CSV: t, the rig's input and any of its channels (fitted); empty cells\n"
                   "= not sampled. Repeat for a joint fit. Columns:" + columns)
       ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--free", o->free, "comma-separated parameters to fit:" + parameters)->required();
+  cmd->add_option("--free", o->free,
+                  "comma-separated parameters to fit:" + parameters +
+                      "\n  and for any measured channel X its sensor: X.gain (default range 0.5..2) and\n"
+                      "  X.offset (in X's unit; default range +- its largest |value|), e.g. z.offset")
+      ->required();
   cmd->add_option("--bounds", o->bounds, "bounds name=lower:upper,... (default start/100 to start*100)");
   cmd->add_option("--noise", o->noise,
                   "noise sd per channel, e.g. i1=0.05,z=0.001 (A, m); unlisted channels are\n"

@@ -50,17 +50,68 @@ TraceSchedule MakeSchedule(const TraceData& trace) {
   return s;
 }
 
-// The free parameters (slots and boxes) named by options.free.
+// A sensor parameter of a measured channel, y_measured = gain · y_model + offset (the same for
+// every trace): the gain fitted as log g, the offset as itself.
+struct SensorParameter {
+  std::string name;   // "z.offset", "i1.gain"
+  size_t output = 0;  // the rig output it applies to
+  bool gain = false;  // else the offset
+  std::string unit;   // the channel's (offset) or "1" (gain)
+};
+
+// Each output's sensor at one point: its gain and offset and where they sit in θ (-1: fixed).
+struct Sensor {
+  double gain = 1.0, offset = 0.0;
+  int gain_index = -1, offset_index = -1;
+};
+
+// The free parameters named by options.free: the rig's, then the sensors', with their boxes
+// in that order (θ is one block).
 struct FreeSet {
   std::vector<ParameterSlot> slots;
+  std::vector<SensorParameter> sensors;
   std::vector<FitBox> boxes;
-  FreeParameters At(const std::vector<double>& values) const { return {slots, values}; }
-  FreeParameters AtTheta(const double* theta) const {
+  size_t size() const { return boxes.size(); }
+  // The rig's free parameters at physical values `p` (all of θ's parameters, in order).
+  FreeParameters At(const std::vector<double>& p) const {
+    return {slots, std::vector<double>(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(slots.size()))};
+  }
+  std::vector<double> Physical(const double* theta) const {
     std::vector<double> p(boxes.size());
     for (size_t j = 0; j < p.size(); ++j) p[j] = boxes[j].FromTheta(theta[j]);
-    return {slots, p};
+    return p;
+  }
+  // Every output's sensor at physical values `p`.
+  std::vector<Sensor> Sensors(const std::vector<double>& p, size_t num_outputs) const {
+    std::vector<Sensor> out(num_outputs);
+    for (size_t k = 0; k < sensors.size(); ++k) {
+      const size_t j = slots.size() + k;
+      Sensor& s = out[sensors[k].output];
+      if (sensors[k].gain) {
+        s.gain = p[j];
+        s.gain_index = static_cast<int>(j);
+      } else {
+        s.offset = p[j];
+        s.offset_index = static_cast<int>(j);
+      }
+    }
+    return out;
   }
 };
+
+// The measured prediction of sample k (at row `at` of `run`) of channel `ch`, and its
+// derivatives by θ into `row` (P = free.size() values).
+double Predict(const OutputRun& run, size_t at, const MeasuredChannel& ch, const Sensor& sensor,
+               size_t rig_free, double* row) {
+  const double y = run.Value(at, ch.output);
+  if (row != nullptr) {
+    const double* s = run.Sensitivity(at, ch.output);
+    for (size_t j = 0; j < rig_free; ++j) row[j] = sensor.gain * s[j];
+    if (sensor.gain_index >= 0) row[sensor.gain_index] = sensor.gain * y;  // ∂/∂ log g
+    if (sensor.offset_index >= 0) row[sensor.offset_index] = 1.0;
+  }
+  return sensor.gain * y + sensor.offset;
+}
 
 // One trace's residuals (y_c(t_k) − y_k)/σ_c, robustified, and their Jacobian from the
 // sensitivities. Every evaluation integrates the sensitivities and caches the result: Ceres
@@ -73,12 +124,12 @@ class TraceCost final : public ceres::CostFunction {
             const RobustResidual& robust)
       : rig_(rig), trace_(trace), free_(free), robust_(robust), schedule_(MakeSchedule(trace)) {
     set_num_residuals(static_cast<int>(schedule_.residuals));
-    mutable_parameter_block_sizes()->push_back(static_cast<int>(free.slots.size()));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(free.size()));
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    const size_t P = free_.slots.size();
+    const size_t P = free_.size();
     std::lock_guard<std::mutex> lock(cache_.mutex);
     if (!cache_.valid || !std::equal(cache_.theta.begin(), cache_.theta.end(), parameters[0])) {
       cache_.theta.assign(parameters[0], parameters[0] + P);
@@ -93,8 +144,9 @@ class TraceCost final : public ceres::CostFunction {
 
  private:
   bool Compute(const double* theta) const {
-    const size_t P = free_.slots.size();
-    const FreeParameters p = free_.AtTheta(theta);
+    const size_t P = free_.size();
+    const std::vector<double> values = free_.Physical(theta);
+    const FreeParameters p = free_.At(values);
     if (!rig_.CheckValues(p).empty()) return false;  // outside the physical region
     OutputRun run;
     try {
@@ -102,17 +154,18 @@ class TraceCost final : public ceres::CostFunction {
     } catch (const SolverError&) {
       return false;  // Ceres shrinks the step
     }
+    const std::vector<Sensor> sensors = free_.Sensors(values, run.num_outputs);
     cache_.residuals.resize(schedule_.residuals);
-    cache_.jacobian.resize(schedule_.residuals * P);
+    cache_.jacobian.assign(schedule_.residuals * P, 0.0);
     size_t row = 0;
     for (size_t c = 0; c < trace_.channels.size(); ++c) {
       const MeasuredChannel& ch = trace_.channels[c];
       for (size_t k = 0; k < ch.values.size(); ++k, ++row) {
-        const size_t at = schedule_.index[c][k];
+        double* jac = &cache_.jacobian[row * P];
+        const double y = Predict(run, schedule_.index[c][k], ch, sensors[ch.output], p.slots.size(), jac);
         double slope = 1.0;
-        cache_.residuals[row] = robust_.Apply((run.Value(at, ch.output) - ch.values[k]) / ch.sigma, &slope);
-        const double* s = run.Sensitivity(at, ch.output);
-        for (size_t j = 0; j < P; ++j) cache_.jacobian[row * P + j] = slope * s[j] / ch.sigma;
+        cache_.residuals[row] = robust_.Apply((y - ch.values[k]) / ch.sigma, &slope);
+        for (size_t j = 0; j < P; ++j) jac[j] = slope * jac[j] / ch.sigma;
       }
     }
     return true;
@@ -138,27 +191,67 @@ std::string Join(const std::vector<std::string>& names, const char* separator = 
   return s;
 }
 
-FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o) {
+// "z.offset" / "i1.gain": a sensor parameter of a measured channel, with its default box (the
+// gain within [1/2, 2]; the offset within ± the largest |value| of the channel in the traces).
+std::optional<std::pair<SensorParameter, FitBox>> ResolveSensor(const Rig& rig, const std::string& name,
+                                                                const std::vector<TraceData>& traces,
+                                                                const BoundsMap& bounds) {
+  const size_t dot = name.rfind('.');
+  if (dot == std::string::npos) return std::nullopt;
+  const std::string channel = name.substr(0, dot), kind = name.substr(dot + 1);
+  const std::vector<OutputInfo>& outputs = rig.Description().outputs;
+  const auto it = std::find_if(outputs.begin(), outputs.end(),
+                               [&](const OutputInfo& o) { return o.measurable && o.name == channel; });
+  if (it == outputs.end() || (kind != "gain" && kind != "offset")) return std::nullopt;
+  SensorParameter sp{name, static_cast<size_t>(it - outputs.begin()), kind == "gain", kind == "gain" ? "1" : it->unit};
+  double largest = 0.0;
+  for (const TraceData& t : traces)
+    for (const MeasuredChannel& ch : t.channels)
+      if (ch.output == sp.output)
+        for (double v : ch.values) largest = std::max(largest, std::fabs(v));
+  if (largest == 0.0)
+    throw InputError("--free " + name + ": no trace measures " + channel + ", so its sensor cannot be fitted");
+  const ParameterSlot as_slot(-1, name, sp.unit, sp.gain ? FitCoordinate::kLog : FitCoordinate::kLinear,
+                              sp.gain ? std::pair(0.5, 2.0) : std::pair(-largest, largest));
+  const double start = sp.gain ? 1.0 : 0.0;
+  const ParameterBox box = FreeParameterBox(as_slot, start, bounds, "--free " + name);
+  return std::pair(sp, FitBox{start, box.lower, box.upper, as_slot.coordinate});
+}
+
+FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o, const std::vector<TraceData>& traces) {
   const std::vector<ParameterSlot> all = rig.Parameters();
   std::vector<std::string> names;
   for (const ParameterSlot& s : all) names.push_back(s.name);
+  std::string sensors;
+  for (const OutputInfo& out : rig.Description().outputs)
+    if (out.measurable) sensors += (sensors.empty() ? "" : ", ") + out.name + ".gain, " + out.name + ".offset";
   if (o.free.empty())
-    throw InputError("--free: name at least one parameter to fit (" + Join(names) + ")");
+    throw InputError("--free: name at least one parameter to fit (" + Join(names) + "; sensors: " + sensors + ")");
   FreeSet out;
+  std::vector<std::pair<SensorParameter, FitBox>> sensor_parameters;
   std::set<std::string> seen;
   for (const std::string& name : o.free) {
+    if (!seen.insert(name).second) throw InputError("--free: '" + name + "' is given twice");
+    if (auto sensor = ResolveSensor(rig, name, traces, o.bounds)) {
+      sensor_parameters.push_back(*sensor);
+      continue;
+    }
     const auto it = std::find_if(all.begin(), all.end(), [&](const ParameterSlot& s) { return s.name == name; });
     if (it == all.end()) {
       const std::string variant = rig.Variant();
       throw InputError("--free: unknown parameter '" + name + "' for this " +
                        rig.Description().system + " model" +
-                       (variant.empty() ? "" : " (" + variant + ")") + "; known: " + Join(names));
+                       (variant.empty() ? "" : " (" + variant + ")") + "; known: " + Join(names) +
+                       "; sensors: " + sensors);
     }
-    if (!seen.insert(name).second) throw InputError("--free: '" + name + "' is given twice");
     const double start = rig.Value(it->slot);
     const ParameterBox box = FreeParameterBox(*it, start, o.bounds, rig.ModelFile());
     out.slots.push_back(*it);
     out.boxes.push_back({start, box.lower, box.upper, it->coordinate});
+  }
+  for (const auto& [sensor, box] : sensor_parameters) {
+    out.sensors.push_back(sensor);
+    out.boxes.push_back(box);
   }
   RequireBoundsOnFreeParameters(o.bounds, seen);
   return out;
@@ -247,12 +340,11 @@ std::vector<UnmeasuredChannel> Unmeasured(const Rig& rig, const std::vector<Trac
   return missing;
 }
 
-// The goodness of fit of channel `ch` of `trace` at the optimum `run`.
-ChannelGoodness Goodness(const TraceData& trace, const MeasuredChannel& ch, const OutputRun& run,
-                         double parameter_share) {
+// The goodness of fit of channel `ch` of `trace` at the optimum: predicted(k) at its k-th sample.
+ChannelGoodness Goodness(const TraceData& trace, const MeasuredChannel& ch,
+                         const std::function<double(size_t k)>& predicted, double parameter_share) {
   std::vector<double> residuals(ch.values.size()), input;
-  for (size_t k = 0; k < ch.values.size(); ++k)
-    residuals[k] = (run.Value(ch.rows[k], ch.output) - ch.values[k]) / ch.sigma;
+  for (size_t k = 0; k < ch.values.size(); ++k) residuals[k] = (predicted(k) - ch.values[k]) / ch.sigma;
   if (trace.input)
     for (size_t r : ch.rows) input.push_back(trace.input->Evaluate(trace.t[r]));
   return AssessChannelFit(residuals, input, parameter_share, ch.sigma_estimated);
@@ -325,8 +417,8 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   const auto t_begin = std::chrono::steady_clock::now();
   if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
   if (traces.empty()) throw InputError("give at least one --trace");
-  const FreeSet free = ResolveFree(rig, options);
-  const size_t P = free.slots.size();
+  const FreeSet free = ResolveFree(rig, options, traces);
+  const size_t P = free.size();
   TraceIdentifyResult result;
   FitReport& report = result.report;
   for (const TraceData& trace : traces)
@@ -362,11 +454,14 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
           (why_not.empty() ? "" : ": " + why_not),
       &report, progress);
   report.starts = search.starts;
-  result.fitted = free.At(report.starts[search.best].final);
-  const std::vector<double>& fitted = result.fitted.values;
-  for (size_t j = 0; j < P; ++j)
-    report.parameters.push_back({free.slots[j].name, free.slots[j].unit, fitted[j],
-                                 free.boxes[j].start, std::nullopt, false, true, ""});
+  const std::vector<double>& fitted = report.starts[search.best].final;
+  result.fitted = free.At(fitted);
+  for (size_t j = 0; j < P; ++j) {
+    const bool rig_parameter = j < free.slots.size();
+    const std::string& name = rig_parameter ? free.slots[j].name : free.sensors[j - free.slots.size()].name;
+    const std::string& unit = rig_parameter ? free.slots[j].unit : free.sensors[j - free.slots.size()].unit;
+    report.parameters.push_back({name, unit, fitted[j], free.boxes[j].start, std::nullopt, false, true, ""});
+  }
   for (const ParameterSlot& s : rig.Parameters()) {
     if (std::any_of(free.slots.begin(), free.slots.end(), [&](const ParameterSlot& f) { return f.slot == s.slot; }))
       continue;
@@ -389,25 +484,41 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
     simulate();
     for (std::thread& th : helpers) th.join();
   }
+  const std::vector<Sensor> sensors = free.Sensors(fitted, rig.Description().outputs.size());
+  std::vector<double> row(P, 0.0);
   for (size_t tk = 0; tk < traces.size(); ++tk) {
     const TraceData& trace = traces[tk];
-    const OutputRun& run = finals[tk];
+    OutputRun& run = finals[tk];
     for (const MeasuredChannel& ch : trace.channels) {
-      report.channels.push_back(ChannelFitStatistics(
-          trace.file, ch, [&](size_t k) { return run.Value(ch.rows[k], ch.output); }));
-      report.channels.back().goodness = Goodness(trace, ch, run, static_cast<double>(P) *
-                                                     static_cast<double>(ch.values.size()) /
-                                                     static_cast<double>(residuals));
-      check.AddMeasured(ch.values.size(), ch.sigma,
-                        [&](size_t k) { return run.Sensitivity(ch.rows[k], ch.output); });
+      const Sensor& sensor = sensors[ch.output];
+      auto predicted = [&](size_t k) { return Predict(run, ch.rows[k], ch, sensor, 0, nullptr); };
+      report.channels.push_back(ChannelFitStatistics(trace.file, ch, predicted));
+      report.channels.back().goodness =
+          Goodness(trace, ch, predicted,
+                   static_cast<double>(P) * static_cast<double>(ch.values.size()) / static_cast<double>(residuals));
+      check.AddMeasured(ch.values.size(), ch.sigma, [&](size_t k) {
+        std::fill(row.begin(), row.end(), 0.0);
+        Predict(run, ch.rows[k], ch, sensor, free.slots.size(), row.data());
+        return row.data();
+      });
     }
     for (size_t c = 0; c < check.missing().size(); ++c) {
       const size_t output = check.missing()[c].output;
-      check.AddMissing(c, trace.t.size(), [&](size_t r) { return run.Value(r, output); },
-                       [&](size_t r) { return run.Sensitivity(r, output); });
+      check.AddMissing(c, trace.t.size(), [&](size_t r) { return run.Value(r, output); }, [&](size_t r) {
+        std::fill(row.begin(), row.end(), 0.0);  // no sensor parameter moves an unmeasured output
+        std::copy_n(run.Sensitivity(r, output), free.slots.size(), row.begin());
+        return row.data();
+      });
     }
+    // The fitted trace shows what each measured channel's sensor would read.
+    for (size_t r = 0; r < trace.t.size(); ++r)
+      for (size_t c = 0; c < run.num_outputs; ++c)
+        run.values[run.num_outputs * r + c] = sensors[c].gain * run.Value(r, c) + sensors[c].offset;
     result.fitted_traces.push_back(ToFittedTrace(rig, trace, run));
   }
+  if (!free.sensors.empty())
+    report.notes.push_back("the fitted traces and channel statistics include the fitted sensor gains and "
+                           "offsets; --out-model writes the rig's parameters only");
 
   // Which unmeasured channel would resolve the null directions (a simulated check).
   const UncertaintyOptions uopt;
@@ -417,7 +528,7 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
            rig.ExtraRemedy(traces.size());
   };
   std::vector<bool> log_coordinate;
-  for (const ParameterSlot& s : free.slots) log_coordinate.push_back(s.coordinate == FitCoordinate::kLog);
+  for (const FitBox& box : free.boxes) log_coordinate.push_back(box.coordinate == FitCoordinate::kLog);
   ComputeUncertainty(search.problem.get(), search.theta.data(), log_coordinate, remedy, uopt, &report);
   FlagBoundsAndMisfit(free, &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include "common/errors.h"
 #include "identify/trace_identification.h"
@@ -180,6 +181,41 @@ TEST(RigEngine, AParameterEndingOnABoundIsFlagged) {
   EXPECT_TRUE(HasWarning(r, "at_bound"));
   EXPECT_EQ(r.Parameter("L0").at_bound, "");
   EXPECT_NE(r.Summary().find("on its lower bound"), std::string::npos) << r.Summary();
+}
+
+TEST(RigEngine, SensorGainAndOffsetAreFittedLikeAnyParameter) {
+  // The current probe reads 3 % high and the position sensor 0.5 mm high (on top of the rig's
+  // own y_offset, fixed at its truth): `i.gain` and `y.offset` in --free recover both within 3
+  // reported standard errors (one seeded experiment: a 2σ check fails 1 in 20 by design), the
+  // rig's parameters stay within 4σ of the truth, and the residuals pass the goodness tests.
+  // Without the sensor parameters the same data raise misfit.
+  TempDir dir;
+  const std::string clean = WriteNoisyTrace(dir.File("truth.toml", kTruth), 2e-3, 2e-6, dir.File("clean.csv"));
+  CsvTable t = ReadCsv(clean);
+  for (double& v : t.columns[2]) v *= 1.03;
+  for (double& v : t.columns[3]) v += 5e-4;
+  const std::string csv = dir.File("sensors.csv");
+  WriteCsv(csv, t.names, t.columns);
+  std::string start = kStart;
+  start.replace(start.find("y_offset = 0.0"), 14, "y_offset = 1e-3");
+  std::unique_ptr<Rig> rig = LoadRig(dir.File("start.toml", start));
+  TraceIdentifyOptions o = DefaultIdentifyOptions(rig->Description());
+  o.free = {"R", "L0", "x0", "k", "c", "i.gain", "y.offset"};
+  o.noise = {{"i", 2e-3 * 1.03}, {"y", 2e-6}};
+  const FitReport r = IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, o).report;
+  for (const auto& [name, value, k] : {std::tuple{"i.gain", 1.03, 3.0}, {"y.offset", 5e-4, 3.0},
+                                        {"R", 2.0, 4.0}, {"k", 500.0, 4.0}}) {
+    const FitParameter& p = r.Parameter(name);
+    ASSERT_TRUE(p.std_error.has_value()) << name << "\n" << r.Summary();
+    EXPECT_LT(std::fabs(p.value - value), k * *p.std_error) << name << "\n" << r.Summary();
+  }
+  EXPECT_EQ(r.Parameter("y.offset").unit, "m");
+  EXPECT_FALSE(HasWarning(r, "misfit")) << r.Summary();
+  o.free = {"R", "L0", "x0", "k", "c"};
+  EXPECT_TRUE(HasWarning(IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, o).report, "misfit"));
+  // A sensor of a channel the rig lacks is an unknown parameter.
+  o.free = {"R", "q.gain"};
+  EXPECT_THROW(IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, o), InputError);
 }
 
 TEST(RigEngine, SensitivitiesOfTheTestRigMatchCentralDifferences) {
