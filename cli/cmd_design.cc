@@ -7,6 +7,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/output_paths.h"
 #include "common/errors.h"
 #include "common/progress.h"
 #include "design/gain_design.h"
@@ -69,6 +70,7 @@ std::string DesignCommandLine(const DesignCliOptions& o, const design::GainDesig
 }
 
 void RunDesign(const DesignCliOptions& o) {
+  CheckOutputPaths({o.model, o.robust_from}, {{"--json", o.json}});
   const TunedLcModel model = LoadTunedLcModel(o.model);
   design::GainDesignOptions opt;
   opt.bounds = model.design;

@@ -6,6 +6,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/output_paths.h"
 #include "common/errors.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
@@ -44,6 +45,7 @@ void WriteJson(const EquilibriumOptions& o, const std::string& json_text) {
 }
 
 void RunEquilibrium(const EquilibriumOptions& o) {
+  CheckOutputPaths({o.model}, {{"--json", o.json}, {"--waveform", o.waveform}});
   if (ReadModelSystem(o.model) == "tuned_lc") {
     if (!o.V_rms.empty() || !o.waveform.empty())
       throw InputError("--V-rms and --waveform apply to thomson_ring models only");

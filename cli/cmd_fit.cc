@@ -7,6 +7,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/output_paths.h"
 #include "common/errors.h"
 #include "identify/curve_fits.h"
 #include "io/atomic_file.h"
@@ -63,6 +64,7 @@ struct GapOptions {
 };
 
 void RunExponential(const ExponentialOptions& o) {
+  CheckOutputPaths({o.curve}, {{"--json", o.json}});
   FitReport r = identify::FitExponentialMz(ReadCurve(o.curve, "z", "M"));
   Finish(r, "maglev fit exponential --curve " + o.curve, {o.curve}, o.json);
 }
@@ -81,6 +83,8 @@ std::vector<double> ParseGrid(const std::string& spec) {
 }
 
 void RunSemiEmpirical(const SemiEmpiricalOptions& o) {
+  CheckOutputPaths({o.heights, o.model},
+                   {{"--json", o.json}, {"--curve-out", o.curve_out}, {"--out-model", o.out_model}});
   RingModel model = LoadRingModel(o.model);
   const std::vector<double> z_grid = ParseGrid(o.z_grid);
   FitReport r = identify::FitSemiEmpirical(ReadCurve(o.heights, "z", "V_rms"));
@@ -118,6 +122,7 @@ void RunSemiEmpirical(const SemiEmpiricalOptions& o) {
 }
 
 void RunGap(const GapOptions& o) {
+  CheckOutputPaths({o.data}, {{"--json", o.json}});
   const CurveData data = ReadCurve(o.data, "x", "L");
   double x_e = 0.0;
   if (o.x_e) {

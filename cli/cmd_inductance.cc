@@ -7,6 +7,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/output_paths.h"
 #include "inductance/geometry.h"
 #include "inductance/geometry_curve.h"
 #include "inductance/z_grid.h"
@@ -23,6 +24,7 @@ struct InductanceOptions {
 };
 
 void RunInductance(const InductanceOptions& o) {
+  CheckOutputPaths({o.geometry}, {{"--out", o.out}});
   const std::vector<double> z = ParseZGrid(o.z);
   const CoilRingGeometry geometry = LoadGeometry(o.geometry);
   GeometryCurveOptions options;

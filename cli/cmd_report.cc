@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/output_paths.h"
 #include "common/errors.h"
 #include "reports/report.h"
 
@@ -12,6 +13,11 @@ namespace maglev::cli {
 namespace {
 
 void RunReport(const reports::ReportOptions& o) {
+  std::vector<std::string> inputs = o.results;
+  inputs.insert(inputs.end(), o.models.begin(), o.models.end());
+  if (o.baseline) inputs.push_back(*o.baseline);
+  if (o.tolerances) inputs.push_back(*o.tolerances);
+  CheckOutputPaths(inputs, {{"--out", o.out}, {"--write-baseline", o.write_baseline.value_or("")}});
   const reports::ReportOutcome outcome = reports::WriteReport(o);
   std::cout << "report written to " << o.out << " (" << outcome.figures << " plots)\n";
   if (o.write_baseline) std::cout << "baseline written to " << *o.write_baseline << "\n";

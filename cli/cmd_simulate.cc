@@ -9,6 +9,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/output_paths.h"
 #include "common/errors.h"
 #include "common/progress.h"
 #include "identify/measurement_noise.h"
@@ -128,6 +129,7 @@ void RunSimulateTunedLc(const SimulateOptions& o) {
 }
 
 void RunSimulate(const SimulateOptions& o) {
+  CheckOutputPaths({o.model, o.supply_trace}, {{"--out", o.out}});
   if (ReadModelSystem(o.model) == "tuned_lc") return RunSimulateTunedLc(o);
   if (o.gap_offset || o.uncontrolled)
     throw InputError("--gap-offset and --uncontrolled apply to tuned_lc models only");

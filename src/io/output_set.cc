@@ -16,8 +16,10 @@ namespace fs = std::filesystem;
 
 std::string Canonical(const std::string& path) {
   std::error_code ec;
-  const fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
-  return ec ? path : p.string();
+  const fs::path absolute = fs::absolute(path, ec);
+  if (ec) return path;
+  const fs::path p = fs::weakly_canonical(absolute, ec);
+  return ec ? absolute.string() : p.string();
 }
 
 bool Writable(const fs::path& folder) { return access(folder.c_str(), W_OK | X_OK) == 0; }
@@ -25,7 +27,8 @@ bool Writable(const fs::path& folder) { return access(folder.c_str(), W_OK | X_O
 }  // namespace
 
 OutputSet::OutputSet(std::vector<std::string> inputs) {
-  for (const std::string& in : inputs) inputs_.push_back(Canonical(in));
+  for (const std::string& in : inputs)
+    if (!in.empty()) inputs_.push_back(Canonical(in));
 }
 
 OutputSet::~OutputSet() {
@@ -41,8 +44,9 @@ void OutputSet::Expect(const std::string& option, const std::string& path, Kind 
     throw InputError(where + "is an input of this command; it would be overwritten");
   if (std::find(expected_.begin(), expected_.end(), canonical) != expected_.end())
     throw InputError(where + "is given for another output too");
-  const fs::path p = fs::absolute(path);
   std::error_code ec;
+  const fs::path p = fs::absolute(path, ec);
+  if (ec) throw InputError(where + "not a usable path (" + ec.message() + ")");
   if (directory && fs::exists(p, ec)) {
     if (!fs::is_directory(p, ec)) throw InputError(where + "exists and is not a folder");
     if (!Writable(p)) throw InputError(where + "the folder is not writable");
