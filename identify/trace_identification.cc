@@ -531,6 +531,7 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   for (const FitBox& box : free.boxes) log_coordinate.push_back(box.coordinate == FitCoordinate::kLog);
   ComputeUncertainty(search.problem.get(), search.theta.data(), log_coordinate, remedy, uopt, &report);
   FlagBoundsAndMisfit(free, &report);
+  WarnOnDisagreeingStarts(search.best, &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return result;
 }

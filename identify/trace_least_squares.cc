@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <iomanip>
 #include <mutex>
 #include <random>
 #include <sstream>
@@ -215,6 +216,52 @@ MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<
   result.theta = std::move(runs[best].theta);
   result.problem = std::move(runs[best].problem);
   return result;
+}
+
+void WarnOnDisagreeingStarts(size_t best, FitReport* report) {
+  const std::vector<StartOutcome>& starts = report->starts;
+  if (starts.size() < 2 || best >= starts.size()) return;
+  const StartOutcome& won = starts[best];
+  std::ostringstream minima, flat;
+  std::vector<std::string> minima_names, flat_names;
+  for (size_t s = 0; s < starts.size(); ++s) {
+    const StartOutcome& o = starts[s];
+    if (s == best || !o.converged || o.final.size() != won.final.size()) continue;
+    double worst = 0.0;
+    size_t at = 0;
+    for (size_t j = 0; j < won.final.size() && j < report->parameters.size(); ++j) {
+      const std::optional<double>& se = report->parameters[j].std_error;
+      if (!se || !(*se > 0.0)) continue;
+      const double d = std::fabs(o.final[j] - won.final[j]) / *se;
+      if (d > worst) {
+        worst = d;
+        at = j;
+      }
+    }
+    if (!(worst > 2.0)) continue;
+    const double dcost = o.final_cost - won.final_cost;
+    std::ostringstream& os = dcost > 1.0 ? minima : flat;
+    std::vector<std::string>& names = dcost > 1.0 ? minima_names : flat_names;
+    os.precision(4);
+    os << (os.tellp() > 0 ? "; " : "") << "start " << s << " ended at cost " << o.final_cost << " (best "
+       << won.final_cost << ") with " << report->parameters[at].name << " = " << o.final[at] << ", "
+       << std::setprecision(2) << worst << " standard errors from the best";
+    if (std::find(names.begin(), names.end(), report->parameters[at].name) == names.end())
+      names.push_back(report->parameters[at].name);
+  }
+  if (!minima_names.empty())
+    report->identifiability.push_back(
+        {"local_minima", minima_names,
+         "the cost has several minima: " + minima.str() + "; the best start is reported",
+         "run more --starts (or start from values nearer the optimum) to make sure that no lower "
+         "minimum exists"});
+  if (!flat_names.empty())
+    report->identifiability.push_back(
+        {"starts_disagree", flat_names,
+         "starts reach the same cost far apart: " + flat.str() +
+             "; the likelihood is flat there, and the standard errors understate the uncertainty",
+         "measure what fixes the flat direction (see the identifiability warnings), or fix one "
+         "of the parameters at an independently measured value"});
 }
 
 }  // namespace maglev::identify

@@ -90,4 +90,10 @@ MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<
                                  const std::string& start_failure, FitReport* report,
                                  Progress* progress = nullptr);
 
+// After the uncertainty of the best start `best` is known (report->parameters[j].std_error for
+// the free parameters, in start order): warns when another converged start ended more than 2 σ̂
+// from it in some parameter — `local_minima` if its cost is higher by more than 1 (½Δχ² > 1: a
+// distinct minimum), `starts_disagree` if not (a flat valley: the Gaussian σ̂ understate it).
+void WarnOnDisagreeingStarts(size_t best, FitReport* report);
+
 }  // namespace maglev::identify

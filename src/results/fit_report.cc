@@ -64,7 +64,8 @@ std::string FitReport::Summary() const {
   }
   for (const std::string& n : notes) os << "note: " << n << "\n";
   for (const IdentifiabilityWarning& w : identifiability) {
-    const bool fit = w.kind == "misfit" || w.kind == "at_bound";
+    const bool fit = w.kind == "misfit" || w.kind == "at_bound" || w.kind == "local_minima" ||
+                     w.kind == "starts_disagree";
     os << (fit ? "fit warning (" : "identifiability warning (") << w.kind << "): " << w.message
        << "\n  remedy: " << w.remedy << "\n";
   }

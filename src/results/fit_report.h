@@ -60,7 +60,8 @@ struct ChannelStatistics {
 
 struct IdentifiabilityWarning {
   // no_effect | rank_deficient | correlated | poorly_determined (identifiability); misfit (a
-  // channel's residuals are not noise); at_bound (a parameter ended on a bound)
+  // channel's residuals are not noise); at_bound (a parameter ended on a bound); local_minima,
+  // starts_disagree (converged starts far apart, identify/trace_least_squares.h)
   std::string kind;
   std::vector<std::string> parameters;  // the parameters involved
   std::string message;                  // what the data cannot determine
