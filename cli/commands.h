@@ -15,6 +15,7 @@ void RegisterDesign(CLI::App& app);
 void RegisterInductance(CLI::App& app);
 void RegisterFit(CLI::App& app);
 void RegisterIdentify(CLI::App& app);
+void RegisterValidate(CLI::App& app);
 void RegisterReport(CLI::App& app);
 
 }  // namespace maglev::cli

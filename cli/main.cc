@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   maglev::cli::RegisterInductance(app);
   maglev::cli::RegisterFit(app);
   maglev::cli::RegisterIdentify(app);
+  maglev::cli::RegisterValidate(app);
   maglev::cli::RegisterReport(app);
 
   try {

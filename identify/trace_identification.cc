@@ -313,13 +313,18 @@ ChannelStatistics ChannelFitStatistics(const std::string& file, const MeasuredCh
   st.samples = ch.values.size();
   st.sigma = ch.sigma;
   st.sigma_estimated = ch.sigma_estimated;
-  double sse = 0.0, sy = 0.0;
+  double sse = 0.0, sy = 0.0, mean = 0.0;
+  for (double y : ch.values) mean += y;
+  mean /= static_cast<double>(ch.values.size());
+  double spread = 0.0;
   for (size_t k = 0; k < ch.values.size(); ++k) {
     const double d = predicted(k) - ch.values[k];
     sse += d * d;
     sy += ch.values[k] * ch.values[k];
+    spread += (ch.values[k] - mean) * (ch.values[k] - mean);
   }
   const auto n = static_cast<double>(st.samples);
+  if (spread > 0.0) st.fit_percent = 100.0 * (1.0 - std::sqrt(sse / spread));
   st.rms_residual = std::sqrt(sse / n);
   st.chi2_per_sample = sse / (ch.sigma * ch.sigma * n);
   st.relative_l2 = sy > 0.0 ? std::sqrt(sse / sy) : NAN;
@@ -350,9 +355,8 @@ ChannelGoodness Goodness(const TraceData& trace, const MeasuredChannel& ch,
   return AssessChannelFit(residuals, input, parameter_share, ch.sigma_estimated);
 }
 
-// Marks the free parameters that ended on a bound (to 1e-6 relative) and warns of them and of
-// every channel whose goodness of fit rejects the model.
-void FlagBoundsAndMisfit(const FreeSet& free, FitReport* report) {
+// Marks the free parameters that ended on a bound (to 1e-6 relative) and warns of them.
+void FlagBounds(const FreeSet& free, FitReport* report) {
   for (size_t j = 0; j < free.boxes.size(); ++j) {
     FitParameter& p = report->parameters[j];
     const FitBox& box = free.boxes[j];
@@ -367,6 +371,10 @@ void FlagBoundsAndMisfit(const FreeSet& free, FitReport* report) {
          "widen its bounds (--bounds " + p.name + "=lower:upper) if the physics allows, or fix it at "
          "an independently measured value"});
   }
+}
+
+// Warns of every channel whose goodness of fit rejects the model.
+void FlagMisfit(FitReport* report) {
   for (const ChannelStatistics& c : report->channels) {
     if (!c.goodness || !c.goodness->misfit) continue;
     report->identifiability.push_back(
@@ -530,8 +538,50 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   std::vector<bool> log_coordinate;
   for (const FitBox& box : free.boxes) log_coordinate.push_back(box.coordinate == FitCoordinate::kLog);
   ComputeUncertainty(search.problem.get(), search.theta.data(), log_coordinate, remedy, uopt, &report);
-  FlagBoundsAndMisfit(free, &report);
+  FlagBounds(free, &report);
+  FlagMisfit(&report);
   WarnOnDisagreeingStarts(search.best, &report);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
+  return result;
+}
+
+TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces,
+                                   const TraceValidateOptions& options) {
+  const auto t_begin = std::chrono::steady_clock::now();
+  if (traces.empty()) throw InputError("give at least one --trace");
+  if (!(options.rtol > 0.0 && options.rtol <= 1e-3)) throw InputError("rtol must be in (0, 1e-3]");
+  TraceIdentifyResult result;
+  FitReport& report = result.report;
+  for (const TraceData& trace : traces)
+    report.notes.insert(report.notes.end(), trace.notes.begin(), trace.notes.end());
+  TraceIdentifyOptions noise;
+  noise.noise = options.noise;
+  AssignNoise(rig, traces, noise, &report.notes);
+  rig.Prepare(traces, options.rtol, &report.notes);
+  for (const ParameterSlot& s : rig.Parameters()) {
+    const double v = rig.Value(s.slot);
+    report.parameters.push_back({s.name, s.unit, v, v, std::nullopt, true, true, ""});
+  }
+  for (const TraceData& trace : traces) {
+    OutputRun run;
+    try {
+      run = rig.Simulate(trace, {}, trace.t, false);
+    } catch (const SolverError& e) {
+      throw SolverError("the model (" + rig.ModelFile() + ") cannot be simulated for " + trace.file +
+                        ": " + e.what());
+    }
+    for (const MeasuredChannel& ch : trace.channels) {
+      auto predicted = [&](size_t k) { return run.Value(ch.rows[k], ch.output); };
+      report.channels.push_back(ChannelFitStatistics(trace.file, ch, predicted));
+      report.channels.back().goodness = Goodness(trace, ch, predicted, 0.0);
+      report.residuals += ch.values.size();
+    }
+    result.fitted_traces.push_back(ToFittedTrace(rig, trace, run));
+  }
+  FlagMisfit(&report);
+  report.converged = true;
+  report.termination = "VALIDATION";
+  report.message = "the model's prediction of traces it was not fitted to (no parameter fitted)";
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return result;
 }

@@ -58,6 +58,18 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
                                    const TraceIdentifyOptions& options,
                                    Progress* progress = nullptr);
 
+struct TraceValidateOptions {
+  std::map<std::string, double> noise;  // sd per channel; absent: estimated per trace
+  double rtol = 1e-6;
+};
+
+// The model as it stands (nothing fitted: a fitted model file) against traces it was not
+// fitted to (`maglev validate`): per channel its statistics, NRMSE fit % and goodness of fit,
+// a `misfit` warning where a test rejects, and the predicted traces. InputError as for
+// IdentifyTraces; SolverError naming the trace if the model cannot be simulated.
+TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces,
+                                   const TraceValidateOptions& options);
+
 // The rig's outputs at every row of `trace` with `p` (a trace prepared by Rig::Prepare).
 FittedTrace SimulateTrace(const Rig& rig, const TraceData& trace, const FreeParameters& p);
 

@@ -51,7 +51,9 @@ std::string FitReport::Summary() const {
     if (std::isfinite(c.sigma))
       os << ", sigma " << c.sigma << " " << c.unit << (c.sigma_estimated ? " (estimated)" : "")
          << ", chi2/n " << c.chi2_per_sample;
-    os << ", relative L2 " << 100.0 * c.relative_l2 << " %\n";
+    os << ", relative L2 " << 100.0 * c.relative_l2 << " %";
+    if (c.fit_percent) os << ", NRMSE fit " << std::setprecision(4) << *c.fit_percent << " %" << std::setprecision(6);
+    os << "\n";
     if (!c.goodness) continue;
     const ChannelGoodness& g = *c.goodness;
     os << "    goodness of fit: " << (g.misfit ? "MISFIT" : "consistent with the noise") << " (";

@@ -55,6 +55,9 @@ struct ChannelStatistics {
   double rms_residual = 0.0;      // sqrt(mean((model − data)²))
   double chi2_per_sample = 0.0;   // mean(((model − data)/sigma)²)
   double relative_l2 = 0.0;       // sqrt(Σ(model − data)² / Σ data²)
+  // NRMSE fit, % (MATLAB's `compare`): 100 (1 − ‖data − model‖ / ‖data − mean(data)‖); 100 is a
+  // perfect prediction, 0 no better than the mean (trace fits and validations).
+  std::optional<double> fit_percent;
   std::optional<ChannelGoodness> goodness;  // trace fits
 };
 

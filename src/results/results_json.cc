@@ -335,6 +335,7 @@ FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, Fit
         c.rms_residual = ch.NumOr("rms_residual", NAN);
         c.chi2_per_sample = ch.NumOr("chi2_per_sample", NAN);
         c.relative_l2 = ch.NumOr("relative_l2", NAN);
+        if (ch.Has("fit_percent")) c.fit_percent = ch.At("fit_percent").OptNum();
         if (ch.Has("goodness")) {
           const Node g = ch.At("goodness");
           ChannelGoodness& q = c.goodness.emplace();
@@ -551,6 +552,7 @@ std::string ToJsonText(const FitReport& r) {
                         {"rms_residual", c.rms_residual},
                         {"chi2_per_sample", c.chi2_per_sample},
                         {"relative_l2", c.relative_l2}});
+    if (c.fit_percent) channels.back()["fit_percent"] = *c.fit_percent;
     if (c.goodness) {
       const ChannelGoodness& g = *c.goodness;
       channels.back()["goodness"] = {{"alpha", g.alpha},

@@ -175,5 +175,38 @@ TEST(IdentifyCli, UnwritableOutputsFailBeforeTheFitAndLeaveNoFile) {
   EXPECT_TRUE(std::filesystem::exists(fitted + "/a_fit.csv"));
 }
 
+TEST(ValidateCli, HeldOutTracesOfTheTruthPassAndAWrongModelIsAMisfit) {
+  // The truth of datasets/thomson_ring/traces simulated twice with different noise seeds: the
+  // truth validated on one of them has white residuals of the noise's size (no misfit) and an
+  // NRMSE fit near 100 %; Table 1 (4-10 % off the truth) is a misfit on the same data.
+  TempDir dir;
+  const std::string truth = SourcePath("datasets/thomson_ring/traces/truth.toml");
+  const std::string held_out = dir.File("held_out.csv");
+  ASSERT_EQ(RunMaglev("simulate --model " + truth + " --V-rms 170 --duration 0.5 --noise i1=0.05,v=0.2,z=0.001"
+                      " --seed 11 --z-rate 120 --channels v,i1,z --out " + held_out).status, 0);
+  const std::string json = dir.path() + "/v.json";
+  const auto good = RunMaglev("validate --model " + truth + " --trace " + held_out +
+                              " --noise i1=0.05,z=0.001 --json " + json + " --predicted " + dir.path() + "/p");
+  ASSERT_EQ(good.status, 0) << good.output;
+  EXPECT_EQ(good.output.find("misfit"), std::string::npos) << good.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_EQ(j["termination"]["type"], "VALIDATION");
+  for (const auto& ch : j["statistics"]["channels"]) {
+    EXPECT_GT(ch["fit_percent"].get<double>(), 90.0) << ch.dump();
+    EXPECT_FALSE(ch["goodness"]["misfit"].get<bool>()) << ch.dump();
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir.path() + "/p/held_out_predicted.csv"));
+  const auto wrong = RunMaglev("validate --model " + kModel + " --trace " + held_out + " --noise i1=0.05,z=0.001");
+  EXPECT_EQ(wrong.status, 0) << wrong.output;
+  EXPECT_NE(wrong.output.find("fit warning (misfit)"), std::string::npos) << wrong.output;
+  // Bad input: an empty held-out trace, a channel the rig lacks.
+  const auto empty = RunMaglev("validate --model " + truth + " --trace " + dir.File("empty.csv", "t,v,i1\n"));
+  EXPECT_EQ(empty.status, 2) << empty.output;
+  EXPECT_NE(empty.output.find("empty.csv"), std::string::npos) << empty.output;
+  const auto channel = RunMaglev("validate --model " + truth + " --trace " + held_out + " --noise x=1e-3");
+  EXPECT_EQ(channel.status, 2) << channel.output;
+  EXPECT_NE(channel.output.find("no channel 'x'"), std::string::npos) << channel.output;
+}
+
 }  // namespace
 }  // namespace maglev

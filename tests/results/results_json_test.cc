@@ -93,7 +93,7 @@ TEST(ResultsJson, FitReportRoundTrip) {
   g.input_p = 0.6;
   g.misfit = true;
   g.reason = "a reason";
-  r.channels = {{"a.csv", "i1", "A", 200, 0.05, true, 0.049, 0.96, 0.012, g}};
+  r.channels = {{"a.csv", "i1", "A", 200, 0.05, true, 0.049, 0.96, 0.012, 87.5, g}};
   r.derived = {{"L_e", "H", 0.0192, 1e-5}};
   r.identifiability = {{"no_effect", {"beta"}, "beta has no effect", "measure z"}};
   r.notes = {"estimated noise of i1"};
@@ -156,6 +156,7 @@ TEST(ResultsJson, FitReportRoundTrip) {
   EXPECT_DOUBLE_EQ(d.rms_residual, c.rms_residual);
   EXPECT_DOUBLE_EQ(d.chi2_per_sample, c.chi2_per_sample);
   EXPECT_DOUBLE_EQ(d.relative_l2, c.relative_l2);
+  EXPECT_EQ(d.fit_percent, c.fit_percent);
   ASSERT_TRUE(d.goodness.has_value());
   EXPECT_DOUBLE_EQ(d.goodness->dof, g.dof);
   EXPECT_EQ(d.goodness->chi2_p_value, g.chi2_p_value);  // absent: sigma was estimated

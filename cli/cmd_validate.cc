@@ -1,0 +1,88 @@
+// maglev validate: a fitted model's prediction of traces it was not fitted to
+// (identify::ValidateTraces): NRMSE fit %, chi2 or rms/noise, whiteness and input correlation
+// per channel, and a misfit warning where a test rejects.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli/commands.h"
+#include "cli/trace_options.h"
+#include "common/errors.h"
+#include "identify/measurement_noise.h"
+#include "identify/trace_identification.h"
+#include "io/csv.h"
+#include "io/output_set.h"
+#include "rig/registry.h"
+#include "results/results_json.h"
+
+namespace maglev::cli {
+namespace {
+
+struct ValidateCliOptions {
+  TraceCliOptions in;
+  std::string json, predicted;
+};
+
+std::string PredictedPath(const ValidateCliOptions& o, size_t k) {
+  const std::string stem = std::filesystem::path(o.in.traces[k]).stem().string();
+  return (std::filesystem::path(o.predicted) / (stem + "_predicted.csv")).string();
+}
+
+void RunValidate(const ValidateCliOptions& o) {
+  std::vector<std::string> inputs = o.in.traces;
+  inputs.push_back(o.in.model);
+  OutputSet outputs(inputs);
+  if (!o.json.empty()) outputs.Expect("--json", o.json);
+  if (!o.predicted.empty()) {
+    outputs.Expect("--predicted", o.predicted, OutputSet::Kind::kFolder);
+    for (size_t k = 0; k < o.in.traces.size(); ++k)
+      outputs.Expect("--predicted (for " + o.in.traces[k] + ")", PredictedPath(o, k), OutputSet::Kind::kFileInFolder);
+  }
+  std::unique_ptr<Rig> rig = LoadRigWithOptions(o.in);
+  std::vector<TraceData> traces = ReadTraces(o.in, rig->Description());
+  identify::TraceValidateOptions vo;
+  if (!o.in.noise.empty()) vo.noise = identify::ParseChannelValues(o.in.noise, "--noise");
+  vo.rtol = o.in.rtol.value_or(rig->Description().rtol);
+  identify::TraceIdentifyResult r = identify::ValidateTraces(*rig, std::move(traces), vo);
+  r.report.command = "maglev validate --model " + o.in.model + TraceCommandLine(o.in, vo.rtol);
+  r.report.inputs = inputs;
+  std::rotate(r.report.inputs.begin(), r.report.inputs.end() - 1, r.report.inputs.end());  // model first
+  for (size_t k = 0; k < o.in.traces.size() && !o.predicted.empty(); ++k)
+    r.report.fitted_traces.emplace_back(o.in.traces[k], PredictedPath(o, k));
+  std::cout << r.report.Summary();
+  if (!o.json.empty()) outputs.Add(o.json, ToJsonText(r.report));
+  for (size_t k = 0; k < o.in.traces.size() && !o.predicted.empty(); ++k) {
+    const identify::FittedTrace& f = r.fitted_traces[k];
+    outputs.Add(PredictedPath(o, k), FormatCsv(f.names, f.columns, {"the model's prediction at the rows of " +
+                                                                        o.in.traces[k], r.report.command}));
+  }
+  outputs.Commit();
+  if (!o.json.empty()) std::cout << "results written to " << o.json << "\n";
+  for (size_t k = 0; k < o.in.traces.size() && !o.predicted.empty(); ++k)
+    std::cout << "predicted trace written to " << PredictedPath(o, k) << "\n";
+}
+
+}  // namespace
+
+void RegisterValidate(CLI::App& app) {
+  auto o = std::make_shared<ValidateCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate",
+      "Validate a model (typically `identify --out-model`) on measured traces it was not fitted to:\n"
+      "the model's prediction with nothing fitted, per channel the NRMSE fit % (100 (1 - |y - y_model|\n"
+      "/ |y - mean y|), as MATLAB's compare), chi2 (σ given) or rms/noise (σ estimated), the\n"
+      "residuals' whiteness and their correlation with the input, and a misfit warning where a\n"
+      "test rejects (docs/identification.md). Exit 1 if the model cannot be simulated, 2 for bad input.");
+  AddTraceOptions(cmd, &o->in, "model file to validate (its values are used as they are)",
+                  "held-out trace CSV: t, the rig's input and any of its channels; empty cells = not\n"
+                  "sampled. Repeat for several.");
+  cmd->add_option("--json", o->json, "write the results JSON here (atomically)");
+  cmd->add_option("--predicted", o->predicted,
+                  "write <trace>_predicted.csv of the model at every row of each trace into this\n"
+                  "directory, with columns" + RigOutputColumnsHelp());
+  cmd->callback([o] { RunValidate(*o); });
+}
+
+}  // namespace maglev::cli

@@ -1,0 +1,129 @@
+#include "cli/trace_options.h"
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <sstream>
+
+#include "common/errors.h"
+#include "io/trace_reader.h"
+#include "rig/registry.h"
+
+namespace maglev::cli {
+
+void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model_help,
+                     const std::string& trace_help) {
+  cmd->add_option("--model", o->model, model_help)->required()->check(CLI::ExistingFile);
+  cmd->add_option("--trace", o->traces, trace_help + " Columns:" + RigColumnsHelp())
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--noise", o->noise,
+                  "noise sd per channel, e.g. i1=0.05,z=0.001 (A, m); unlisted channels are\n"
+                  "estimated from 4th differences of the data and reported");
+  std::string rtols;
+  for (const RigEntry& e : RegisteredRigs()) {
+    std::ostringstream os;
+    os << e.description.system << " " << e.description.rtol;
+    rtols += (rtols.empty() ? "" : ", ") + os.str();
+  }
+  cmd->add_option("--rtol", o->rtol, "CVODES relative tolerance (states and sensitivities); default " + rtols)
+      ->check(CLI::Range(1e-12, 1e-3));
+  for (const RigEntry& e : RegisteredRigs()) {
+    for (const RigOptionInfo& info : e.description.options) {
+      if (o->rig_options.count(info.name)) continue;  // an option two rigs share
+      CLI::Option* opt = cmd->add_option("--" + info.name, o->rig_options[info.name],
+                                         e.description.system + ": " + info.help)
+                             ->check(CLI::Range(info.lower, info.upper));
+      if (info.per_trace) opt->delimiter(',');
+      else opt->expected(1);
+    }
+  }
+  cmd->add_option("--delimiter", o->delimiter,
+                  "cell separator of the trace files (auto: the most frequent of , ; tab in the header)")
+      ->check(CLI::IsMember({"auto", "comma", "semicolon", "tab"}))->capture_default_str();
+  cmd->add_flag("--decimal-comma", o->decimal_comma, "numbers in the trace files are written 3,14");
+  cmd->add_option("--columns", o->columns,
+                  "read a column from another header, with its unit: t=Time:ms,i1=I_coil,z=height:mm\n"
+                  "(headers may also carry units themselves: 't [ms]', 'i1 (mA)')");
+  cmd->add_flag("--bridge-gaps", o->bridge_gaps,
+                "interpolate the measured input across gaps in t (missing rows) instead of\n"
+                "refusing the trace; residuals are only where measured");
+  cmd->add_flag("--force", o->force, "accept a trace whose time span is implausible for the rig");
+}
+
+std::unique_ptr<Rig> LoadRigWithOptions(const TraceCliOptions& o) {
+  std::unique_ptr<Rig> rig = LoadRig(o.model);
+  const RigDescription& d = rig->Description();
+  for (const auto& [name, values] : o.rig_options) {
+    if (values.empty()) continue;
+    const bool own = std::any_of(d.options.begin(), d.options.end(),
+                                 [&](const RigOptionInfo& i) { return i.name == name; });
+    if (!own) {
+      std::string owners;
+      for (const RigEntry& e : RegisteredRigs())
+        for (const RigOptionInfo& i : e.description.options)
+          if (i.name == name) owners += (owners.empty() ? "" : ", ") + e.description.system;
+      throw InputError("--" + name + " applies to " + owners + " models only (" + o.model + " is " +
+                       d.system + ")");
+    }
+    rig->SetOption(name, values);
+  }
+  return rig;
+}
+
+std::vector<TraceData> ReadTraces(const TraceCliOptions& o, const RigDescription& rig) {
+  TraceFormat format;
+  const std::map<std::string, char> delimiters = {{"auto", '\0'}, {"comma", ','}, {"semicolon", ';'}, {"tab", '\t'}};
+  format.dialect.delimiter = delimiters.at(o.delimiter);
+  format.dialect.decimal_comma = o.decimal_comma;
+  if (!o.columns.empty()) format.columns = ParseColumnSources(o.columns);
+  format.bridge_gaps = o.bridge_gaps;
+  format.force = o.force;
+  std::vector<TraceData> traces;
+  for (const std::string& path : o.traces) traces.push_back(ReadTrace(path, rig, format));
+  return traces;
+}
+
+std::string TraceCommandLine(const TraceCliOptions& o, double rtol) {
+  std::ostringstream os;
+  os.precision(17);
+  for (const std::string& t : o.traces) os << " --trace " << t;
+  if (!o.noise.empty()) os << " --noise " << o.noise;
+  os << " --rtol " << rtol;
+  for (const auto& [name, values] : o.rig_options) {
+    if (values.empty()) continue;
+    os << " --" << name << " ";
+    for (size_t k = 0; k < values.size(); ++k) os << (k ? "," : "") << values[k];
+  }
+  if (o.delimiter != "auto") os << " --delimiter " << o.delimiter;
+  if (o.decimal_comma) os << " --decimal-comma";
+  if (!o.columns.empty()) os << " --columns " << o.columns;
+  if (o.bridge_gaps) os << " --bridge-gaps";
+  if (o.force) os << " --force";
+  return os.str();
+}
+
+std::string RigColumnsHelp() {
+  std::string s;
+  for (const RigEntry& e : RegisteredRigs()) {
+    s += "\n  " + e.description.system + ": " + e.description.input + " (drives the model)";
+    for (const OutputInfo& out : e.description.outputs)
+      if (out.measurable) s += ", " + out.name;
+  }
+  return s;
+}
+
+std::string RigParametersHelp() {
+  std::string s;
+  for (const RigEntry& e : RegisteredRigs()) s += "\n  " + e.description.system + ": " + e.description.parameters_help;
+  return s;
+}
+
+std::string RigOutputColumnsHelp() {
+  std::string s;
+  for (const RigEntry& e : RegisteredRigs()) {
+    s += "\n  " + e.description.system + ": t";
+    for (const OutputInfo& out : e.description.outputs) s += "," + out.name;
+  }
+  return s;
+}
+
+}  // namespace maglev::cli

@@ -1,0 +1,51 @@
+// The options of every command that reads measured traces with a rig's model (identify,
+// validate): the model and traces, the noise, the integration tolerance, the rigs' own options
+// and how the trace files are written. Registered from the rig registry, so a new rig's
+// options appear by themselves.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rig/rig.h"
+
+namespace CLI {
+class App;
+}
+
+namespace maglev::cli {
+
+struct TraceCliOptions {
+  std::string model;
+  std::vector<std::string> traces;
+  std::string noise;           // "i1=0.05,z=0.001"
+  std::optional<double> rtol;  // default: the rig's
+  std::map<std::string, std::vector<double>> rig_options;  // by option name; empty: not given
+  std::string delimiter = "auto", columns;
+  bool decimal_comma = false, bridge_gaps = false, force = false;
+};
+
+// Adds --model, --trace (with `trace_help`), --noise, --rtol, every registered rig's options
+// and the trace-format options to `cmd`.
+void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model_help,
+                     const std::string& trace_help);
+
+// The model's rig with the rig options given (InputError for one of another rig).
+std::unique_ptr<Rig> LoadRigWithOptions(const TraceCliOptions& o);
+
+// Every --trace read for `rig` in the given format.
+std::vector<TraceData> ReadTraces(const TraceCliOptions& o, const RigDescription& rig);
+
+// " --trace A ... [--noise ...] --rtol R [rig options] [format options]" as given.
+std::string TraceCommandLine(const TraceCliOptions& o, double rtol);
+
+// For --help: each registered rig's columns ("thomson_ring: v (drives the model), i1, i2, z"),
+// its parameters, and its fitted-trace columns, one rig a line.
+std::string RigColumnsHelp();
+std::string RigParametersHelp();
+std::string RigOutputColumnsHelp();
+
+}  // namespace maglev::cli
