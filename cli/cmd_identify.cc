@@ -1,7 +1,6 @@
 // maglev identify: fit the parameters of any registered rig's model jointly to measured traces
 // (identify/trace_identification.h); the rigs' own options come from their descriptions.
 #include <CLI/CLI.hpp>
-#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -77,47 +76,36 @@ std::string CommandLine(const IdentifyCliOptions& o, double rtol) {
 }
 
 // The outputs asked for: the results JSON (--json), the fitted model file (--out-model) and
-// <trace stem>_fit.csv of each trace's fitted model (--fitted-traces DIR).
-std::string FittedTracePath(const IdentifyCliOptions& o, size_t k) {
-  const std::string stem = std::filesystem::path(o.in.traces[k]).stem().string();
-  return (std::filesystem::path(o.fitted_traces) / (stem + "_fit.csv")).string();
-}
-
-// Checks every output path before the fit starts.
-void ExpectOutputs(const IdentifyCliOptions& o, OutputSet* outputs) {
+// <trace stem>_fit.csv of each trace's fitted model (--fitted-traces DIR), checked before the fit.
+void ExpectOutputs(const IdentifyCliOptions& o, const std::vector<std::string>& fitted, OutputSet* outputs) {
   if (!o.json.empty()) outputs->Expect("--json", o.json);
   if (!o.out_model.empty()) outputs->Expect("--out-model", o.out_model);
-  if (o.fitted_traces.empty()) return;
-  outputs->Expect("--fitted-traces", o.fitted_traces, OutputSet::Kind::kFolder);
-  for (size_t k = 0; k < o.in.traces.size(); ++k)
-    outputs->Expect("--fitted-traces (for " + o.in.traces[k] + ")", FittedTracePath(o, k),
-                    OutputSet::Kind::kFileInFolder);
+  ExpectPerTraceOutputs(outputs, "--fitted-traces", o.fitted_traces, fitted);
 }
 
 // Writes them all together.
-void WriteOutputs(const IdentifyCliOptions& o, const Rig& rig,
+void WriteOutputs(const IdentifyCliOptions& o, const std::vector<std::string>& fitted, const Rig& rig,
                   const identify::TraceIdentifyResult& r, OutputSet* outputs) {
   if (!o.json.empty()) outputs->Add(o.json, ToJsonText(r.report));
   if (!o.out_model.empty())
     outputs->Add(o.out_model, rig.FormatModel(r.fitted, {"fitted by " + r.report.command}));
-  for (size_t k = 0; k < o.in.traces.size() && !o.fitted_traces.empty(); ++k) {
+  for (size_t k = 0; k < fitted.size(); ++k) {
     const identify::FittedTrace& f = r.fitted_traces[k];
-    outputs->Add(FittedTracePath(o, k), FormatCsv(f.names, f.columns,
-                                                  {"fitted model at the rows of " + o.in.traces[k], r.report.command}));
-#include "results/results_json.h"
+    outputs->Add(fitted[k], FormatCsv(f.names, f.columns,
+                                      {"fitted model at the rows of " + o.in.traces[k], r.report.command}));
   }
   outputs->Commit();
   if (!o.json.empty()) std::cout << "results written to " << o.json << "\n";
   if (!o.out_model.empty()) std::cout << "fitted model written to " << o.out_model << "\n";
-  for (size_t k = 0; k < o.in.traces.size() && !o.fitted_traces.empty(); ++k)
-    std::cout << "fitted trace written to " << FittedTracePath(o, k) << "\n";
+  for (const std::string& path : fitted) std::cout << "fitted trace written to " << path << "\n";
 }
 
 void RunIdentify(const IdentifyCliOptions& o) {
   std::vector<std::string> inputs = o.in.traces;
   inputs.push_back(o.in.model);
   OutputSet outputs(inputs);
-  ExpectOutputs(o, &outputs);
+  const std::vector<std::string> fitted = PerTracePaths(o.fitted_traces, o.in.traces, "_fit");
+  ExpectOutputs(o, fitted, &outputs);
   std::unique_ptr<Rig> rig = LoadRigWithOptions(o.in);
   const RigDescription& d = rig->Description();
   std::vector<TraceData> traces = ReadTraces(o.in, d);
@@ -139,10 +127,9 @@ void RunIdentify(const IdentifyCliOptions& o) {
   r.report.command = CommandLine(o, io.rtol);
   r.report.inputs.push_back(o.in.model);
   r.report.inputs.insert(r.report.inputs.end(), o.in.traces.begin(), o.in.traces.end());
-  for (size_t k = 0; k < o.in.traces.size() && !o.fitted_traces.empty(); ++k)
-    r.report.fitted_traces.emplace_back(o.in.traces[k], FittedTracePath(o, k));
+  for (size_t k = 0; k < fitted.size(); ++k) r.report.fitted_traces.emplace_back(o.in.traces[k], fitted[k]);
   std::cout << r.report.Summary() << "wall time " << r.report.seconds << " s\n";
-  WriteOutputs(o, *rig, r, &outputs);
+  WriteOutputs(o, fitted, *rig, r, &outputs);
 }
 
 }  // namespace

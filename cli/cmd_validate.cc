@@ -2,7 +2,6 @@
 // (identify::ValidateTraces): NRMSE fit %, chi2 or rms/noise, whiteness and input correlation
 // per channel, and a misfit warning where a test rejects.
 #include <CLI/CLI.hpp>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -25,21 +24,13 @@ struct ValidateCliOptions {
   std::string json, predicted;
 };
 
-std::string PredictedPath(const ValidateCliOptions& o, size_t k) {
-  const std::string stem = std::filesystem::path(o.in.traces[k]).stem().string();
-  return (std::filesystem::path(o.predicted) / (stem + "_predicted.csv")).string();
-}
-
 void RunValidate(const ValidateCliOptions& o) {
   std::vector<std::string> inputs = o.in.traces;
   inputs.push_back(o.in.model);
   OutputSet outputs(inputs);
   if (!o.json.empty()) outputs.Expect("--json", o.json);
-  if (!o.predicted.empty()) {
-    outputs.Expect("--predicted", o.predicted, OutputSet::Kind::kFolder);
-    for (size_t k = 0; k < o.in.traces.size(); ++k)
-      outputs.Expect("--predicted (for " + o.in.traces[k] + ")", PredictedPath(o, k), OutputSet::Kind::kFileInFolder);
-  }
+  const std::vector<std::string> predicted = PerTracePaths(o.predicted, o.in.traces, "_predicted");
+  ExpectPerTraceOutputs(&outputs, "--predicted", o.predicted, predicted);
   std::unique_ptr<Rig> rig = LoadRigWithOptions(o.in);
   std::vector<TraceData> traces = ReadTraces(o.in, rig->Description());
   identify::TraceValidateOptions vo;
@@ -49,19 +40,17 @@ void RunValidate(const ValidateCliOptions& o) {
   r.report.command = "maglev validate --model " + o.in.model + TraceCommandLine(o.in, vo.rtol);
   r.report.inputs = inputs;
   std::rotate(r.report.inputs.begin(), r.report.inputs.end() - 1, r.report.inputs.end());  // model first
-  for (size_t k = 0; k < o.in.traces.size() && !o.predicted.empty(); ++k)
-    r.report.fitted_traces.emplace_back(o.in.traces[k], PredictedPath(o, k));
+  for (size_t k = 0; k < predicted.size(); ++k) r.report.fitted_traces.emplace_back(o.in.traces[k], predicted[k]);
   std::cout << r.report.Summary();
   if (!o.json.empty()) outputs.Add(o.json, ToJsonText(r.report));
-  for (size_t k = 0; k < o.in.traces.size() && !o.predicted.empty(); ++k) {
+  for (size_t k = 0; k < predicted.size(); ++k) {
     const identify::FittedTrace& f = r.fitted_traces[k];
-    outputs.Add(PredictedPath(o, k), FormatCsv(f.names, f.columns, {"the model's prediction at the rows of " +
+    outputs.Add(predicted[k], FormatCsv(f.names, f.columns, {"the model's prediction at the rows of " +
                                                                         o.in.traces[k], r.report.command}));
   }
   outputs.Commit();
   if (!o.json.empty()) std::cout << "results written to " << o.json << "\n";
-  for (size_t k = 0; k < o.in.traces.size() && !o.predicted.empty(); ++k)
-    std::cout << "predicted trace written to " << PredictedPath(o, k) << "\n";
+  for (const std::string& path : predicted) std::cout << "predicted trace written to " << path << "\n";
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <filesystem>
 #include <sstream>
 
 #include "common/errors.h"
@@ -99,6 +100,22 @@ std::string TraceCommandLine(const TraceCliOptions& o, double rtol) {
   if (o.bridge_gaps) os << " --bridge-gaps";
   if (o.force) os << " --force";
   return os.str();
+}
+
+std::vector<std::string> PerTracePaths(const std::string& dir, const std::vector<std::string>& traces,
+                                       const std::string& suffix) {
+  std::vector<std::string> paths;
+  if (dir.empty()) return paths;
+  for (const std::string& t : traces)
+    paths.push_back((std::filesystem::path(dir) / (std::filesystem::path(t).stem().string() + suffix + ".csv")).string());
+  return paths;
+}
+
+void ExpectPerTraceOutputs(OutputSet* outputs, const std::string& option, const std::string& dir,
+                           const std::vector<std::string>& paths) {
+  if (dir.empty()) return;
+  outputs->Expect(option, dir, OutputSet::Kind::kFolder);
+  for (const std::string& path : paths) outputs->Expect(option, path, OutputSet::Kind::kFileInFolder);
 }
 
 std::string RigColumnsHelp() {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "io/output_set.h"
 #include "rig/rig.h"
 
 namespace CLI {
@@ -41,6 +42,13 @@ std::vector<TraceData> ReadTraces(const TraceCliOptions& o, const RigDescription
 
 // " --trace A ... [--noise ...] --rtol R [rig options] [format options]" as given.
 std::string TraceCommandLine(const TraceCliOptions& o, double rtol);
+
+// One output file per trace in folder `dir` ("" : none): <dir>/<trace stem><suffix>.csv.
+std::vector<std::string> PerTracePaths(const std::string& dir, const std::vector<std::string>& traces,
+                                       const std::string& suffix);
+// Expects `dir` (given by `option`) as a folder of outputs and each of `paths` in it.
+void ExpectPerTraceOutputs(OutputSet* outputs, const std::string& option, const std::string& dir,
+                           const std::vector<std::string>& paths);
 
 // For --help: each registered rig's columns ("thomson_ring: v (drives the model), i1, i2, z"),
 // its parameters, and its fitted-trace columns, one rig a line.
