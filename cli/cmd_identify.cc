@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "cli/command_line.h"
 #include "cli/commands.h"
 #include "cli/trace_options.h"
 #include "common/errors.h"
@@ -68,7 +69,7 @@ std::string CommandLine(const IdentifyCliOptions& o, double rtol) {
   std::ostringstream os;
   os << "maglev identify --model " << o.in.model << " --free " << o.free;
   if (!o.bounds.empty()) os << " --bounds " << o.bounds;
-  if (o.loss != "none") os << " --loss " << o.loss << " --loss-scale " << o.loss_scale;
+  if (o.loss != "none") os << " --loss " << o.loss << " --loss-scale " << Exact(o.loss_scale);
   if (o.starts > 1) os << " --starts " << o.starts << " --seed " << o.seed;
   os << " --max-iterations " << o.max_iterations << " --threads " << o.threads
      << TraceCommandLine(o.in, rtol);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "cli/command_line.h"
 #include "common/errors.h"
 #include "io/trace_reader.h"
 #include "rig/registry.h"
@@ -85,14 +86,13 @@ std::vector<TraceData> ReadTraces(const TraceCliOptions& o, const RigDescription
 
 std::string TraceCommandLine(const TraceCliOptions& o, double rtol) {
   std::ostringstream os;
-  os.precision(17);
   for (const std::string& t : o.traces) os << " --trace " << t;
   if (!o.noise.empty()) os << " --noise " << o.noise;
-  os << " --rtol " << rtol;
+  os << " --rtol " << Exact(rtol);
   for (const auto& [name, values] : o.rig_options) {
     if (values.empty()) continue;
     os << " --" << name << " ";
-    for (size_t k = 0; k < values.size(); ++k) os << (k ? "," : "") << values[k];
+    for (size_t k = 0; k < values.size(); ++k) os << (k ? "," : "") << Exact(values[k]);
   }
   if (o.delimiter != "auto") os << " --delimiter " << o.delimiter;
   if (o.decimal_comma) os << " --decimal-comma";

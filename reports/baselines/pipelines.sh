@@ -17,6 +17,7 @@ mkdir -p "$3"
 out="$(cd "$3" && pwd)"
 cd "$root"
 ring=datasets/thomson_ring
+# Runs a job quietly, its output in OUTDIR/<stem of its last argument, the results file>.log.
 quiet() { "$@" > "$out/$(basename "${@: -1}" .json).log" 2>&1 || { cat "$out/$(basename "${@: -1}" .json).log" >&2; exit 1; }; }
 
 case "$dataset" in
@@ -26,7 +27,8 @@ case "$dataset" in
     quiet "$maglev" equilibrium --model $ring/maximov2020.toml --V-rms 120 140 160 180 --json "$out/equilibrium.json"
     quiet "$maglev" identify --model $ring/maximov2020.toml \
       --trace $ring/traces/switch_on_120V.csv --trace $ring/traces/switch_on_170V.csv \
-      --free R1,l1,R2,beta,alpha1,alpha2,beta1,beta2 --fitted-traces "$out/fitted" --json "$out/identify.json"
+      --free R1,l1,R2,beta,alpha1,alpha2,beta1,beta2 --fitted-traces "$out/fitted" \
+      --out-model "$out/fitted.toml" --json "$out/identify.json"
     quiet "$maglev" fit semi-empirical --heights $ring/heights_synthetic.csv --model $ring/maximov2020.toml \
       --json "$out/semi_empirical.json"
     printf '%s\n' "$out/identify.json" "$out/semi_empirical.json" "$out/equilibrium.json" ;;
