@@ -26,8 +26,15 @@ std::string Tolerance::Describe() const {
 }
 
 bool GlobMatch(const std::string& pattern, const std::string& text) {
-  // POSIX shell globbing without path semantics: '*' also matches '/' and a leading '.'.
-  return fnmatch(pattern.c_str(), text.c_str(), 0) == 0;
+  // Only '*' and '?' are wildcards: quantity keys hold brackets (channel[a.csv:z]), which a
+  // pattern names literally, so '[', ']' and '\\' are escaped for fnmatch(3). No path
+  // semantics: '*' also matches '/' and a leading '.'.
+  std::string escaped;
+  for (char c : pattern) {
+    if (c == '[' || c == ']' || c == '\\') escaped += '\\';
+    escaped += c;
+  }
+  return fnmatch(escaped.c_str(), text.c_str(), 0) == 0;
 }
 
 Tolerances Tolerances::Defaults() {

@@ -39,8 +39,8 @@ class Tolerances {
   std::vector<ToleranceRule> rules_;
 };
 
-// Glob match of `text` against `pattern` by fnmatch(3) without flags: '*', '?', '[...]'
-// classes, a backslash escapes the next character; a '[' with no closing ']' matches itself.
+// Glob match of `text` against `pattern` (by fnmatch(3)): '*' any run (across '/' too), '?' one
+// character; every other character, brackets and backslashes included, matches itself.
 bool GlobMatch(const std::string& pattern, const std::string& text);
 
 }  // namespace maglev::reports

@@ -20,17 +20,17 @@ using maglev::testing::TempDir;
 const std::string kFixture = SourcePath("tests/reports/fixtures/exponential_fit.json");
 
 TEST(Tolerances, GlobMatchesWildcards) {
-  // '*' any run, '?' one character, '[...]' a set (tolerances.h).
+  // '*' any run, '?' one character; brackets are literal, as in the keys (tolerances.h).
   EXPECT_TRUE(GlobMatch("*", ""));
   EXPECT_TRUE(GlobMatch("*.std_error", "identify:R1.std_error"));
   EXPECT_TRUE(GlobMatch("identify:?1", "identify:R1"));
   EXPECT_FALSE(GlobMatch("identify:?1", "identify:R12"));
   EXPECT_FALSE(GlobMatch("*.std_error", "identify:R1"));
   EXPECT_TRUE(GlobMatch("*channel[*", "fit:channel[a.csv:M].relative_l2"));
-  // fnmatch(3) classes and escapes; '*' crosses '/' (no FNM_PATHNAME).
-  EXPECT_TRUE(GlobMatch("identify:[RL]1", "identify:L1"));
-  EXPECT_FALSE(GlobMatch("identify:[RL]1", "identify:C1"));
-  EXPECT_TRUE(GlobMatch("*channel\\[a*", "fit:channel[a.csv:M].relative_l2"));
+  // A key named literally, brackets and all; no character classes; '*' crosses '/'.
+  EXPECT_TRUE(GlobMatch("identify:channel[a.csv:z].rms_residual", "identify:channel[a.csv:z].rms_residual"));
+  EXPECT_FALSE(GlobMatch("identify:[RL]1", "identify:L1"));
+  EXPECT_TRUE(GlobMatch("identify:[RL]1", "identify:[RL]1"));
   EXPECT_TRUE(GlobMatch("fit:*", "fit:channel[traces/a.csv:M].relative_l2"));
 }
 
