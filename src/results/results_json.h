@@ -1,4 +1,4 @@
-// The one JSON layer of maglev's results (design.md, "Results"): a writer per result kind and
+// The one JSON layer of maglev's results (docs/file_formats.md, "Results"): a writer per result kind and
 // one reader that classifies any results file and parses it back into the structs.
 //
 // Every writer adds the provenance keys command, version, hash_algorithm and
@@ -32,12 +32,12 @@ enum class ResultKind {
   kFitSemiEmpirical,   // maglev fit semi-empirical --json
   kFitInductanceGap,   // maglev fit inductance-gap --json
   kIdentify,           // maglev identify --json
-  kFit,                // another results file with a `parameters` table (design.md's format)
+  kFit,                // another results file with a `parameters` table (the format of docs/file_formats.md)
 };
 
 // "ring_equilibrium", "design", "fit_semi_empirical", ...
 const char* KindName(ResultKind kind);
-// Results that follow design.md's fit format (parameters, correlation, statistics, ...).
+// Results that follow the fit format of docs/file_formats.md (parameters, correlation, statistics, ...).
 bool IsFitKind(ResultKind kind);
 
 // An input file as a result records it.
@@ -46,7 +46,7 @@ struct RecordedFile {
   std::optional<std::string> fnv1a64;   // its hash then, if recorded
 };
 
-// Which optional parts of design.md's fit format a fit file has (another tool's file may
+// Which optional parts of the fit format (docs/file_formats.md) a fit file has (another tool's file may
 // give only the parameters).
 struct FitSections {
   bool statistics = false, termination = false, identifiability = false;

@@ -173,7 +173,7 @@ TEST(LcIdentification, RecoversRCAndMassWithinFourSigma) {
   for (const auto& [name, value] : expected) {
     const FitParameter& p = rep.Parameter(name);
     ASSERT_TRUE(p.std_error) << name << "\n" << rep.Summary();
-    // The truth within 4 reported standard errors (issue 4).
+    // The truth within 4 reported standard errors.
     EXPECT_LT(std::fabs(p.value - value), 4.0 * *p.std_error) << name << "\n" << rep.Summary();
     // And the standard error is small enough for that to mean something: well below the
     // 3-5 % by which the start differs from the truth.

@@ -21,7 +21,7 @@ struct StruveRow {
 };
 
 // Zhang & Jin, "Computation of Special Functions" (Wiley, 1996), test tables of programs
-// MSTVL0 and MSTVL1, printed to 8 significant digits (copied in /work/shared/reference-values.md).
+// MSTVL0 and MSTVL1, printed to 8 significant digits.
 // Tolerance 2e-8 relative: half a unit in the 8th printed digit, 0.5e-7 / mantissa (>= 2.3).
 TEST(Struve, MatchesZhangJinTable) {
   const StruveRow rows[] = {{5, 0.27105917e+02, 0.23728216e+02},
