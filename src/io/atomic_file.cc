@@ -22,10 +22,16 @@ AtomicFile::~AtomicFile() {
   }
 }
 
-void AtomicFile::Commit() {
+void AtomicFile::Finish() {
+  if (finished_) return;
   out_.flush();
   out_.close();
   if (!out_) throw InputError(path_ + ": write failed");
+  finished_ = true;
+}
+
+void AtomicFile::Commit() {
+  Finish();
   std::error_code ec;
   std::filesystem::rename(temp_path_, path_, ec);
   if (ec) throw InputError(path_ + ": cannot rename temporary file: " + ec.message());

@@ -15,13 +15,15 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   std::ostream& stream() { return out_; }
-  void Commit();  // flushes, closes and renames onto the target
+  // Flushes and closes the temporary; InputError if writing failed. Commit() calls it.
+  void Finish();
+  void Commit();  // finishes and renames onto the target
 
  private:
   std::string path_;
   std::string temp_path_;
   std::ofstream out_;
-  bool committed_ = false;
+  bool finished_ = false, committed_ = false;
 };
 
 // Convenience: the whole content at once.

@@ -3,11 +3,11 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <memory>
 
 #include "common/errors.h"
+#include "io/atomic_file.h"
 
 namespace maglev {
 namespace {
@@ -29,10 +29,6 @@ bool Writable(const fs::path& folder) { return access(folder.c_str(), W_OK | X_O
 OutputSet::OutputSet(std::vector<std::string> inputs) {
   for (const std::string& in : inputs)
     if (!in.empty()) inputs_.push_back(Canonical(in));
-}
-
-OutputSet::~OutputSet() {
-  for (const std::string& t : temporaries_) std::remove(t.c_str());
 }
 
 void OutputSet::Expect(const std::string& option, const std::string& path, Kind kind) {
@@ -69,21 +65,14 @@ void OutputSet::Add(const std::string& path, std::string content) {
 }
 
 void OutputSet::Commit() {
+  std::vector<std::unique_ptr<AtomicFile>> files;  // each removes its temporary unless committed
   for (const auto& [path, content] : files_) {
     fs::create_directories(fs::absolute(path).parent_path());
-    const std::string temp = path + ".tmp." + std::to_string(getpid());
-    temporaries_.push_back(temp);
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << content;
-    out.close();
-    if (!out) throw InputError(path + ": cannot write (" + temp + ")");
+    files.push_back(std::make_unique<AtomicFile>(path));
+    files.back()->stream() << content;
+    files.back()->Finish();
   }
-  for (size_t k = 0; k < files_.size(); ++k) {
-    std::error_code ec;
-    fs::rename(temporaries_[k], files_[k].first, ec);
-    if (ec) throw InputError(files_[k].first + ": cannot rename its temporary file: " + ec.message());
-  }
-  temporaries_.clear();
+  for (const auto& file : files) file->Commit();
   files_.clear();
 }
 

@@ -13,7 +13,6 @@ class OutputSet {
  public:
   // `inputs`: the command's input files, which no output may replace.
   explicit OutputSet(std::vector<std::string> inputs);
-  ~OutputSet();  // removes the temporaries of an unfinished Commit
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
 
@@ -27,15 +26,14 @@ class OutputSet {
   void Expect(const std::string& option, const std::string& path, Kind kind = Kind::kFile);
   // A file to write at Commit (its path, or its folder, checked by Expect).
   void Add(const std::string& path, std::string content);
-  // Writes every file to `<path>.tmp.<pid>`, then renames them all onto their paths (creating an
-  // expected folder first). InputError naming the file if one cannot be written; then nothing is
-  // renamed and the temporaries are removed.
+  // Writes every file to its temporary (io/atomic_file.h), then renames them all onto their
+  // paths (creating an expected folder first). InputError naming the file if one cannot be
+  // written; then nothing is renamed and the temporaries are removed.
   void Commit();
 
  private:
   std::vector<std::string> inputs_, expected_;
   std::vector<std::pair<std::string, std::string>> files_;  // path, content
-  std::vector<std::string> temporaries_;
 };
 
 }  // namespace maglev
