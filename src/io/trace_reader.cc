@@ -70,23 +70,20 @@ void RequireUnit(const CsvTable& table, size_t c, const std::string& si, const s
 
 // Gaps in the time base, an interval above 10× the median: InputError naming the lines if the
 // trace has the input and `bridge` is false, else a note.
-void CheckTimeBase(const CsvTable& table, const std::vector<double>& t, const RigDescription& rig,
-                   bool has_input, const TraceFormat& format, std::vector<std::string>* notes) {
+void CheckTimeBase(const CsvTable& table, size_t tc, const RigDescription& rig, bool has_input,
+                   const TraceFormat& format, std::vector<std::string>* notes) {
+  const std::vector<double>& t = table.columns[tc];
   if (t.size() < 3) return;
-  std::vector<double> dt(t.size() - 1);
-  for (size_t r = 1; r < t.size(); ++r) dt[r - 1] = t[r] - t[r - 1];
-  std::vector<double> sorted = dt;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-  const double typical = sorted[sorted.size() / 2];
+  const double typical = MedianInterval(t);
   size_t gaps = 0, first = 0;
-  for (size_t r = 0; r < dt.size(); ++r)
-    if (dt[r] > 10.0 * typical && gaps++ == 0) first = r;
+  for (size_t r = 0; r + 1 < t.size(); ++r)
+    if (t[r + 1] - t[r] > 10.0 * typical && gaps++ == 0) first = r;
   const double span = t.back() - t.front();
   if (span > rig.max_span && !format.force) {
     std::ostringstream os;
     os << table.file << ": t spans " << span << " s, longer than a plausible " << rig.system
        << " experiment (" << rig.max_span << " s)";
-    if (table.units[*table.Find("t")].empty() && span / 1000.0 <= rig.max_span)
+    if (table.units[tc].empty() && span / 1000.0 <= rig.max_span)
       os << "; if t is in ms, label its header 't [ms]' or give --columns t=<header>:ms";
     os << "; give --force to fit it as it is";
     throw InputError(os.str());
@@ -94,8 +91,9 @@ void CheckTimeBase(const CsvTable& table, const std::vector<double>& t, const Ri
   if (gaps == 0) return;
   std::ostringstream os;
   os.precision(4);
+  const double gap = t[first + 1] - t[first];
   os << table.file << ":" << table.lines[first] << "-" << table.lines[first + 1] << ": a gap of "
-     << dt[first] << " s in t (" << dt[first] / typical << " times the typical interval "
+     << gap << " s in t (" << gap / typical << " times the typical interval "
      << typical << " s)";
   if (gaps > 1) os << " and " << gaps - 1 << " more";
   os << ": rows are missing (a DAQ dropout?)";
@@ -217,7 +215,7 @@ TraceData ReadTrace(const std::string& path, const RigDescription& rig, const Tr
     throw InputError(path + ": no measured channel (" + predicted + ") to fit (the columns found: " +
                      table.ColumnList() + ")");
   const auto ic = table.Find(rig.input);
-  CheckTimeBase(table, out.t, rig, ic.has_value(), format, &out.notes);
+  CheckTimeBase(table, tc, rig, ic.has_value(), format, &out.notes);
   if (!ic) {
     if (rig.input_required)
       throw InputError(path + ": no column '" + rig.input + "': the " + rig.system +

@@ -40,10 +40,7 @@ const RigDescription& Describe() {
 // InputError unless the measured v has at least 10 samples per supply period (median interval):
 // a coarser v cannot drive the model, and usually means t is in another unit than s.
 void RequireResolvedSupply(const TraceData& trace, double f) {
-  std::vector<double> dt;
-  for (size_t k = 1; k < trace.input->t.size(); ++k) dt.push_back(trace.input->t[k] - trace.input->t[k - 1]);
-  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-  const double typical = dt[dt.size() / 2];
+  const double typical = MedianInterval(trace.input->t);
   if (typical <= 0.1 / f) return;
   std::ostringstream os;
   os << trace.file << ": v is sampled every " << typical << " s, fewer than 10 samples per period of the "

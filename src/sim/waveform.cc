@@ -33,4 +33,11 @@ void Waveform::FitCubicSpline() {
   for (size_t k = n - 2; k >= 1; --k) curvature[k] = d[k] - c[k] * curvature[k + 1];
 }
 
+double MedianInterval(const std::vector<double>& t) {
+  std::vector<double> dt(t.size() - 1);
+  for (size_t k = 1; k < t.size(); ++k) dt[k - 1] = t[k] - t[k - 1];
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  return dt[dt.size() / 2];
+}
+
 }  // namespace maglev

@@ -19,4 +19,7 @@ struct Waveform {
   void FitCubicSpline();
 };
 
+// The median interval between successive sample times `t` (increasing, at least 2 of them).
+double MedianInterval(const std::vector<double>& t);
+
 }  // namespace maglev
