@@ -25,21 +25,20 @@ struct ValidateCliOptions {
 };
 
 void RunValidate(const ValidateCliOptions& o) {
-  std::vector<std::string> inputs = o.in.traces;
-  inputs.push_back(o.in.model);
+  std::vector<std::string> inputs = {o.in.model};  // as the results record them: the model first
+  inputs.insert(inputs.end(), o.in.traces.begin(), o.in.traces.end());
   OutputSet outputs(inputs);
   if (!o.json.empty()) outputs.Expect("--json", o.json);
   const std::vector<std::string> predicted = PerTracePaths(o.predicted, o.in.traces, "_predicted");
   ExpectPerTraceOutputs(&outputs, "--predicted", o.predicted, predicted);
   std::unique_ptr<Rig> rig = LoadRigWithOptions(o.in);
   std::vector<TraceData> traces = ReadTraces(o.in, rig->Description());
-  identify::TraceValidateOptions vo;
+  identify::TraceModelOptions vo;
   if (!o.in.noise.empty()) vo.noise = identify::ParseChannelValues(o.in.noise, "--noise");
   vo.rtol = o.in.rtol.value_or(rig->Description().rtol);
   identify::TraceIdentifyResult r = identify::ValidateTraces(*rig, std::move(traces), vo);
   r.report.command = "maglev validate --model " + o.in.model + TraceCommandLine(o.in, vo.rtol);
   r.report.inputs = inputs;
-  std::rotate(r.report.inputs.begin(), r.report.inputs.end() - 1, r.report.inputs.end());  // model first
   for (size_t k = 0; k < predicted.size(); ++k) r.report.fitted_traces.emplace_back(o.in.traces[k], predicted[k]);
   std::cout << r.report.Summary();
   if (!o.json.empty()) outputs.Add(o.json, ToJsonText(r.report));

@@ -285,13 +285,13 @@ std::optional<std::string> AssignChannelNoise(MeasuredChannel& ch,
   return os.str();
 }
 
-void AssignNoise(const Rig& rig, std::vector<TraceData>& traces, const TraceIdentifyOptions& o,
-                 std::vector<std::string>* notes) {
+void AssignNoise(const Rig& rig, std::vector<TraceData>& traces,
+                 const std::map<std::string, double>& noise, std::vector<std::string>* notes) {
   const RigDescription& d = rig.Description();
   std::vector<std::string> channels;
   for (const OutputInfo& out : d.outputs)
     if (out.measurable) channels.push_back(out.name);
-  for (const auto& [name, sd] : o.noise) {
+  for (const auto& [name, sd] : noise) {
     if (std::find(channels.begin(), channels.end(), name) == channels.end())
       throw InputError("--noise: the " + d.system + " model has no channel '" + name +
                        "' (its channels: " + Join(channels) + ")");
@@ -299,7 +299,7 @@ void AssignNoise(const Rig& rig, std::vector<TraceData>& traces, const TraceIden
   }
   for (TraceData& trace : traces)
     for (MeasuredChannel& ch : trace.channels)
-      if (auto note = AssignChannelNoise(ch, o.noise, trace.file, rig.NoiseCaveat()))
+      if (auto note = AssignChannelNoise(ch, noise, trace.file, rig.NoiseCaveat()))
         notes->push_back(*note);
 }
 
@@ -373,13 +373,16 @@ void FlagBounds(const FreeSet& free, FitReport* report) {
   }
 }
 
-// Warns of every channel whose goodness of fit rejects the model.
-void FlagMisfit(FitReport* report) {
+// Warns of every channel whose goodness of fit rejects the model: after a fit (`fitted`) its
+// standard errors then understate the error; in a validation the model fails to predict it.
+void FlagMisfit(bool fitted, FitReport* report) {
   for (const ChannelStatistics& c : report->channels) {
     if (!c.goodness || !c.goodness->misfit) continue;
     report->identifiability.push_back(
         {"misfit", {}, c.source + " " + c.channel + ": the model does not explain the data to the noise level (" +
-                           c.goodness->reason + "), so the standard errors understate the error",
+                           c.goodness->reason + ")" +
+                           (fitted ? ", so the standard errors understate the error"
+                                   : ": it does not predict these data within their noise"),
          "check the channel's unit and sensor (offset, gain, delay), the fixed parameters and the model; "
          "give the true noise with --noise if it is known"});
   }
@@ -401,10 +404,13 @@ FittedTrace ToFittedTrace(const Rig& rig, const TraceData& trace, const OutputRu
 
 }  // namespace
 
+std::string TraceModelOptions::Validate() const {
+  return rtol > 0.0 && rtol <= 1e-3 ? "" : "rtol must be in (0, 1e-3]";
+}
+
 std::string TraceIdentifyOptions::Validate() const {
   if (std::string why = LeastSquaresOptions::Validate(); !why.empty()) return why;
-  if (!(rtol > 0.0 && rtol <= 1e-3)) return "rtol must be in (0, 1e-3]";
-  return "";
+  return TraceModelOptions::Validate();
 }
 
 TraceIdentifyOptions DefaultIdentifyOptions(const RigDescription& rig) {
@@ -431,7 +437,7 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   FitReport& report = result.report;
   for (const TraceData& trace : traces)
     report.notes.insert(report.notes.end(), trace.notes.begin(), trace.notes.end());
-  AssignNoise(rig, traces, options, &report.notes);
+  AssignNoise(rig, traces, options.noise, &report.notes);
   size_t residuals = 0;
   for (const TraceData& trace : traces)
     for (const MeasuredChannel& ch : trace.channels) residuals += ch.values.size();
@@ -539,24 +545,22 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   for (const FitBox& box : free.boxes) log_coordinate.push_back(box.coordinate == FitCoordinate::kLog);
   ComputeUncertainty(search.problem.get(), search.theta.data(), log_coordinate, remedy, uopt, &report);
   FlagBounds(free, &report);
-  FlagMisfit(&report);
+  FlagMisfit(true, &report);
   WarnOnDisagreeingStarts(search.best, &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return result;
 }
 
 TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces,
-                                   const TraceValidateOptions& options) {
+                                   const TraceModelOptions& options) {
   const auto t_begin = std::chrono::steady_clock::now();
   if (traces.empty()) throw InputError("give at least one --trace");
-  if (!(options.rtol > 0.0 && options.rtol <= 1e-3)) throw InputError("rtol must be in (0, 1e-3]");
+  if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
   TraceIdentifyResult result;
   FitReport& report = result.report;
   for (const TraceData& trace : traces)
     report.notes.insert(report.notes.end(), trace.notes.begin(), trace.notes.end());
-  TraceIdentifyOptions noise;
-  noise.noise = options.noise;
-  AssignNoise(rig, traces, noise, &report.notes);
+  AssignNoise(rig, traces, options.noise, &report.notes);
   rig.Prepare(traces, options.rtol, &report.notes);
   for (const ParameterSlot& s : rig.Parameters()) {
     const double v = rig.Value(s.slot);
@@ -578,7 +582,7 @@ TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces,
     }
     result.fitted_traces.push_back(ToFittedTrace(rig, trace, run));
   }
-  FlagMisfit(&report);
+  FlagMisfit(false, &report);
   report.converged = true;
   report.termination = "VALIDATION";
   report.message = "the model's prediction of traces it was not fitted to (no parameter fitted)";

@@ -23,13 +23,18 @@ class Progress;
 
 namespace maglev::identify {
 
-struct TraceIdentifyOptions : LeastSquaresOptions {
-  std::vector<std::string> free;  // names of Rig::Parameters()
-  BoundsMap bounds;               // on the physical values; default FreeParameterBox
+// What identification and validation share: the channels' noise and the integration tolerance.
+struct TraceModelOptions {
   // Noise standard deviation per channel (in its unit); absent: estimated per trace.
   std::map<std::string, double> noise;
   // CVODES relative tolerance of states and sensitivities (each rig sets its absolute ones).
   double rtol = 1e-6;
+  std::string Validate() const;  // reason, or "" if usable
+};
+
+struct TraceIdentifyOptions : LeastSquaresOptions, TraceModelOptions {
+  std::vector<std::string> free;  // names of Rig::Parameters()
+  BoundsMap bounds;               // on the physical values; default FreeParameterBox
   std::string Validate() const;  // reason, or "" if usable
 };
 
@@ -58,17 +63,12 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
                                    const TraceIdentifyOptions& options,
                                    Progress* progress = nullptr);
 
-struct TraceValidateOptions {
-  std::map<std::string, double> noise;  // sd per channel; absent: estimated per trace
-  double rtol = 1e-6;
-};
-
 // The model as it stands (nothing fitted: a fitted model file) against traces it was not
 // fitted to (`maglev validate`): per channel its statistics, NRMSE fit % and goodness of fit,
 // a `misfit` warning where a test rejects, and the predicted traces. InputError as for
 // IdentifyTraces; SolverError naming the trace if the model cannot be simulated.
 TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces,
-                                   const TraceValidateOptions& options);
+                                   const TraceModelOptions& options);
 
 // The rig's outputs at every row of `trace` with `p` (a trace prepared by Rig::Prepare).
 FittedTrace SimulateTrace(const Rig& rig, const TraceData& trace, const FreeParameters& p);

@@ -29,8 +29,8 @@ const RigDescription& Describe() {
          "cutoff of the zero-phase smoother of the measured v, as a multiple of the supply\n"
          "frequency (0: drive the model with the raw samples; default 10)", false, 0.0, 1e4}};
     r.parameters_help =
-        "R1,l1,R2,l2,m,beta and alpha1,alpha2,beta1,\nbeta2 (exponential M) or gamma,delta "
-        "(semi_empirical M)";
+        "R1,l1,R2,l2,m,beta, and alpha1,alpha2,beta1,beta2 (exponential M) or gamma,delta\n"
+        "    (semi_empirical M)";
     r.rtol = 1e-6;
     return r;
   }();
