@@ -35,7 +35,6 @@ class RingRig final : public Rig {
   // The model with `p`, and driven as `trace` is.
   RingModel With(const FreeParameters& p) const;
   RingModel ForTrace(const TraceData& trace, const FreeParameters& p) const;
-  const std::vector<double>& atol() const { return atol_; }
 
  private:
   RingModel model_;

@@ -39,8 +39,6 @@ class TunedLcRig final : public Rig {
   // The model with `p`; a robust set overrides some keys of the nominal parameters (k1 and
   // L_inf as scale factors, docs/tuned_lc.md §8) and elsewhere follows the fitted values.
   TunedLcModel Fitted(const FreeParameters& p) const;
-  double gap_offset() const { return gap_offset_; }
-  double rtol() const { return rtol_; }
 
  private:
   TunedLcModel model_;
