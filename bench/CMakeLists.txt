@@ -2,3 +2,4 @@
 add_subdirectory(design)
 add_subdirectory(simulate)
 add_subdirectory(inductance)
+add_subdirectory(calibration)

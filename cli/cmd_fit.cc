@@ -1,7 +1,9 @@
 // maglev fit: curve fits — eq 12 to an M(z) curve, eq 50 to equilibrium heights (with the
 // eq 52 M(z) it implies), and L(x) of seed 003 eq 5 to gap/inductance data.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -20,9 +22,69 @@ namespace {
 
 using identify::CurveData;
 
+// The options every fit shares: the noise model and level, and the CSV dialect of its input.
+struct CurveCliOptions {
+  std::string noise_model;      // "relative" | "absolute"; "": the fit's default
+  std::optional<double> sigma;  // given noise level; empty: estimated
+  std::string delimiter = "auto";
+  bool decimal_comma = false;
+
+  identify::CurveFitOptions FitOptions() const {
+    identify::CurveFitOptions f;
+    if (noise_model == "relative") f.noise_model = identify::NoiseModel::kRelative;
+    if (noise_model == "absolute") f.noise_model = identify::NoiseModel::kAbsolute;
+    f.sigma = sigma;
+    return f;
+  }
+  CsvDialect Dialect() const {
+    const std::map<std::string, char> d = {{"auto", '\0'}, {"comma", ','}, {"semicolon", ';'}, {"tab", '\t'}};
+    return {d.at(delimiter), decimal_comma};
+  }
+  // " --noise-model M --sigma S --delimiter D --decimal-comma", as given.
+  std::string CommandLine() const {
+    std::ostringstream os;
+    if (!noise_model.empty()) os << " --noise-model " << noise_model;
+    if (sigma) os << " --sigma " << Exact(*sigma);
+    if (delimiter != "auto") os << " --delimiter " << delimiter;
+    if (decimal_comma) os << " --decimal-comma";
+    return os.str();
+  }
+};
+
+void AddCurveOptions(CLI::App* cmd, CurveCliOptions* o, const std::string& y, const std::string& fit_default) {
+  cmd->add_option("--noise-model", o->noise_model,
+                  "noise the residuals assume: relative (sigma_k = sigma |" + y + "_k|, residual (" + y +
+                      "_fit - " + y + ")/" + y + ") or absolute (sigma_k = sigma); default " + fit_default)
+      ->check(CLI::IsMember({"relative", "absolute"}));
+  cmd->add_option("--sigma", o->sigma,
+                  "the noise level, a fraction of |" + y + "| (relative) or in the unit of " + y +
+                      " (absolute, SI):\nstandard errors from it, chi2/nu with its p-value, normal-quantile "
+                      "intervals;\nwithout it sigma is estimated from the residual variance and the 95 % "
+                      "intervals use\nStudent's t with nu = N - P")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            double x = 0.0;
+            try {
+              size_t used = 0;
+              x = std::stod(v, &used);
+              if (used != v.size()) return std::string("expected a number, got '" + v + "'");
+            } catch (const std::exception&) {
+              return std::string("expected a number, got '" + v + "'");
+            }
+            return std::isfinite(x) && x > 0.0 ? std::string() : "must be a finite number > 0, got " + v;
+          },
+          "SIGMA > 0", "positive"));
+  cmd->add_option("--delimiter", o->delimiter,
+                  "cell separator of the CSV (auto: the most frequent of , ; tab in the header)")
+      ->check(CLI::IsMember({"auto", "comma", "semicolon", "tab"}))->capture_default_str();
+  cmd->add_flag("--decimal-comma", o->decimal_comma,
+                "numbers in the CSV are written 3,14 (headers may carry units: 'z [mm]', 'L (mH)')");
+}
+
 // Columns `xname`, `yname` of a CSV; every row must give both.
-CurveData ReadCurve(const std::string& path, const std::string& xname, const std::string& yname) {
-  const CsvTable table = ReadCsv(path);
+CurveData ReadCurve(const std::string& path, const std::string& xname, const std::string& yname,
+                    const CsvDialect& dialect) {
+  const CsvTable table = ReadCsv(path, dialect);
   const size_t xc = table.Require(xname), yc = table.Require(yname);
   CurveData c;
   c.source = path;
@@ -51,22 +113,25 @@ void Finish(FitReport& report, const std::string& command, const std::vector<std
 
 struct ExponentialOptions {
   std::string curve, json;
+  CurveCliOptions fit;
 };
 
 struct SemiEmpiricalOptions {
+  CurveCliOptions fit;
   std::string heights, model, json, curve_out, out_model;
   std::string z_grid = "0:0.3:0.001";
 };
 
 struct GapOptions {
+  CurveCliOptions fit;
   std::string data, json;
   std::optional<double> x_e;
 };
 
 void RunExponential(const ExponentialOptions& o) {
   CheckOutputPaths({o.curve}, {{"--json", o.json}});
-  FitReport r = identify::FitExponentialMz(ReadCurve(o.curve, "z", "M"));
-  Finish(r, "maglev fit exponential --curve " + o.curve, {o.curve}, o.json);
+  FitReport r = identify::FitExponentialMz(ReadCurve(o.curve, "z", "M", o.fit.Dialect()), o.fit.FitOptions());
+  Finish(r, "maglev fit exponential --curve " + o.curve + o.fit.CommandLine(), {o.curve}, o.json);
 }
 
 // START:STOP:STEP → the grid points, STOP included when it lies on the grid.
@@ -87,7 +152,8 @@ void RunSemiEmpirical(const SemiEmpiricalOptions& o) {
                    {{"--json", o.json}, {"--curve-out", o.curve_out}, {"--out-model", o.out_model}});
   RingModel model = LoadRingModel(o.model);
   const std::vector<double> z_grid = ParseGrid(o.z_grid);
-  FitReport r = identify::FitSemiEmpirical(ReadCurve(o.heights, "z", "V_rms"));
+  FitReport r = identify::FitSemiEmpirical(ReadCurve(o.heights, "z", "V_rms", o.fit.Dialect()),
+                                           o.fit.FitOptions());
   model.mutual_inductance = MzModel{};
   model.mutual_inductance.kind = MzKind::kSemiEmpirical;
   model.parameters[kMz0] = r.Parameter("gamma").value;
@@ -96,7 +162,8 @@ void RunSemiEmpirical(const SemiEmpiricalOptions& o) {
   if (const std::string why = CheckRingModel(model); !why.empty())
     throw InputError(o.heights + ": the fitted eq 52 M(z) is not usable with " + o.model + ": " + why);
   std::vector<std::string> inputs = {o.heights, o.model};
-  Finish(r, "maglev fit semi-empirical --heights " + o.heights + " --model " + o.model, inputs, o.json);
+  Finish(r, "maglev fit semi-empirical --heights " + o.heights + " --model " + o.model + o.fit.CommandLine(),
+         inputs, o.json);
   std::cout << "\nmodel-file section (eq 52 with the circuit and mass of " << o.model << "):\n"
             << "[mutual_inductance]\nmodel = \"semi_empirical\"\ngamma = "
             << r.Parameter("gamma").value << "  # V/m\ndelta = " << r.Parameter("delta").value
@@ -123,7 +190,7 @@ void RunSemiEmpirical(const SemiEmpiricalOptions& o) {
 
 void RunGap(const GapOptions& o) {
   CheckOutputPaths({o.data}, {{"--json", o.json}});
-  const CurveData data = ReadCurve(o.data, "x", "L");
+  const CurveData data = ReadCurve(o.data, "x", "L", o.fit.Dialect());
   double x_e = 0.0;
   if (o.x_e) {
     x_e = *o.x_e;
@@ -131,11 +198,12 @@ void RunGap(const GapOptions& o) {
     const auto [lo, hi] = std::minmax_element(data.x.begin(), data.x.end());
     x_e = data.x.empty() ? 0.0 : 0.5 * (*lo + *hi);
   }
-  FitReport r = identify::FitInductanceGap(data, x_e);
+  FitReport r = identify::FitInductanceGap(data, x_e, o.fit.FitOptions());
   if (!o.x_e) r.notes.push_back("x_e defaults to the middle of the measured gaps");
   std::ostringstream cmd;
   cmd << "maglev fit inductance-gap --data " << o.data;
   if (o.x_e) cmd << " --x-e " << Exact(*o.x_e);
+  cmd << o.fit.CommandLine();
   Finish(r, cmd.str(), {o.data}, o.json);
 }
 
@@ -146,17 +214,20 @@ void RegisterFit(CLI::App& app) {
       "fit",
       "Curve fits with Ceres: the exponential M(z) of eq 12, the semi-empirical V_rms = gamma z +\n"
       "delta of eq 50 (and its eq 52 M(z)), and L(x) = L_inf + k1/(x + k2) of the tuned-LC rig.\n"
-      "Each starts from a guess derived from the data and reports standard errors scaled by the\n"
-      "residual variance. Exit 1 if a fit does not converge, 2 for bad input.");
+      "Each starts from a guess derived from the data and reports standard errors and 95 %\n"
+      "intervals: from the residual variance with Student's t (nu = N - P degrees of freedom), or\n"
+      "from a given --sigma with the normal quantile and a chi2/nu test. --noise-model chooses\n"
+      "relative or absolute residuals. Exit 1 if a fit does not converge, 2 for bad input.");
   fit->require_subcommand(1);
 
   auto e = std::make_shared<ExponentialOptions>();
   CLI::App* exp_cmd = fit->add_subcommand(
       "exponential", "Fit alpha1, alpha2, beta1, beta2 of eq 12 to an M(z) curve (CSV z,M in m, H;\n"
-                     "measured or from `maglev inductance`), with relative residuals; reports the\n"
+                     "measured or from `maglev inductance`), by default with relative residuals; reports the\n"
                      "maximum relative deviation over the curve");
   exp_cmd->add_option("--curve", e->curve, "CSV with columns z [m], M [H]")->required()->check(CLI::ExistingFile);
   exp_cmd->add_option("--json", e->json, "write the results JSON here (atomically)");
+  AddCurveOptions(exp_cmd, &e->fit, "M", "relative");
   exp_cmd->callback([e] { RunExponential(*e); });
 
   auto s = std::make_shared<SemiEmpiricalOptions>();
@@ -172,6 +243,7 @@ void RegisterFit(CLI::App& app) {
   se->add_option("--curve-out", s->curve_out, "write the eq 52 M(z) as CSV z,M,dMdz");
   se->add_option("--z", s->z_grid, "z grid of --curve-out, START:STOP:STEP in m")->capture_default_str();
   se->add_option("--out-model", s->out_model, "write the model file with the fitted eq 52 M(z)");
+  AddCurveOptions(se, &s->fit, "V_rms", "absolute");
   se->callback([s] { RunSemiEmpirical(*s); });
 
   auto g = std::make_shared<GapOptions>();
@@ -183,6 +255,7 @@ void RegisterFit(CLI::App& app) {
   gap->add_option("--x-e", g->x_e, "equilibrium gap x_e, m (default: the middle of the data)")
       ->check(CLI::Range(0.0, 1.0));
   gap->add_option("--json", g->json, "write the results JSON here (atomically)");
+  AddCurveOptions(gap, &g->fit, "L", "absolute");
   gap->callback([g] { RunGap(*g); });
 }
 

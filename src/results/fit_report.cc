@@ -44,6 +44,25 @@ std::string FitReport::Summary() const {
     if (d.std_error) os << "  +- " << *d.std_error;
     os << "  (derived)\n";
   }
+  if (intervals) {
+    const FitIntervals& iv = *intervals;
+    os << std::setprecision(3) << 100.0 * iv.level << " % intervals (" << iv.distribution
+       << " quantile " << iv.quantile << ", nu = N - P = " << iv.dof << "; " << iv.noise_model
+       << " noise, sigma ";
+    if (iv.sigma) os << "given, " << *iv.sigma << (iv.noise_model == "relative" ? " of |y|" : "");
+    else os << "estimated from the residual variance";
+    os << "):\n" << std::setprecision(6);
+    for (const ConfidenceInterval& c : iv.intervals) {
+      std::string unit;
+      for (const FitParameter& p : parameters) if (p.name == c.name) unit = p.unit;
+      for (const DerivedQuantity& d : derived) if (d.name == c.name) unit = d.unit;
+      os << "  " << std::left << std::setw(8) << c.name << std::right << "  [" << c.lower << ", "
+         << c.upper << "] " << unit << "\n";
+    }
+    if (iv.chi2)
+      os << "  chi2 = " << *iv.chi2 << ", chi2/nu = " << *iv.chi2_per_dof << ", p = "
+         << std::setprecision(3) << *iv.chi2_p_value << std::setprecision(6) << "\n";
+  }
   if (!channels.empty()) os << "channels:\n";
   for (const ChannelStatistics& c : channels) {
     os << "  " << c.source << " " << c.channel << ": " << c.samples << " samples, rms residual "

@@ -79,6 +79,26 @@ struct DerivedQuantity {
   std::optional<double> std_error;
 };
 
+// Confidence intervals of a curve fit (identify/curve_fits.h): the noise model the residuals
+// assume, ν = N − P, and two-sided intervals value ± q σ_p of the parameters and derived
+// quantities; q = t_{ν,(1+level)/2} (Student) when σ is estimated from the residual variance,
+// the normal quantile when σ is given. With σ given, χ² = Σ ((model − data)/σ_k)² against χ²(ν).
+struct ConfidenceInterval {
+  std::string name;  // a parameter or derived quantity, in its unit
+  double lower = 0.0, upper = 0.0;
+};
+struct FitIntervals {
+  std::string noise_model;           // "relative": σ_k = σ |y_k|; "absolute": σ_k = σ
+  std::optional<double> sigma;       // given σ (a fraction, or the unit of y); empty: estimated
+  double dof = 0.0;                  // ν = N − P
+  double level = 0.95;
+  std::string distribution;          // "student_t" (σ estimated) | "normal" (σ given)
+  double quantile = 0.0;             // q
+  std::optional<double> chi2;        // σ given: Σ r²
+  std::optional<double> chi2_per_dof;
+  std::optional<double> chi2_p_value;  // P(χ²_ν >= χ²)
+  std::vector<ConfidenceInterval> intervals;  // those with a standard error
+};
 
 // One start of a multi-start fit.
 struct StartOutcome {
@@ -113,6 +133,7 @@ struct FitReport {
   std::vector<StartOutcome> starts;  // trace fits: every start of the multi-start search
   // Trace fits: (measured trace, file of its fitted trace), recorded when written.
   std::vector<std::pair<std::string, std::string>> fitted_traces;
+  std::optional<FitIntervals> intervals;  // curve fits: noise model, ν and the intervals
 
   const FitParameter& Parameter(const std::string& name) const;  // std::out_of_range if absent
   const DerivedQuantity& Derived(const std::string& name) const;  // std::out_of_range if absent

@@ -374,6 +374,25 @@ FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, Fit
                                    w.StrOr("message", ""), w.StrOr("remedy", "")});
   }
   if (root.Has("notes")) r.notes = root.At("notes").Strings();
+  if (root.Has("intervals")) {
+    const Node n = root.At("intervals");
+    FitIntervals& iv = r.intervals.emplace();
+    iv.noise_model = n.StrOr("noise_model", "");
+    if (n.Has("sigma")) iv.sigma = n.At("sigma").OptNum();
+    iv.dof = n.NumOr("dof", NAN);
+    iv.level = n.NumOr("level", NAN);
+    iv.distribution = n.StrOr("distribution", "");
+    iv.quantile = n.NumOr("quantile", NAN);
+    if (n.Has("chi2")) iv.chi2 = n.At("chi2").OptNum();
+    if (n.Has("chi2_per_dof")) iv.chi2_per_dof = n.At("chi2_per_dof").OptNum();
+    if (n.Has("chi2_p_value")) iv.chi2_p_value = n.At("chi2_p_value").OptNum();
+    if (n.Has("bounds"))
+      for (const auto& [name, b] : n.At("bounds").Members()) {
+        const std::vector<double> lu = b.Numbers();
+        if (lu.size() != 2) b.Fail("expected [lower, upper]");
+        iv.intervals.push_back({name, lu[0], lu[1]});
+      }
+  }
   if (root.Has("starts")) {
     for (const Node& s : root.At("starts").Elements()) {
       StartOutcome o;
@@ -596,6 +615,21 @@ std::string ToJsonText(const FitReport& r) {
                       {"termination", s.termination},
                       {"iterations", s.iterations}});
     j["starts"] = list;
+  }
+  if (r.intervals) {
+    const FitIntervals& iv = *r.intervals;
+    json list = json::object();
+    for (const ConfidenceInterval& c : iv.intervals) list[c.name] = {c.lower, c.upper};
+    j["intervals"] = {{"noise_model", iv.noise_model},
+                      {"sigma", NumberOrNull(iv.sigma)},
+                      {"dof", iv.dof},
+                      {"level", iv.level},
+                      {"distribution", iv.distribution},
+                      {"quantile", iv.quantile},
+                      {"chi2", NumberOrNull(iv.chi2)},
+                      {"chi2_per_dof", NumberOrNull(iv.chi2_per_dof)},
+                      {"chi2_p_value", NumberOrNull(iv.chi2_p_value)},
+                      {"bounds", list}};
   }
   if (!r.fitted_traces.empty()) {
     json traces = json::object();

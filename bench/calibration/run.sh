@@ -1,0 +1,31 @@
+#!/bin/bash
+# Calibration audits: do the reported standard errors and 95 % intervals hold up over many
+# simulated experiments from a known truth? Each audit is a program of this folder that prints
+# a Markdown table; this script builds and runs every audit listed in `audits` and writes its
+# table to bench/calibration/<audit>.md (bench/README.md, "Calibration", quotes them).
+#   bash bench/calibration/run.sh [N] [AUDIT...]   N experiments per case (default 400), all audits by default
+# To add an audit: a program <audit>_calibration (CMake target of this folder, or a
+# <audit>.py run with /usr/bin/python3) taking N as its only argument, and its name below.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+build="${MAGLEV_BUILD_DIR:-$root/build}"
+audits=(curve_fits)
+
+n="${1:-400}"
+[[ "$n" =~ ^[0-9]+$ ]] && [ "$n" -ge 10 ] || { echo "run.sh: N must be an integer >= 10, got '$n'" >&2; exit 2; }
+shift || true
+[ $# -gt 0 ] && audits=("$@")
+
+for audit in "${audits[@]}"; do
+  if [ -f "$here/$audit.py" ]; then
+    run=(/usr/bin/python3 "$here/$audit.py" "$n")
+  else
+    bash "$root/scripts/build.sh" --target "${audit}_calibration"
+    run=("$build/bench/calibration/${audit}_calibration" "$n")
+  fi
+  start=$(date +%s)
+  "${run[@]}" > "$here/$audit.md.tmp"
+  mv "$here/$audit.md.tmp" "$here/$audit.md"
+  echo "$audit: $(( $(date +%s) - start )) s, table in $here/$audit.md"
+done
