@@ -54,7 +54,8 @@ struct CurveCliOptions {
 void AddCurveOptions(CLI::App* cmd, CurveCliOptions* o, const std::string& y, const std::string& fit_default) {
   cmd->add_option("--noise-model", o->noise_model,
                   "noise the residuals assume: relative (sigma_k = sigma |" + y + "_k|, residual (" + y +
-                      "_fit - " + y + ")/" + y + ") or absolute (sigma_k = sigma); default " + fit_default)
+                      "_fit - " + y + ")/" + y + ")\nor absolute (sigma_k = sigma, residual " + y + "_fit - " + y +
+                      "); default " + fit_default)
       ->check(CLI::IsMember({"relative", "absolute"}));
   cmd->add_option("--sigma", o->sigma,
                   "the noise level, a fraction of |" + y + "| (relative) or in the unit of " + y +

@@ -6,7 +6,7 @@
 // interval, with the normal-quantile coverage beside it for σ estimated, and the 99.9 % bounds
 // for that N (χ² or F for the ratio, binomial for the coverage; as in
 // tests/identify/curve_fits_calibration_test.cc).
-//   curve_fits_calibration [N]   (default 400)
+//   curve_fits_calibration [N]   (default 2000)
 #include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
@@ -174,7 +174,7 @@ void Row(const Problem& p, NoiseModel data, NoiseModel model, bool given, int n)
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 400;
+  const int n = argc > 1 ? std::atoi(argv[1]) : 2000;
   if (n < 10) {
     std::cerr << "usage: curve_fits_calibration [N >= 10]\n";
     return 2;

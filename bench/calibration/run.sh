@@ -3,7 +3,7 @@
 # simulated experiments from a known truth? Each audit is a program of this folder that prints
 # a Markdown table; this script builds and runs every audit listed in `audits` and writes its
 # table to bench/calibration/<audit>.md (bench/README.md, "Calibration", quotes them).
-#   bash bench/calibration/run.sh [N] [AUDIT...]   N experiments per case (default 400), all audits by default
+#   bash bench/calibration/run.sh [N] [AUDIT...]   N experiments per case (default 2000), all audits by default
 # To add an audit: a program <audit>_calibration (CMake target of this folder, or a
 # <audit>.py run with /usr/bin/python3) taking N as its only argument, and its name below.
 set -euo pipefail
@@ -12,7 +12,7 @@ root="$(cd "$here/../.." && pwd)"
 build="${MAGLEV_BUILD_DIR:-$root/build}"
 audits=(curve_fits)
 
-n="${1:-400}"
+n="${1:-2000}"
 [[ "$n" =~ ^[0-9]+$ ]] && [ "$n" -ge 10 ] || { echo "run.sh: N must be an integer >= 10, got '$n'" >&2; exit 2; }
 shift || true
 [ $# -gt 0 ] && audits=("$@")

@@ -55,22 +55,30 @@ double Value(const FitReport& r, const std::string& name, double* se) {
   return d.value;
 }
 
-// Runs `n` experiments (experiment k from seed k) and checks every truth.
-void ExpectCalibrated(const std::string& what, int n, const std::vector<Truth>& truths,
-                      const std::function<FitReport(std::mt19937_64&)>& experiment,
-                      bool sigma_given, bool expect_normal_fails = false) {
+// One quantity's calibration over the experiments, with its 99.9 % bounds.
+struct Calibration {
+  std::string name;
+  double ratio = 0.0, ratio_lo = 0.0, ratio_hi = 0.0;  // σ_emp/σ̂
+  int covered = 0, covered_normal = 0;                 // of the reported / the ±1.96 σ̂ interval
+  double count_lo = 0.0, count_hi = 0.0;
+};
+
+// Runs `n` experiments (experiment k from seed 1000 + k).
+std::vector<Calibration> Calibrate(const std::string& what, int n, const std::vector<Truth>& truths,
+                                   const std::function<FitReport(std::mt19937_64&)>& experiment,
+                                   bool sigma_given) {
   std::vector<Record> rec(truths.size());
   double dof = 0.0;
   for (int k = 0; k < n; ++k) {
     std::mt19937_64 rng(1000 + static_cast<uint64_t>(k));
     const FitReport r = experiment(rng);
-    ASSERT_TRUE(r.intervals.has_value()) << what;
+    if (!r.intervals) throw std::logic_error(what + ": no intervals");
     dof = r.intervals->dof;
-    ASSERT_EQ(r.intervals->distribution, sigma_given ? "normal" : "student_t") << what;
+    EXPECT_EQ(r.intervals->distribution, sigma_given ? "normal" : "student_t") << what;
     for (size_t q = 0; q < truths.size(); ++q) {
       double se = NAN;
       const double v = Value(r, truths[q].name, &se);
-      ASSERT_TRUE(std::isfinite(se)) << what << ": " << truths[q].name << " has no standard error";
+      EXPECT_TRUE(std::isfinite(se)) << what << ": " << truths[q].name << " has no standard error";
       const ConfidenceInterval& c = Interval(r, truths[q].name);
       rec[q].estimates.push_back(v);
       rec[q].variances.push_back(se * se);
@@ -91,22 +99,32 @@ void ExpectCalibrated(const std::string& what, int n, const std::vector<Truth>& 
     hi2 = boost::math::quantile(boost::math::complement(f, kTail));
   }
   const boost::math::binomial bin(N, 0.95);
-  const double k_lo = boost::math::quantile(bin, kTail);
-  const double k_hi = boost::math::quantile(boost::math::complement(bin, kTail));
+  std::vector<Calibration> out;
   for (size_t q = 0; q < truths.size(); ++q) {
     double mean = 0.0, var = 0.0, mean_se2 = 0.0;
     for (double e : rec[q].estimates) mean += e / N;
     for (double e : rec[q].estimates) var += (e - mean) * (e - mean) / (N - 1.0);
     for (double s2 : rec[q].variances) mean_se2 += s2 / N;
-    const double ratio = std::sqrt(var / mean_se2);
-    EXPECT_GE(ratio, std::sqrt(lo2)) << what << ": " << truths[q].name << " sigma_emp/sigma_hat";
-    EXPECT_LE(ratio, std::sqrt(hi2)) << what << ": " << truths[q].name << " sigma_emp/sigma_hat";
-    EXPECT_GE(rec[q].covered, k_lo) << what << ": " << truths[q].name << " coverage " << rec[q].covered << "/" << n;
-    EXPECT_LE(rec[q].covered, k_hi) << what << ": " << truths[q].name << " coverage " << rec[q].covered << "/" << n;
-    // The normal-theory interval with the estimated σ: too short for small ν.
+    out.push_back({truths[q].name, std::sqrt(var / mean_se2), std::sqrt(lo2), std::sqrt(hi2), rec[q].covered,
+                   rec[q].covered_normal, boost::math::quantile(bin, kTail),
+                   boost::math::quantile(boost::math::complement(bin, kTail))});
+  }
+  return out;
+}
+
+// Calibrate, and expect every quantity within its bounds (and, for small ν, the normal-quantile
+// interval outside them).
+void ExpectCalibrated(const std::string& what, int n, const std::vector<Truth>& truths,
+                      const std::function<FitReport(std::mt19937_64&)>& experiment,
+                      bool sigma_given, bool expect_normal_fails = false) {
+  for (const Calibration& c : Calibrate(what, n, truths, experiment, sigma_given)) {
+    EXPECT_GE(c.ratio, c.ratio_lo) << what << ": " << c.name << " sigma_emp/sigma_hat";
+    EXPECT_LE(c.ratio, c.ratio_hi) << what << ": " << c.name << " sigma_emp/sigma_hat";
+    EXPECT_GE(c.covered, c.count_lo) << what << ": " << c.name << " coverage " << c.covered << "/" << n;
+    EXPECT_LE(c.covered, c.count_hi) << what << ": " << c.name << " coverage " << c.covered << "/" << n;
     if (expect_normal_fails) {
-      EXPECT_LT(rec[q].covered_normal, k_lo) << what << ": " << truths[q].name << " normal coverage "
-                                             << rec[q].covered_normal << "/" << n;
+      EXPECT_LT(c.covered_normal, c.count_lo) << what << ": " << c.name << " normal coverage "
+                                              << c.covered_normal << "/" << n;
     }
   }
 }
@@ -154,6 +172,31 @@ TEST(CurveFitCalibration, ExponentialAbsoluteNoise) {
     ExpectCalibrated(std::string("exponential absolute, sigma ") + (given ? "given" : "estimated"), 1500,
                      kExponential, [&](std::mt19937_64& g) { return ExponentialExperiment(g, NoiseModel::kAbsolute, 1e-6, given); },
                      given);
+}
+
+TEST(CurveFitCalibration, AWrongNoiseModelIsCaught) {
+  // The same check has power: relative residuals on the absolutely noisy curve above take the
+  // tail (large z, small M) for more precise than it is, and beta1, which the tail determines,
+  // comes out with
+  // sigma_emp/sigma_hat ≈ 1.2 and ≈ 90 % coverage (bench/README.md, "Calibration"): both outside
+  // their bounds for N = 1500.
+  const auto cal = Calibrate("exponential, relative residuals on absolute noise", 1500, kExponential,
+                             [](std::mt19937_64& g) {
+                               CurveData c;
+                               c.source = "synthetic";
+                               for (int k = 0; k <= 60; ++k) {
+                                 const double z = 0.005 * k;
+                                 c.x.push_back(z);
+                                 c.y.push_back(Noisy(464e-6 * std::exp(-4.77562 * z) + 88e-6 * std::exp(-22.74612 * z),
+                                                     NoiseModel::kAbsolute, 1e-6, g));
+                               }
+                               return FitExponentialMz(c, Options(NoiseModel::kRelative, false, 0.0));
+                             },
+                             false);
+  const Calibration& beta1 = cal[2];
+  ASSERT_EQ(beta1.name, "beta1");
+  EXPECT_GT(beta1.ratio, beta1.ratio_hi);
+  EXPECT_LT(beta1.covered, beta1.count_lo);
 }
 
 // ---- semi-empirical, eq 50: the §5.2 setting, 10 heights (ν = 8) ---------------------------

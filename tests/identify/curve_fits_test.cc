@@ -132,6 +132,37 @@ TEST(FitSemiEmpirical, RecoversGammaDeltaAndTheRelativeL2Error) {
   EXPECT_LT(r.Derived("relative_l2_error_percent").value, 5.0);
 }
 
+TEST(FitSemiEmpirical, GivenSigmaGivesTheTextbookStandardErrorsAndChi2) {
+  // Ordinary least squares with known σ: σ_γ = σ/√Sxx, σ_δ = σ √(1/n + z̄²/Sxx), Sxx = Σ(z − z̄)²,
+  // χ² = Σ (V − γ z − δ)²/σ², ν = n − 2; the interval uses the normal quantile 1.95996.
+  const CurveData c = Heights(5, 4.3);
+  CurveFitOptions o;
+  o.sigma = 4.3;
+  const FitReport r = FitSemiEmpirical(c, o);
+  const double n = static_cast<double>(c.x.size());
+  double zbar = 0.0, sxx = 0.0, chi2 = 0.0;
+  for (double z : c.x) zbar += z / n;
+  for (double z : c.x) sxx += (z - zbar) * (z - zbar);
+  const double g = r.Parameter("gamma").value, d = r.Parameter("delta").value;
+  for (size_t k = 0; k < c.x.size(); ++k) chi2 += std::pow((c.y[k] - g * c.x[k] - d) / 4.3, 2);
+  EXPECT_NEAR(*r.Parameter("gamma").std_error, 4.3 / std::sqrt(sxx), 1e-9 * 4.3 / std::sqrt(sxx));
+  const double sd = 4.3 * std::sqrt(1.0 / n + zbar * zbar / sxx);
+  EXPECT_NEAR(*r.Parameter("delta").std_error, sd, 1e-9 * sd);
+  ASSERT_TRUE(r.intervals.has_value());
+  EXPECT_EQ(r.intervals->dof, n - 2.0);
+  EXPECT_EQ(r.intervals->distribution, "normal");
+  EXPECT_NEAR(r.intervals->quantile, 1.959963984540054, 1e-12);
+  EXPECT_NEAR(*r.intervals->chi2, chi2, 1e-9 * chi2);
+  // Without σ the same line, with s² = χ² σ²/ν in place of σ² and Student's t_{8,0.975} = 2.306004.
+  const FitReport e = FitSemiEmpirical(c);
+  EXPECT_NEAR(*e.Parameter("gamma").std_error, std::sqrt(chi2 / (n - 2.0)) * 4.3 / std::sqrt(sxx),
+              1e-9 * *e.Parameter("gamma").std_error);
+  EXPECT_NEAR(e.intervals->quantile, 2.306004135, 1e-8);
+  EXPECT_EQ(e.intervals->distribution, "student_t");
+  o.sigma = 0.0;
+  EXPECT_THROW(FitSemiEmpirical(c, o), InputError);
+}
+
 TEST(FitInductanceGap, RecoversTableIAndItsLocalDescription) {
   // Table I of seed 003: L_e = 19.2 mH, K_x = -5.75 H/m, K_2x = 5000 H/m² at x_e = 1.4 mm,
   // i.e. L_inf = 5.975 mH, k1 = 3.04175e-5 H m, k2 = 0.9 mm; 25 gaps 0.4–3.2 mm, 0.1 % noise.

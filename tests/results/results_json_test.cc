@@ -211,6 +211,52 @@ TEST(ResultsJson, CurveFitKindsFollowTheCommand) {
   }
 }
 
+TEST(ResultsJson, CurveFitIntervalsRoundTrip) {
+  // The intervals block of a curve fit is read back as written; a bound that is not a pair
+  // is an error naming the key.
+  TempDir dir;
+  FitReport r;
+  r.command = "maglev fit semi-empirical --heights h.csv --sigma 4.3";
+  r.inputs = {InputFile(dir)};
+  r.parameters = {{"delta", "V", 41.0, 40.0, 6.0, false, true, ""},
+                  {"gamma", "V/m", 1377.9, 1300.0, 80.0, false, true, ""}};
+  FitIntervals& iv = r.intervals.emplace();
+  iv.noise_model = "absolute";
+  iv.sigma = 4.3;
+  iv.dof = 8.0;
+  iv.distribution = "normal";
+  iv.quantile = 1.959963984540054;
+  iv.chi2 = 9.5;
+  iv.chi2_per_dof = 9.5 / 8.0;
+  iv.chi2_p_value = 0.3;
+  iv.intervals = {{"gamma", 1221.1, 1534.7}};
+  const FitReport b = RoundTrip(dir, "f.json", ToJsonText(r)).fit;
+  ASSERT_TRUE(b.intervals.has_value());
+  EXPECT_EQ(b.intervals->noise_model, "absolute");
+  EXPECT_EQ(b.intervals->sigma, 4.3);
+  EXPECT_EQ(b.intervals->dof, 8.0);
+  EXPECT_EQ(b.intervals->level, 0.95);
+  EXPECT_EQ(b.intervals->distribution, "normal");
+  EXPECT_EQ(b.intervals->quantile, iv.quantile);
+  EXPECT_EQ(b.intervals->chi2, 9.5);
+  EXPECT_EQ(b.intervals->chi2_p_value, 0.3);
+  ASSERT_EQ(b.intervals->intervals.size(), 1u);
+  EXPECT_EQ(b.intervals->intervals[0].name, "gamma");
+  EXPECT_EQ(b.intervals->intervals[0].lower, 1221.1);
+  EXPECT_EQ(b.intervals->intervals[0].upper, 1534.7);
+  r.intervals.reset();
+  EXPECT_FALSE(RoundTrip(dir, "g.json", ToJsonText(r)).fit.intervals.has_value());
+  std::string text = ToJsonText(r);
+  text.insert(text.rfind('}'), ", \"intervals\": {\"bounds\": {\"gamma\": [1.0]}}");
+  try {
+    RoundTrip(dir, "bad.json", text);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("intervals.bounds.gamma: expected [lower, upper]"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ResultsJson, RingEquilibriumRoundTrip) {
   TempDir dir;
   RingEquilibriumResult r;
