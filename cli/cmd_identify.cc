@@ -32,6 +32,8 @@ struct IdentifyCliOptions {
   int threads = 2;
   int max_iterations = 50;
   std::string json, out_model, fitted_traces;
+  std::vector<std::string> validate_on;  // held-out traces for the fitted model
+  std::string validation_json;
 };
 
 std::vector<std::string> SplitList(const std::string& s) {
@@ -73,6 +75,7 @@ std::string CommandLine(const IdentifyCliOptions& o, double rtol) {
   if (o.starts > 1) os << " --starts " << o.starts << " --seed " << o.seed;
   os << " --max-iterations " << o.max_iterations << " --threads " << o.threads
      << TraceCommandLine(o.in, rtol);
+  for (const std::string& t : o.validate_on) os << " --validate-on " << t;
   return os.str();
 }
 
@@ -81,13 +84,16 @@ std::string CommandLine(const IdentifyCliOptions& o, double rtol) {
 void ExpectOutputs(const IdentifyCliOptions& o, const std::vector<std::string>& fitted, OutputSet* outputs) {
   if (!o.json.empty()) outputs->Expect("--json", o.json);
   if (!o.out_model.empty()) outputs->Expect("--out-model", o.out_model);
+  if (!o.validation_json.empty()) outputs->Expect("--validation-json", o.validation_json);
   ExpectPerTraceOutputs(outputs, "--fitted-traces", o.fitted_traces, fitted);
 }
 
 // Writes them all together.
 void WriteOutputs(const IdentifyCliOptions& o, const std::vector<std::string>& fitted, const Rig& rig,
-                  const identify::TraceIdentifyResult& r, OutputSet* outputs) {
+                  const identify::TraceIdentifyResult& r, const std::optional<FitReport>& validation,
+                  OutputSet* outputs) {
   if (!o.json.empty()) outputs->Add(o.json, ToJsonText(r.report));
+  if (validation && !o.validation_json.empty()) outputs->Add(o.validation_json, ToJsonText(*validation));
   if (!o.out_model.empty())
     outputs->Add(o.out_model, rig.FormatModel(r.fitted, {"fitted by " + r.report.command}));
   for (size_t k = 0; k < fitted.size(); ++k) {
@@ -98,30 +104,37 @@ void WriteOutputs(const IdentifyCliOptions& o, const std::vector<std::string>& f
   outputs->Commit();
   if (!o.json.empty()) std::cout << "results written to " << o.json << "\n";
   if (!o.out_model.empty()) std::cout << "fitted model written to " << o.out_model << "\n";
+  if (validation && !o.validation_json.empty()) std::cout << "validation written to " << o.validation_json << "\n";
   for (const std::string& path : fitted) std::cout << "fitted trace written to " << path << "\n";
 }
 
 void RunIdentify(const IdentifyCliOptions& o) {
   std::vector<std::string> inputs = o.in.traces;
   inputs.push_back(o.in.model);
+  inputs.insert(inputs.end(), o.validate_on.begin(), o.validate_on.end());
+  if (!o.validation_json.empty() && o.validate_on.empty())
+    throw InputError("--validation-json: give the held-out traces with --validate-on");
   OutputSet outputs(inputs);
   const std::vector<std::string> fitted = PerTracePaths(o.fitted_traces, o.in.traces, "_fit");
   ExpectOutputs(o, fitted, &outputs);
   std::unique_ptr<Rig> rig = LoadRigWithOptions(o.in);
   const RigDescription& d = rig->Description();
   std::vector<TraceData> traces = ReadTraces(o.in, d);
+  TraceCliOptions held_out = o.in;  // read with the same format options, before the fit
+  held_out.traces = o.validate_on;
+  if (held_out.switch_on.size() != 1) held_out.switch_on.clear();  // per-trace values belong to --trace
+  std::vector<TraceData> validation_traces = o.validate_on.empty() ? std::vector<TraceData>{} : ReadTraces(held_out, d);
 
   identify::TraceIdentifyOptions io = identify::DefaultIdentifyOptions(d);
+  static_cast<identify::TraceModelOptions&>(io) = ModelOptions(o.in, d);
   io.free = SplitList(o.free);
   if (!o.bounds.empty()) io.bounds = ParseBounds(o.bounds);
-  if (!o.in.noise.empty()) io.noise = identify::ParseChannelValues(o.in.noise, "--noise");
   io.loss = o.loss;
   io.loss_scale = o.loss_scale;
   io.starts = o.starts;
   io.seed = o.seed;
   io.threads = o.threads;
   io.max_iterations = o.max_iterations;
-  if (o.in.rtol) io.rtol = *o.in.rtol;
 
   Progress progress("identify");
   identify::TraceIdentifyResult r = identify::IdentifyTraces(*rig, std::move(traces), io, &progress);
@@ -130,7 +143,17 @@ void RunIdentify(const IdentifyCliOptions& o) {
   r.report.inputs.insert(r.report.inputs.end(), o.in.traces.begin(), o.in.traces.end());
   for (size_t k = 0; k < fitted.size(); ++k) r.report.fitted_traces.emplace_back(o.in.traces[k], fitted[k]);
   std::cout << r.report.Summary() << "wall time " << r.report.seconds << " s\n";
-  WriteOutputs(o, fitted, *rig, r, &outputs);
+  std::optional<FitReport> validation;
+  if (!validation_traces.empty()) {
+    identify::TraceModelOptions vo = io;
+    vo.sensors = r.sensors;
+    validation = identify::ValidateTraces(*rig, std::move(validation_traces), vo, r.fitted).report;
+    validation->command = r.report.command + " (the fitted model validated on the --validate-on traces)";
+    validation->inputs = r.report.inputs;
+    validation->inputs.insert(validation->inputs.end(), o.validate_on.begin(), o.validate_on.end());
+    std::cout << "\n== validation of the fitted model on held-out traces ==\n" << validation->Summary();
+  }
+  WriteOutputs(o, fitted, *rig, r, validation, &outputs);
 }
 
 }  // namespace
@@ -153,8 +176,9 @@ void RegisterIdentify(CLI::App& app) {
                   "= not sampled. Repeat for a joint fit.");
   cmd->add_option("--free", o->free,
                   "comma-separated parameters to fit:" + RigParametersHelp() +
-                      "\n  and for any measured channel X its sensor: X.gain (default range 0.5..2) and\n"
-                      "  X.offset (in X's unit; default range +- its largest |value|), e.g. z.offset")
+                      "\n  and for any measured channel X its sensor, y = gain y_model(t - delay) + offset:\n"
+                      "  X.gain (default range 0.5..2), X.offset (in X's unit; default range +- its\n"
+                      "  largest |value|) and X.delay (s; default range +- min(0.1 s, span/10)), e.g. z.delay")
       ->required();
   cmd->add_option("--bounds", o->bounds, "bounds name=lower:upper,... (default start/100 to start*100)");
   cmd->add_option("--loss", o->loss, "robust loss on the weighted residuals")
@@ -172,6 +196,11 @@ void RegisterIdentify(CLI::App& app) {
   cmd->add_option("--fitted-traces", o->fitted_traces,
                   "write <trace>_fit.csv of the fitted model at every row of each trace into this\n"
                   "directory, with columns" + RigOutputColumnsHelp());
+  cmd->add_option("--validate-on", o->validate_on,
+                  "held-out trace CSV (repeat for several): after the fit, the fitted model (with its\n"
+                  "sensors) predicts it with nothing refitted, as `maglev validate` does")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--validation-json", o->validation_json, "write the --validate-on results JSON here");
   cmd->callback([o] { RunIdentify(*o); });
 }
 

@@ -9,7 +9,6 @@
 #include "cli/commands.h"
 #include "cli/trace_options.h"
 #include "common/errors.h"
-#include "identify/measurement_noise.h"
 #include "identify/trace_identification.h"
 #include "io/csv.h"
 #include "io/output_set.h"
@@ -33,9 +32,7 @@ void RunValidate(const ValidateCliOptions& o) {
   ExpectPerTraceOutputs(&outputs, "--predicted", o.predicted, predicted);
   std::unique_ptr<Rig> rig = LoadRigWithOptions(o.in);
   std::vector<TraceData> traces = ReadTraces(o.in, rig->Description());
-  identify::TraceModelOptions vo;
-  if (!o.in.noise.empty()) vo.noise = identify::ParseChannelValues(o.in.noise, "--noise");
-  vo.rtol = o.in.rtol.value_or(rig->Description().rtol);
+  const identify::TraceModelOptions vo = ModelOptions(o.in, rig->Description());
   identify::TraceIdentifyResult r = identify::ValidateTraces(*rig, std::move(traces), vo);
   r.report.command = "maglev validate --model " + o.in.model + TraceCommandLine(o.in, vo.rtol);
   r.report.inputs = inputs;

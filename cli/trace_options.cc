@@ -2,15 +2,34 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
 #include "cli/command_line.h"
 #include "common/errors.h"
+#include "identify/measurement_noise.h"
 #include "io/trace_reader.h"
 #include "rig/registry.h"
 
 namespace maglev::cli {
+namespace {
+
+// A finite number written in full as `text`, else InputError naming `option`.
+double ParseFiniteNumber(const std::string& text, const std::string& option) {
+  size_t used = 0;
+  double v = NAN;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v))
+    throw InputError(option + ": '" + text + "' is neither 'auto' nor a time in s");
+  return v;
+}
+
+}  // namespace
 
 void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model_help,
                      const std::string& trace_help) {
@@ -20,6 +39,10 @@ void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model
   cmd->add_option("--noise", o->noise,
                   "noise sd per channel, e.g. i1=0.05,z=0.001 (A, m); unlisted channels are\n"
                   "estimated from 4th differences of the data and reported");
+  cmd->add_option("--sensors", o->sensors,
+                  "known sensor parameters of measured channels, e.g. z.delay=0.004,z.offset=0.002\n"
+                  "(X.gain, X.offset in X's unit, X.delay in s: y = gain y_model(t - delay) + offset);\n"
+                  "one also in --free starts there");
   std::string rtols;
   for (const RigEntry& e : RegisteredRigs()) {
     std::ostringstream os;
@@ -49,6 +72,12 @@ void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model
                 "interpolate the measured input across gaps in t (missing rows) instead of\n"
                 "refusing the trace; residuals are only where measured");
   cmd->add_flag("--force", o->force, "accept a trace whose time span is implausible for the rig");
+  cmd->add_option("--switch-on", o->switch_on,
+                  "the supply's switch-on time in each trace's t, s, for traces with pre-trigger rows\n"
+                  "(one for all or one per --trace; 'auto': the last quiet row before the input, or\n"
+                  "without one the first measured channel, exceeds max(5 sigma, 2 % of its peak));\n"
+                  "earlier rows are not fitted and t is counted from it")
+      ->delimiter(',');
 }
 
 std::unique_ptr<Rig> LoadRigWithOptions(const TraceCliOptions& o) {
@@ -79,15 +108,33 @@ std::vector<TraceData> ReadTraces(const TraceCliOptions& o, const RigDescription
   if (!o.columns.empty()) format.columns = ParseColumnSources(o.columns);
   format.bridge_gaps = o.bridge_gaps;
   format.force = o.force;
+  if (!o.switch_on.empty() && o.switch_on.size() != 1 && o.switch_on.size() != o.traces.size())
+    throw InputError("--switch-on: give one value for all traces or one per --trace (" +
+                     std::to_string(o.traces.size()) + "), not " + std::to_string(o.switch_on.size()));
   std::vector<TraceData> traces;
-  for (const std::string& path : o.traces) traces.push_back(ReadTrace(path, rig, format));
+  for (size_t k = 0; k < o.traces.size(); ++k) {
+    if (!o.switch_on.empty()) {
+      const std::string& given = o.switch_on[o.switch_on.size() == 1 ? 0 : k];
+      format.switch_on = given == "auto" ? std::nan("") : ParseFiniteNumber(given, "--switch-on");
+    }
+    traces.push_back(ReadTrace(o.traces[k], rig, format));
+  }
   return traces;
+}
+
+identify::TraceModelOptions ModelOptions(const TraceCliOptions& o, const RigDescription& rig) {
+  identify::TraceModelOptions m;
+  if (!o.noise.empty()) m.noise = identify::ParseChannelValues(o.noise, "--noise");
+  if (!o.sensors.empty()) m.sensors = identify::ParseChannelValues(o.sensors, "--sensors");
+  m.rtol = o.rtol.value_or(rig.rtol);
+  return m;
 }
 
 std::string TraceCommandLine(const TraceCliOptions& o, double rtol) {
   std::ostringstream os;
   for (const std::string& t : o.traces) os << " --trace " << t;
   if (!o.noise.empty()) os << " --noise " << o.noise;
+  if (!o.sensors.empty()) os << " --sensors " << o.sensors;
   os << " --rtol " << Exact(rtol);
   for (const auto& [name, values] : o.rig_options) {
     if (values.empty()) continue;
@@ -99,6 +146,7 @@ std::string TraceCommandLine(const TraceCliOptions& o, double rtol) {
   if (!o.columns.empty()) os << " --columns " << o.columns;
   if (o.bridge_gaps) os << " --bridge-gaps";
   if (o.force) os << " --force";
+  for (size_t k = 0; k < o.switch_on.size(); ++k) os << (k ? "," : " --switch-on ") << o.switch_on[k];
   return os.str();
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "identify/trace_identification.h"
 #include "io/output_set.h"
 #include "rig/rig.h"
 
@@ -23,9 +24,11 @@ struct TraceCliOptions {
   std::string model;
   std::vector<std::string> traces;
   std::string noise;           // "i1=0.05,z=0.001"
+  std::string sensors;         // "z.delay=0.004,z.offset=0.002"
   std::optional<double> rtol;  // default: the rig's
   std::map<std::string, std::vector<double>> rig_options;  // by option name; empty: not given
   std::string delimiter = "auto", columns;
+  std::vector<std::string> switch_on;  // "auto" or seconds, one for all traces or one per trace
   bool decimal_comma = false, bridge_gaps = false, force = false;
 };
 
@@ -40,7 +43,10 @@ std::unique_ptr<Rig> LoadRigWithOptions(const TraceCliOptions& o);
 // Every --trace read for `rig` in the given format.
 std::vector<TraceData> ReadTraces(const TraceCliOptions& o, const RigDescription& rig);
 
-// " --trace A ... [--noise ...] --rtol R [rig options] [format options]" as given.
+// The noise, rtol (default: the rig's) and sensors given.
+identify::TraceModelOptions ModelOptions(const TraceCliOptions& o, const RigDescription& rig);
+
+// " --trace A ... [--noise ...] [--sensors ...] --rtol R [rig options] [format options]" as given.
 std::string TraceCommandLine(const TraceCliOptions& o, double rtol);
 
 // One output file per trace in folder `dir` ("" : none): <dir>/<trace stem><suffix>.csv.

@@ -70,6 +70,7 @@ ChannelGoodness AssessChannelFit(const std::vector<double>& residuals,
     double q = 0.0;
     for (int k = 1; k <= g.lags; ++k) {
       const double rk = r[static_cast<size_t>(k)];
+      g.autocorrelation.push_back(rk);
       g.max_autocorrelation = std::max(g.max_autocorrelation, std::fabs(rk));
       g.lags_outside_band += std::fabs(rk) > g.band;
       q += rk * rk / (N - k);

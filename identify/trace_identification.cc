@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -23,46 +24,62 @@
 namespace maglev::identify {
 namespace {
 
-// Output times of a trace — its first row (where the model starts), then every row where some
-// channel is sampled — and, per channel, the index of each of its samples among those times.
+// Output times of a trace for samples requested at `sample_times[c][k]` (channel c's k-th
+// sample, after its delay): the trace's first row (where the model starts), then every
+// distinct requested time in order, each clamped to the trace's span (the model is not run
+// before its start or past the last row; a sample clamped there reads the end value, and its
+// delay derivative is 0), and per channel the index of each sample among those times.
 struct TraceSchedule {
   std::vector<double> times;
-  std::vector<std::vector<size_t>> index;  // index[c][k]
+  std::vector<std::vector<size_t>> index;    // index[c][k]
+  std::vector<std::vector<bool>> clamped;    // clamped[c][k]
   size_t residuals = 0;
 };
 
-TraceSchedule MakeSchedule(const TraceData& trace) {
-  std::set<size_t> rows;
-  for (const MeasuredChannel& ch : trace.channels) rows.insert(ch.rows.begin(), ch.rows.end());
+TraceSchedule MakeSchedule(const std::vector<double>& t, const std::vector<std::vector<double>>& sample_times) {
+  const double first = t.front(), last = t.back();
+  struct Request {
+    double time;
+    size_t c, k;
+  };
+  std::vector<Request> requests;
   TraceSchedule s;
-  std::vector<size_t> position(trace.t.size(), 0);
-  s.times.push_back(trace.t.front());
-  for (size_t r : rows) {
-    if (r != 0) s.times.push_back(trace.t[r]);
-    position[r] = s.times.size() - 1;
+  for (size_t c = 0; c < sample_times.size(); ++c) {
+    s.index.emplace_back(sample_times[c].size());
+    s.clamped.emplace_back(sample_times[c].size());
+    for (size_t k = 0; k < sample_times[c].size(); ++k) {
+      const double tau = sample_times[c][k];
+      s.clamped[c][k] = tau < first || tau > last;
+      requests.push_back({std::clamp(tau, first, last), c, k});
+    }
+    s.residuals += sample_times[c].size();
   }
-  for (const MeasuredChannel& ch : trace.channels) {
-    std::vector<size_t> idx;
-    for (size_t r : ch.rows) idx.push_back(position[r]);
-    s.residuals += idx.size();
-    s.index.push_back(std::move(idx));
+  std::stable_sort(requests.begin(), requests.end(),
+                   [](const Request& a, const Request& b) { return a.time < b.time; });
+  s.times.push_back(first);
+  for (const Request& r : requests) {
+    if (r.time != s.times.back()) s.times.push_back(r.time);
+    s.index[r.c][r.k] = s.times.size() - 1;
   }
   return s;
 }
 
-// A sensor parameter of a measured channel, y_measured = gain · y_model + offset (the same for
-// every trace): the gain fitted as log g, the offset as itself.
+// A sensor parameter of a measured channel, y_measured(t) = gain · y_model(t − delay) + offset
+// (the same for every trace): the gain fitted as log g, the offset and the delay as themselves.
+enum class SensorKind { kGain, kOffset, kDelay };
+
 struct SensorParameter {
-  std::string name;   // "z.offset", "i1.gain"
+  std::string name;   // "z.offset", "i1.gain", "z.delay"
   size_t output = 0;  // the rig output it applies to
-  bool gain = false;  // else the offset
-  std::string unit;   // the channel's (offset) or "1" (gain)
+  SensorKind kind = SensorKind::kOffset;
+  std::string unit;   // the channel's (offset), "1" (gain) or "s" (delay)
 };
 
-// Each output's sensor at one point: its gain and offset and where they sit in θ (-1: fixed).
+// Each output's sensor at one point: its gain, offset and delay and where they sit in θ
+// (-1: fixed).
 struct Sensor {
-  double gain = 1.0, offset = 0.0;
-  int gain_index = -1, offset_index = -1;
+  double gain = 1.0, offset = 0.0, delay = 0.0;
+  int gain_index = -1, offset_index = -1, delay_index = -1;
 };
 
 // The free parameters named by options.free: the rig's, then the sensors', with their boxes
@@ -71,7 +88,11 @@ struct FreeSet {
   std::vector<ParameterSlot> slots;
   std::vector<SensorParameter> sensors;
   std::vector<FitBox> boxes;
+  std::vector<std::pair<SensorParameter, double>> fixed_sensors;  // --sensors not in --free
   size_t size() const { return boxes.size(); }
+  bool HasDelay() const {  // a free delay: the model's sample times move with θ
+    return std::any_of(sensors.begin(), sensors.end(), [](const SensorParameter& s) { return s.kind == SensorKind::kDelay; });
+  }
   // The rig's free parameters at physical values `p` (all of θ's parameters, in order).
   FreeParameters At(const std::vector<double>& p) const {
     return {slots, std::vector<double>(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(slots.size()))};
@@ -81,36 +102,85 @@ struct FreeSet {
     for (size_t j = 0; j < p.size(); ++j) p[j] = boxes[j].FromTheta(theta[j]);
     return p;
   }
-  // Every output's sensor at physical values `p`.
+  // Every output's sensor at physical values `p` (the fixed ones at their values).
   std::vector<Sensor> Sensors(const std::vector<double>& p, size_t num_outputs) const {
-    std::vector<Sensor> out(num_outputs);
+    std::vector<Sensor> out = FixedOnly(num_outputs);
     for (size_t k = 0; k < sensors.size(); ++k) {
       const size_t j = slots.size() + k;
       Sensor& s = out[sensors[k].output];
-      if (sensors[k].gain) {
-        s.gain = p[j];
-        s.gain_index = static_cast<int>(j);
-      } else {
-        s.offset = p[j];
-        s.offset_index = static_cast<int>(j);
+      const int index = static_cast<int>(j);
+      switch (sensors[k].kind) {
+        case SensorKind::kGain: s.gain = p[j], s.gain_index = index; break;
+        case SensorKind::kOffset: s.offset = p[j], s.offset_index = index; break;
+        case SensorKind::kDelay: s.delay = p[j], s.delay_index = index; break;
       }
+    }
+    return out;
+  }
+  std::vector<Sensor> FixedOnly(size_t num_outputs) const {
+    std::vector<Sensor> out(num_outputs);
+    for (const auto& [sp, value] : fixed_sensors) {
+      Sensor& s = out[sp.output];
+      (sp.kind == SensorKind::kGain ? s.gain : sp.kind == SensorKind::kOffset ? s.offset : s.delay) = value;
     }
     return out;
   }
 };
 
-// The measured prediction of sample k (at row `at` of `run`) of channel `ch`, and its
-// derivatives by θ into `row` (P = free.size() values).
-double Predict(const OutputRun& run, size_t at, const MeasuredChannel& ch, const Sensor& sensor,
-               size_t rig_free, double* row) {
+// The model's times of every measured sample of `trace` under `sensors` (t − delay).
+TraceSchedule MeasuredSchedule(const TraceData& trace, const std::vector<Sensor>& sensors) {
+  std::vector<std::vector<double>> times;
+  for (const MeasuredChannel& ch : trace.channels) {
+    std::vector<double>& tc = times.emplace_back();
+    for (size_t r : ch.rows) tc.push_back(trace.t[r] - sensors[ch.output].delay);
+  }
+  return MakeSchedule(trace.t, times);
+}
+
+// The model's times of every output at every row of `trace` (the fitted traces).
+TraceSchedule RowSchedule(const TraceData& trace, const std::vector<Sensor>& sensors) {
+  std::vector<std::vector<double>> times;
+  for (const Sensor& sensor : sensors) {
+    std::vector<double>& tc = times.emplace_back();
+    for (double t : trace.t) tc.push_back(t - sensor.delay);
+  }
+  return MakeSchedule(trace.t, times);
+}
+
+// The measured prediction of a sample of channel `ch` at time index `at` of `run` (`clamped`:
+// its delayed time lies outside the trace), and its derivatives by θ into `row` (P = free.size()
+// values).
+double Predict(const OutputRun& run, size_t at, bool clamped, const MeasuredChannel& ch,
+               const Sensor& sensor, size_t rig_free, double* row) {
   const double y = run.Value(at, ch.output);
   if (row != nullptr) {
     const double* s = run.Sensitivity(at, ch.output);
     for (size_t j = 0; j < rig_free; ++j) row[j] = sensor.gain * s[j];
     if (sensor.gain_index >= 0) row[sensor.gain_index] = sensor.gain * y;  // ∂/∂ log g
     if (sensor.offset_index >= 0) row[sensor.offset_index] = 1.0;
+    if (sensor.delay_index >= 0) row[sensor.delay_index] = clamped ? 0.0 : -sensor.gain * run.Rate(at, ch.output);
   }
   return sensor.gain * y + sensor.offset;
+}
+
+// The model at every row of a trace, each output at its delayed times (RowSchedule).
+struct RowRun {
+  OutputRun run;
+  TraceSchedule at;
+  // Predict for the k-th sample of `ch`.
+  double Measured(const MeasuredChannel& ch, size_t k, const Sensor& sensor, size_t rig_free, double* row) const {
+    const size_t r = ch.rows[k];
+    return Predict(run, at.index[ch.output][r], at.clamped[ch.output][r], ch, sensor, rig_free, row);
+  }
+  double Value(size_t r, size_t output) const { return run.Value(at.index[output][r], output); }
+};
+
+RowRun SimulateRows(const Rig& rig, const TraceData& trace, const FreeParameters& p,
+                    const std::vector<Sensor>& sensors, bool sensitivities) {
+  RowRun r;
+  r.at = RowSchedule(trace, sensors);
+  r.run = rig.Simulate(trace, p, r.at.times, sensitivities);
+  return r;
 }
 
 // One trace's residuals (y_c(t_k) − y_k)/σ_c, robustified, and their Jacobian from the
@@ -122,7 +192,8 @@ class TraceCost final : public ceres::CostFunction {
  public:
   TraceCost(const Rig& rig, const TraceData& trace, const FreeSet& free,
             const RobustResidual& robust)
-      : rig_(rig), trace_(trace), free_(free), robust_(robust), schedule_(MakeSchedule(trace)) {
+      : rig_(rig), trace_(trace), free_(free), robust_(robust),
+        schedule_(MeasuredSchedule(trace, free.FixedOnly(rig.Description().outputs.size()))) {
     set_num_residuals(static_cast<int>(schedule_.residuals));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(free.size()));
   }
@@ -148,13 +219,16 @@ class TraceCost final : public ceres::CostFunction {
     const std::vector<double> values = free_.Physical(theta);
     const FreeParameters p = free_.At(values);
     if (!rig_.CheckValues(p).empty()) return false;  // outside the physical region
+    const std::vector<Sensor> sensors = free_.Sensors(values, rig_.Description().outputs.size());
+    // A free delay moves the model's sample times; otherwise they are those of schedule_.
+    const TraceSchedule moved = free_.HasDelay() ? MeasuredSchedule(trace_, sensors) : TraceSchedule{};
+    const TraceSchedule& schedule = free_.HasDelay() ? moved : schedule_;
     OutputRun run;
     try {
-      run = rig_.Simulate(trace_, p, schedule_.times, true);
+      run = rig_.Simulate(trace_, p, schedule.times, true);
     } catch (const SolverError&) {
       return false;  // Ceres shrinks the step
     }
-    const std::vector<Sensor> sensors = free_.Sensors(values, run.num_outputs);
     cache_.residuals.resize(schedule_.residuals);
     cache_.jacobian.assign(schedule_.residuals * P, 0.0);
     size_t row = 0;
@@ -162,7 +236,8 @@ class TraceCost final : public ceres::CostFunction {
       const MeasuredChannel& ch = trace_.channels[c];
       for (size_t k = 0; k < ch.values.size(); ++k, ++row) {
         double* jac = &cache_.jacobian[row * P];
-        const double y = Predict(run, schedule_.index[c][k], ch, sensors[ch.output], p.slots.size(), jac);
+        const double y = Predict(run, schedule.index[c][k], schedule.clamped[c][k], ch, sensors[ch.output],
+                                 p.slots.size(), jac);
         double slope = 1.0;
         cache_.residuals[row] = robust_.Apply((y - ch.values[k]) / ch.sigma, &slope);
         for (size_t j = 0; j < P; ++j) jac[j] = slope * jac[j] / ch.sigma;
@@ -191,49 +266,85 @@ std::string Join(const std::vector<std::string>& names, const char* separator = 
   return s;
 }
 
-// "z.offset" / "i1.gain": a sensor parameter of a measured channel, with its default box (the
-// gain within [1/2, 2]; the offset within ± the largest |value| of the channel in the traces).
-std::optional<std::pair<SensorParameter, FitBox>> ResolveSensor(const Rig& rig, const std::string& name,
-                                                                const std::vector<TraceData>& traces,
-                                                                const BoundsMap& bounds) {
+// "z.offset" / "i1.gain" / "z.delay": a sensor parameter of a measured channel of `rig`.
+std::optional<SensorParameter> ParseSensor(const Rig& rig, const std::string& name) {
   const size_t dot = name.rfind('.');
   if (dot == std::string::npos) return std::nullopt;
-  const std::string channel = name.substr(0, dot), kind = name.substr(dot + 1);
+  const std::string channel = name.substr(0, dot), suffix = name.substr(dot + 1);
   const std::vector<OutputInfo>& outputs = rig.Description().outputs;
   const auto it = std::find_if(outputs.begin(), outputs.end(),
                                [&](const OutputInfo& o) { return o.measurable && o.name == channel; });
-  if (it == outputs.end() || (kind != "gain" && kind != "offset")) return std::nullopt;
-  SensorParameter sp{name, static_cast<size_t>(it - outputs.begin()), kind == "gain", kind == "gain" ? "1" : it->unit};
-  double largest = 0.0;
-  for (const TraceData& t : traces)
+  if (it == outputs.end() || (suffix != "gain" && suffix != "offset" && suffix != "delay")) return std::nullopt;
+  const SensorKind kind = suffix == "gain" ? SensorKind::kGain : suffix == "offset" ? SensorKind::kOffset : SensorKind::kDelay;
+  return SensorParameter{name, static_cast<size_t>(it - outputs.begin()), kind,
+                         kind == SensorKind::kGain ? "1" : kind == SensorKind::kDelay ? "s" : it->unit};
+}
+
+// "i1.gain, i1.offset, i1.delay, z.gain, ...": the sensor parameters of `rig`, for messages.
+std::string SensorNames(const Rig& rig) {
+  std::string names;
+  for (const OutputInfo& out : rig.Description().outputs)
+    if (out.measurable)
+      names += (names.empty() ? "" : ", ") + out.name + ".gain, " + out.name + ".offset, " + out.name + ".delay";
+  return names;
+}
+
+// The fixed sensor values of options.sensors (InputError naming --sensors for an unknown name
+// or a gain that is not > 0), each checked to be finite.
+std::vector<std::pair<SensorParameter, double>> FixedSensors(const Rig& rig, const std::map<std::string, double>& given) {
+  std::vector<std::pair<SensorParameter, double>> out;
+  for (const auto& [name, value] : given) {
+    const std::optional<SensorParameter> sp = ParseSensor(rig, name);
+    if (!sp) throw InputError("--sensors: '" + name + "' is no sensor parameter of the " + rig.Description().system +
+                              " model (its sensors: " + SensorNames(rig) + ")");
+    if (!std::isfinite(value) || (sp->kind == SensorKind::kGain && !(value > 0.0)))
+      throw InputError("--sensors " + name + ": " + (sp->kind == SensorKind::kGain ? "a gain must be > 0" : "must be finite"));
+    out.emplace_back(*sp, value);
+  }
+  return out;
+}
+
+// The search box of a free sensor parameter, by default: the gain within [1/2, 2]; the offset
+// within ± the largest |value| of the channel in the traces; the delay within ± min(0.1 s, a
+// tenth of the shortest trace). `start`: the --sensors value, else 1 (gain) or 0.
+FitBox SensorBox(const SensorParameter& sp, std::optional<double> given, const std::vector<TraceData>& traces,
+                 const BoundsMap& bounds) {
+  double largest = 0.0, shortest = 1e300;
+  for (const TraceData& t : traces) {
+    shortest = std::min(shortest, t.t.back() - t.t.front());
     for (const MeasuredChannel& ch : t.channels)
       if (ch.output == sp.output)
         for (double v : ch.values) largest = std::max(largest, std::fabs(v));
+  }
   if (largest == 0.0)
-    throw InputError("--free " + name + ": no trace measures " + channel + ", so its sensor cannot be fitted");
-  const ParameterSlot as_slot(-1, name, sp.unit, sp.gain ? FitCoordinate::kLog : FitCoordinate::kLinear,
-                              sp.gain ? std::pair(0.5, 2.0) : std::pair(-largest, largest));
-  const double start = sp.gain ? 1.0 : 0.0;
-  const ParameterBox box = FreeParameterBox(as_slot, start, bounds, "--free " + name);
-  return std::pair(sp, FitBox{start, box.lower, box.upper, as_slot.coordinate});
+    throw InputError("--free " + sp.name + ": no trace measures its channel, so its sensor cannot be fitted");
+  const double reach = std::min(0.1, 0.1 * shortest);
+  const SensorKind kind = sp.kind;
+  const ParameterSlot as_slot(-1, sp.name, sp.unit, kind == SensorKind::kGain ? FitCoordinate::kLog : FitCoordinate::kLinear,
+                              kind == SensorKind::kGain    ? std::pair(0.5, 2.0)
+                              : kind == SensorKind::kDelay ? std::pair(-reach, reach)
+                                                           : std::pair(-largest, largest));
+  const double start = given.value_or(kind == SensorKind::kGain ? 1.0 : 0.0);
+  const ParameterBox box = FreeParameterBox(as_slot, start, bounds, "--free " + sp.name);
+  return FitBox{start, box.lower, box.upper, as_slot.coordinate};
 }
 
 FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o, const std::vector<TraceData>& traces) {
   const std::vector<ParameterSlot> all = rig.Parameters();
   std::vector<std::string> names;
   for (const ParameterSlot& s : all) names.push_back(s.name);
-  std::string sensors;
-  for (const OutputInfo& out : rig.Description().outputs)
-    if (out.measurable) sensors += (sensors.empty() ? "" : ", ") + out.name + ".gain, " + out.name + ".offset";
   if (o.free.empty())
-    throw InputError("--free: name at least one parameter to fit (" + Join(names) + "; sensors: " + sensors + ")");
+    throw InputError("--free: name at least one parameter to fit (" + Join(names) + "; sensors: " + SensorNames(rig) + ")");
   FreeSet out;
   std::vector<std::pair<SensorParameter, FitBox>> sensor_parameters;
   std::set<std::string> seen;
   for (const std::string& name : o.free) {
     if (!seen.insert(name).second) throw InputError("--free: '" + name + "' is given twice");
-    if (auto sensor = ResolveSensor(rig, name, traces, o.bounds)) {
-      sensor_parameters.push_back(*sensor);
+    if (const std::optional<SensorParameter> sensor = ParseSensor(rig, name)) {
+      const auto given = o.sensors.find(name);
+      sensor_parameters.emplace_back(*sensor, SensorBox(*sensor, given == o.sensors.end() ? std::nullopt
+                                                                                          : std::optional(given->second),
+                                                        traces, o.bounds));
       continue;
     }
     const auto it = std::find_if(all.begin(), all.end(), [&](const ParameterSlot& s) { return s.name == name; });
@@ -242,7 +353,7 @@ FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o, const std::ve
       throw InputError("--free: unknown parameter '" + name + "' for this " +
                        rig.Description().system + " model" +
                        (variant.empty() ? "" : " (" + variant + ")") + "; known: " + Join(names) +
-                       "; sensors: " + sensors);
+                       "; sensors: " + SensorNames(rig));
     }
     const double start = rig.Value(it->slot);
     const ParameterBox box = FreeParameterBox(*it, start, o.bounds, rig.ModelFile());
@@ -253,6 +364,8 @@ FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o, const std::ve
     out.sensors.push_back(sensor);
     out.boxes.push_back(box);
   }
+  for (const auto& fixed : FixedSensors(rig, o.sensors))
+    if (!seen.count(fixed.first.name)) out.fixed_sensors.push_back(fixed);
   RequireBoundsOnFreeParameters(o.bounds, seen);
   return out;
 }
@@ -388,7 +501,8 @@ void FlagMisfit(bool fitted, FitReport* report) {
   }
 }
 
-FittedTrace ToFittedTrace(const Rig& rig, const TraceData& trace, const OutputRun& run) {
+// The model's trace at every row of `trace` as each output's sensor would read it.
+FittedTrace ToFittedTrace(const Rig& rig, const TraceData& trace, const RowRun& run, const std::vector<Sensor>& sensors) {
   FittedTrace f;
   f.file = trace.file;
   f.names.push_back("t");
@@ -397,7 +511,7 @@ FittedTrace ToFittedTrace(const Rig& rig, const TraceData& trace, const OutputRu
   for (size_t c = 0; c < outputs.size(); ++c) {
     f.names.push_back(outputs[c].name);
     std::vector<double>& column = f.columns.emplace_back(trace.t.size());
-    for (size_t r = 0; r < trace.t.size(); ++r) column[r] = run.Value(r, c);
+    for (size_t r = 0; r < trace.t.size(); ++r) column[r] = sensors[c].gain * run.Value(r, c) + sensors[c].offset;
   }
   return f;
 }
@@ -423,7 +537,8 @@ TraceIdentifyOptions DefaultIdentifyOptions(const RigDescription& rig) {
 }
 
 FittedTrace SimulateTrace(const Rig& rig, const TraceData& trace, const FreeParameters& p) {
-  return ToFittedTrace(rig, trace, rig.Simulate(trace, p, trace.t, false));
+  const std::vector<Sensor> none(rig.Description().outputs.size());
+  return ToFittedTrace(rig, trace, SimulateRows(rig, trace, p, none, false), none);
 }
 
 TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
@@ -470,6 +585,8 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   report.starts = search.starts;
   const std::vector<double>& fitted = report.starts[search.best].final;
   result.fitted = free.At(fitted);
+  for (const auto& [sp, value] : free.fixed_sensors) result.sensors[sp.name] = value;
+  for (size_t k = 0; k < free.sensors.size(); ++k) result.sensors[free.sensors[k].name] = fitted[free.slots.size() + k];
   for (size_t j = 0; j < P; ++j) {
     const bool rig_parameter = j < free.slots.size();
     const std::string& name = rig_parameter ? free.slots[j].name : free.sensors[j - free.slots.size()].name;
@@ -482,37 +599,39 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
     const double v = rig.Value(s.slot);
     report.parameters.push_back({s.name, s.unit, v, v, std::nullopt, true, true, ""});
   }
+  for (const auto& [sp, value] : free.fixed_sensors)
+    report.parameters.push_back({sp.name, sp.unit, value, value, std::nullopt, true, true, ""});
 
-  // The fitted model at every row of every trace, with sensitivities for the unmeasured
-  // channels' identifiability check; per-channel statistics.
+  // The fitted model at every row of every trace (each output at its delayed times), with
+  // sensitivities for the unmeasured channels' identifiability check; per-channel statistics.
   MissingChannelCheck check(P, Unmeasured(rig, traces));
-  std::vector<OutputRun> finals(traces.size());
+  const std::vector<Sensor> sensors = free.Sensors(fitted, rig.Description().outputs.size());
+  std::vector<RowRun> finals(traces.size());
   {
     std::atomic<size_t> next_trace{0};
     auto simulate = [&] {
       for (size_t k = next_trace++; k < traces.size(); k = next_trace++)
-        finals[k] = rig.Simulate(traces[k], result.fitted, traces[k].t, check.Needed());
+        finals[k] = SimulateRows(rig, traces[k], result.fitted, sensors, check.Needed() || free.HasDelay());
     };
     std::vector<std::thread> helpers;
     for (int w = 1; w < threads; ++w) helpers.emplace_back(simulate);
     simulate();
     for (std::thread& th : helpers) th.join();
   }
-  const std::vector<Sensor> sensors = free.Sensors(fitted, rig.Description().outputs.size());
   std::vector<double> row(P, 0.0);
   for (size_t tk = 0; tk < traces.size(); ++tk) {
     const TraceData& trace = traces[tk];
-    OutputRun& run = finals[tk];
+    const RowRun& run = finals[tk];
     for (const MeasuredChannel& ch : trace.channels) {
       const Sensor& sensor = sensors[ch.output];
-      auto predicted = [&](size_t k) { return Predict(run, ch.rows[k], ch, sensor, 0, nullptr); };
+      auto predicted = [&](size_t k) { return run.Measured(ch, k, sensor, 0, nullptr); };
       report.channels.push_back(ChannelFitStatistics(trace.file, ch, predicted));
       report.channels.back().goodness =
           Goodness(trace, ch, predicted,
                    static_cast<double>(P) * static_cast<double>(ch.values.size()) / static_cast<double>(residuals));
       check.AddMeasured(ch.values.size(), ch.sigma, [&](size_t k) {
         std::fill(row.begin(), row.end(), 0.0);
-        Predict(run, ch.rows[k], ch, sensor, free.slots.size(), row.data());
+        run.Measured(ch, k, sensor, free.slots.size(), row.data());
         return row.data();
       });
     }
@@ -520,19 +639,15 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
       const size_t output = check.missing()[c].output;
       check.AddMissing(c, trace.t.size(), [&](size_t r) { return run.Value(r, output); }, [&](size_t r) {
         std::fill(row.begin(), row.end(), 0.0);  // no sensor parameter moves an unmeasured output
-        std::copy_n(run.Sensitivity(r, output), free.slots.size(), row.begin());
+        std::copy_n(run.run.Sensitivity(run.at.index[output][r], output), free.slots.size(), row.begin());
         return row.data();
       });
     }
-    // The fitted trace shows what each measured channel's sensor would read.
-    for (size_t r = 0; r < trace.t.size(); ++r)
-      for (size_t c = 0; c < run.num_outputs; ++c)
-        run.values[run.num_outputs * r + c] = sensors[c].gain * run.Value(r, c) + sensors[c].offset;
-    result.fitted_traces.push_back(ToFittedTrace(rig, trace, run));
+    result.fitted_traces.push_back(ToFittedTrace(rig, trace, run, sensors));
   }
-  if (!free.sensors.empty())
-    report.notes.push_back("the fitted traces and channel statistics include the fitted sensor gains and "
-                           "offsets; --out-model writes the rig's parameters only");
+  if (!free.sensors.empty() || !free.fixed_sensors.empty())
+    report.notes.push_back("the fitted traces and channel statistics include the fitted sensor gains, "
+                           "offsets and delays; --out-model writes the rig's parameters only");
 
   // Which unmeasured channel would resolve the null directions (a simulated check).
   const UncertaintyOptions uopt;
@@ -551,8 +666,8 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   return result;
 }
 
-TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces,
-                                   const TraceModelOptions& options) {
+TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces, const TraceModelOptions& options,
+                                   const FreeParameters& p) {
   const auto t_begin = std::chrono::steady_clock::now();
   if (traces.empty()) throw InputError("give at least one --trace");
   if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
@@ -560,27 +675,33 @@ TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces,
   FitReport& report = result.report;
   for (const TraceData& trace : traces)
     report.notes.insert(report.notes.end(), trace.notes.begin(), trace.notes.end());
+  FreeSet fixed;
+  fixed.fixed_sensors = FixedSensors(rig, options.sensors);
+  const std::vector<Sensor> sensors = fixed.FixedOnly(rig.Description().outputs.size());
   AssignNoise(rig, traces, options.noise, &report.notes);
   rig.Prepare(traces, options.rtol, &report.notes);
   for (const ParameterSlot& s : rig.Parameters()) {
-    const double v = rig.Value(s.slot);
+    const auto given = std::find_if(p.slots.begin(), p.slots.end(), [&](const ParameterSlot& f) { return f.slot == s.slot; });
+    const double v = given == p.slots.end() ? rig.Value(s.slot) : p.values[static_cast<size_t>(given - p.slots.begin())];
     report.parameters.push_back({s.name, s.unit, v, v, std::nullopt, true, true, ""});
   }
+  for (const auto& [sp, value] : fixed.fixed_sensors)
+    report.parameters.push_back({sp.name, sp.unit, value, value, std::nullopt, true, true, ""});
   for (const TraceData& trace : traces) {
-    OutputRun run;
+    RowRun run;
     try {
-      run = rig.Simulate(trace, {}, trace.t, false);
+      run = SimulateRows(rig, trace, p, sensors, false);
     } catch (const SolverError& e) {
       throw SolverError("the model (" + rig.ModelFile() + ") cannot be simulated for " + trace.file +
                         ": " + e.what());
     }
     for (const MeasuredChannel& ch : trace.channels) {
-      auto predicted = [&](size_t k) { return run.Value(ch.rows[k], ch.output); };
+      auto predicted = [&](size_t k) { return run.Measured(ch, k, sensors[ch.output], 0, nullptr); };
       report.channels.push_back(ChannelFitStatistics(trace.file, ch, predicted));
       report.channels.back().goodness = Goodness(trace, ch, predicted, 0.0);
       report.residuals += ch.values.size();
     }
-    result.fitted_traces.push_back(ToFittedTrace(rig, trace, run));
+    result.fitted_traces.push_back(ToFittedTrace(rig, trace, run, sensors));
   }
   FlagMisfit(false, &report);
   report.converged = true;

@@ -29,6 +29,9 @@ struct TraceModelOptions {
   std::map<std::string, double> noise;
   // CVODES relative tolerance of states and sensitivities (each rig sets its absolute ones).
   double rtol = 1e-6;
+  // Sensor parameters at known values ("z.delay" → 0.004 s, "i1.gain" → 1.02; the sensor model
+  // of docs/identification.md); one also in --free starts there.
+  std::map<std::string, double> sensors;
   std::string Validate() const;  // reason, or "" if usable
 };
 
@@ -51,6 +54,7 @@ struct FittedTrace {
 struct TraceIdentifyResult {
   FitReport report;       // converged == true (else IdentifyTraces throws); report.starts
   FreeParameters fitted;  // the free parameters at the optimum (Rig::FormatModel writes them)
+  std::map<std::string, double> sensors;  // every sensor parameter not at its default, fitted or fixed
   std::vector<FittedTrace> fitted_traces;
 };
 
@@ -63,12 +67,13 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
                                    const TraceIdentifyOptions& options,
                                    Progress* progress = nullptr);
 
-// The model as it stands (nothing fitted: a fitted model file) against traces it was not
+// The model as it stands, with `p` in place of its values where given and options.sensors
+// (nothing fitted: a fitted model file, or identify --validate-on), against traces it was not
 // fitted to (`maglev validate`): per channel its statistics, NRMSE fit % and goodness of fit,
 // a `misfit` warning where a test rejects, and the predicted traces. InputError as for
 // IdentifyTraces; SolverError naming the trace if the model cannot be simulated.
-TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces,
-                                   const TraceModelOptions& options);
+TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces, const TraceModelOptions& options,
+                                   const FreeParameters& p = {});
 
 // The rig's outputs at every row of `trace` with `p` (a trace prepared by Rig::Prepare).
 FittedTrace SimulateTrace(const Rig& rig, const TraceData& trace, const FreeParameters& p);

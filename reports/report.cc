@@ -33,7 +33,7 @@ ReportOutcome WriteReport(const ReportOptions& o) {
 
   Progress progress("report", o.progress);
   ReportContext ctx(std::move(results), std::move(rigs), o.title, &progress);
-  ctx.SetSteps(8 + static_cast<int>(ctx.rigs.rings.size()));
+  ctx.SetSteps(9 + static_cast<int>(ctx.rigs.rings.size()));
   ReportOutcome outcome;
   if (baseline) {
     std::vector<Quantity> current;
@@ -56,6 +56,8 @@ ReportOutcome WriteReport(const ReportOptions& o) {
   WriteParametersSection(ctx);
   ctx.Step("traces");
   WriteTracesSection(ctx);
+  ctx.Step("goodness of fit");
+  WriteGoodnessSection(ctx);
   ctx.Step("M(z)");
   WriteMzSection(ctx);
   ctx.Step("heights");

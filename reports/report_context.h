@@ -49,6 +49,7 @@ class ReportContext {
 void WriteRigSection(ReportContext& ctx);           // id "rig": rigs, results and data files
 void WriteParametersSection(ReportContext& ctx);    // id "parameters"
 void WriteTracesSection(ReportContext& ctx);        // id "traces": measured vs fitted, residuals
+void WriteGoodnessSection(ReportContext& ctx);      // id "goodness": per-channel tests, autocorrelation
 void WriteMzSection(ReportContext& ctx);            // id "mz"
 void WriteHeightsSection(ReportContext& ctx);       // id "heights": height vs V_rms
 void WritePolesSection(ReportContext& ctx);         // id "poles"

@@ -9,6 +9,7 @@
 #include "io/csv.h"
 #include "io/units.h"
 #include "rig/registry.h"
+#include "signal/noise_estimate.h"
 
 namespace maglev {
 namespace {
@@ -182,6 +183,31 @@ std::map<std::string, ColumnSource> ParseColumnSources(const std::string& spec) 
   return out;
 }
 
+namespace {
+
+// The rig's input column `ic` of `table` as a spline, after checking its unit and that every
+// sample of `trace`'s channels lies within its span.
+std::shared_ptr<Waveform> ReadInputOf(const CsvTable& table, size_t tc, size_t ic, const RigDescription& rig,
+                                      const TraceData& trace) {
+  const std::string& path = trace.file;
+  RequireUnit(table, ic, rig.input_unit, "the input " + rig.input);
+  std::shared_ptr<Waveform> w = InputSamples(table, tc, ic);
+  w->FitCubicSpline();
+  const double t0 = w->t.front(), t1 = w->t.back();
+  for (const MeasuredChannel& ch : trace.channels)
+    for (size_t r : ch.rows)
+      if (trace.t[r] < t0 || trace.t[r] > t1) {
+        std::ostringstream os;
+        os << path << ":" << table.lines[r] << ": '" << ch.name << "' sampled at t = " << trace.t[r]
+           << " s, outside the span of the measured input " << rig.input << " [" << t0 << ", "
+           << t1 << "] s";
+        throw InputError(os.str());
+      }
+  return w;
+}
+
+}  // namespace
+
 TraceData ReadTrace(const std::string& path, const RigDescription& rig, const TraceFormat& format) {
   CsvTable table = ReadCsv(path, format.dialect);
   ApplyColumnSources(table, rig, format.columns);
@@ -216,27 +242,73 @@ TraceData ReadTrace(const std::string& path, const RigDescription& rig, const Tr
                      table.ColumnList() + ")");
   const auto ic = table.Find(rig.input);
   CheckTimeBase(table, tc, rig, ic.has_value(), format, &out.notes);
-  if (!ic) {
-    if (rig.input_required)
-      throw InputError(path + ": no column '" + rig.input + "': the " + rig.system +
-                       " identification is driven by its measured input " + rig.input);
-    return out;
+  if (!ic && rig.input_required)
+    throw InputError(path + ": no column '" + rig.input + "': the " + rig.system +
+                     " identification is driven by its measured input " + rig.input);
+  if (ic) out.input = ReadInputOf(table, tc, *ic, rig, out);
+  if (format.switch_on) {
+    std::string from = "given";
+    const double t_on = std::isnan(*format.switch_on) ? SwitchOnTime(out, &from) : *format.switch_on;
+    StartAtSwitchOn(out, t_on);
+    std::ostringstream os;
+    os << path << ": switch-on at t = " << t_on << " s (" << (from == "given" ? "given" : "detected from " + from)
+       << "): t is counted from it, earlier rows are not fitted";
+    out.notes.push_back(os.str());
   }
-  RequireUnit(table, *ic, rig.input_unit, "the input " + rig.input);
-  std::shared_ptr<Waveform> w = InputSamples(table, tc, *ic);
-  w->FitCubicSpline();
-  const double t0 = w->t.front(), t1 = w->t.back();
-  for (const MeasuredChannel& ch : out.channels)
-    for (size_t r : ch.rows)
-      if (out.t[r] < t0 || out.t[r] > t1) {
-        std::ostringstream os;
-        os << path << ":" << table.lines[r] << ": '" << ch.name << "' sampled at t = " << out.t[r]
-           << " s, outside the span of the measured input " << rig.input << " [" << t0 << ", "
-           << t1 << "] s";
-        throw InputError(os.str());
-      }
-  out.input = w;
   return out;
+}
+
+double SwitchOnTime(const TraceData& trace, std::string* from) {
+  std::vector<double> t, y;
+  if (trace.input) {
+    t = trace.input->t, y = trace.input->v;
+    *from = "the input";
+  } else {
+    const MeasuredChannel& ch = trace.channels.front();
+    for (size_t r : ch.rows) t.push_back(trace.t[r]);
+    y = ch.values;
+    *from = ch.name;
+  }
+  double largest = 0.0;
+  for (double v : y) largest = std::max(largest, std::fabs(v));
+  const double threshold = std::max(5.0 * EstimateNoise(y), 0.02 * largest);
+  size_t k = 0;
+  while (k < y.size() && std::fabs(y[k]) <= threshold) ++k;
+  return k == 0 || k == y.size() ? trace.t.front() : t[k - 1];
+}
+
+void StartAtSwitchOn(TraceData& trace, double t_on) {
+  if (!(t_on >= trace.t.front() && t_on < trace.t.back())) {
+    std::ostringstream os;
+    os << trace.file << ": the switch-on time " << t_on << " s lies outside the trace's t = ["
+       << trace.t.front() << ", " << trace.t.back() << "] s";
+    throw InputError(os.str());
+  }
+  const size_t first = static_cast<size_t>(std::lower_bound(trace.t.begin(), trace.t.end(), t_on) - trace.t.begin());
+  const size_t added = trace.t[first] > t_on ? 1 : 0;  // a row at the switch-on itself
+  std::vector<double> t(added, 0.0);
+  for (size_t r = first; r < trace.t.size(); ++r) t.push_back(trace.t[r] - t_on);
+  trace.t = std::move(t);
+  for (MeasuredChannel& ch : trace.channels) {
+    std::vector<size_t> rows;
+    std::vector<double> values;
+    for (size_t k = 0; k < ch.rows.size(); ++k)
+      if (ch.rows[k] >= first) rows.push_back(ch.rows[k] - first + added), values.push_back(ch.values[k]);
+    if (rows.size() < kMinChannelSamples)
+      throw InputError(trace.file + ": after the switch-on, '" + ch.name + "' has " + std::to_string(rows.size()) +
+                       " samples, fewer than " + std::to_string(kMinChannelSamples));
+    ch.rows = std::move(rows);
+    ch.values = std::move(values);
+  }
+  if (!trace.input) return;
+  const std::vector<double>& ti = trace.input->t;
+  size_t from = static_cast<size_t>(std::upper_bound(ti.begin(), ti.end(), t_on) - ti.begin());
+  if (from > 0) --from;  // the last input sample at or before the switch-on
+  auto w = std::make_shared<Waveform>();
+  w->source = trace.input->source;
+  for (size_t k = from; k < ti.size(); ++k) w->t.push_back(ti[k] - t_on), w->v.push_back(trace.input->v[k]);
+  w->FitCubicSpline();
+  trace.input = w;
 }
 
 }  // namespace maglev

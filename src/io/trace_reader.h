@@ -6,6 +6,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "io/csv.h"
@@ -30,7 +31,24 @@ struct TraceFormat {
   // unknown across it; true: the input is interpolated across, residuals only where measured.
   bool bridge_gaps = false;
   bool force = false;  // accept a time span implausible for the rig
+  // The supply's switch-on time in the file's t [s] for a trace with pre-trigger rows; NaN:
+  // detected (SwitchOnTime). Rows before it are dropped and t is counted from it.
+  std::optional<double> switch_on;
 };
+
+// The switch-on time of `trace` (its times as read): the last quiet row before the first
+// sample of the input (or, without one, of the first measured channel) whose magnitude exceeds
+// max(5 σ, 2 % of its largest), σ its 4th-difference noise estimate. A supply switched on at a
+// non-zero phase is found to one sample; a signal that rises from 0 (a current) is found late
+// by the time it takes to cross the threshold. The trace's first row if nothing is quiet
+// before the first such sample. `from` gets the column used.
+double SwitchOnTime(const TraceData& trace, std::string* from);
+
+// Drops the rows of `trace` before `t_on` [s] (pre-trigger samples: the model starts at rest at
+// switch-on) and counts t from t_on, with a row at t = 0 where none is, and the input cut to
+// the samples from the last one at or before t_on. InputError naming the file if t_on is
+// outside the trace or leaves a channel with fewer than kMinChannelSamples samples.
+void StartAtSwitchOn(TraceData& trace, double t_on);
 
 // "t=Time:ms,i1=I_coil,z=height:mm" → {t: (Time, ms), i1: (I_coil, ""), z: (height, mm)}.
 // InputError naming --columns for a malformed or repeated entry or an unknown unit.

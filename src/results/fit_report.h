@@ -36,6 +36,7 @@ struct ChannelGoodness {
   int lags = 0;                           // autocorrelation lags 1..lags tested
   double band = 0.0;                      // 99 % band of one lag's autocorrelation, ±2.576/√N
   double max_autocorrelation = 0.0;       // max |r_k| over the lags
+  std::vector<double> autocorrelation;    // r_k, k = 1..lags (the report draws them)
   int lags_outside_band = 0;
   double whiteness_p = 1.0;               // Ljung–Box portmanteau test over the lags
   std::optional<double> input_max_correlation;  // max |r_εu(k)|, k = 0..lags

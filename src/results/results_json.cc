@@ -347,6 +347,7 @@ FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, Fit
           q.lags = g.Has("lags") ? static_cast<int>(g.At("lags").Int()) : 0;
           q.band = g.NumOr("band", NAN);
           q.max_autocorrelation = g.NumOr("max_autocorrelation", NAN);
+          if (g.Has("autocorrelation")) q.autocorrelation = g.At("autocorrelation").Numbers();
           q.lags_outside_band = g.Has("lags_outside_band") ? static_cast<int>(g.At("lags_outside_band").Int()) : 0;
           q.whiteness_p = g.NumOr("whiteness_p", NAN);
           if (g.Has("input_max_correlation")) q.input_max_correlation = g.At("input_max_correlation").OptNum();
@@ -563,6 +564,7 @@ std::string ToJsonText(const FitReport& r) {
                                      {"lags", g.lags},
                                      {"band", g.band},
                                      {"max_autocorrelation", g.max_autocorrelation},
+                                     {"autocorrelation", g.autocorrelation},
                                      {"lags_outside_band", g.lags_outside_band},
                                      {"whiteness_p", g.whiteness_p},
                                      {"input_max_correlation", NumberOrNull(g.input_max_correlation)},

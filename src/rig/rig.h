@@ -72,13 +72,17 @@ struct RigDescription {
   double function_tolerance = 1e-6, parameter_tolerance = 1e-8, gradient_tolerance = 1e-10;
 };
 
-// Simulated outputs at the requested times, and ∂output/∂θ_j of the free parameters in
-// their fit coordinates.
+// Simulated outputs at the requested times, ∂output/∂θ_j of the free parameters in their fit
+// coordinates, and the outputs' time derivatives (for a channel delay, y(t − d): ∂/∂d = −ẏ).
 struct OutputRun {
   size_t num_outputs = 0, num_free = 0;
   std::vector<double> values;         // output c at time k: values[num_outputs k + c]
   std::vector<double> sensitivities;  // ∂ of that by θ_j: [(num_outputs k + c) num_free + j]
+  // dy_c/dt at time k, laid out as values, whenever sensitivities were asked for (even with no
+  // free parameter); exact for the measurable outputs, 0 for the others.
+  std::vector<double> rates;
   double Value(size_t k, size_t c) const { return values[num_outputs * k + c]; }
+  double Rate(size_t k, size_t c) const { return rates[num_outputs * k + c]; }
   const double* Sensitivity(size_t k, size_t c) const {
     return &sensitivities[(num_outputs * k + c) * num_free];
   }
@@ -108,7 +112,7 @@ class Rig {
   // "" if the model with `p` is physical (the fit rejects a step otherwise), else why.
   virtual std::string CheckValues(const FreeParameters& p) const = 0;
   // The trace's experiment with `p`: every output at `times` (non-decreasing, from the trace's
-  // first row), with the sensitivities if asked. SolverError if the integration fails.
+  // first row), with the sensitivities and rates if asked. SolverError if the integration fails.
   virtual OutputRun Simulate(const TraceData& trace, const FreeParameters& p,
                              const std::vector<double>& times, bool sensitivities) const = 0;
   // The model file with `p` (--out-model); `header` lines become comments.

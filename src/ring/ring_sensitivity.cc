@@ -147,12 +147,19 @@ RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
   run.num_free = with_sens ? P : 0;
   run.values.reserve(times.size() * kNumRingOutputs);
   if (with_sens) run.sensitivities.reserve(times.size() * kNumRingOutputs * P);
+  if (options.sensitivities) run.rates.reserve(times.size() * kNumRingOutputs);
   std::vector<int> fired;
   for (double tk : times) {
     while (tk > t && !integrator.AdvanceTo(tk, &t, X.data(), nullptr, &fired))
       handle_event(fired, t);
     run.values.push_back(supply.Voltage(tk));
     run.values.insert(run.values.end(), X.begin(), X.begin() + kRingStates);
+    if (options.sensitivities) {  // the states' rates f(x); v is not measurable: 0
+      double f[kRingStates];
+      RingRhs<double>(mz, p, omega, contact, supply.Voltage(tk), X.data(), f);
+      run.rates.push_back(0.0);
+      run.rates.insert(run.rates.end(), f, f + kRingStates);
+    }
     if (!with_sens) continue;
     run.sensitivities.insert(run.sensitivities.end(), P, 0.0);  // v does not depend on θ
     for (size_t i = 0; i < kRingStates; ++i)

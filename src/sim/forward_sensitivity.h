@@ -31,14 +31,17 @@ struct SensitivityRequest {
   std::vector<double> parameters;  // every slot's value, the free ones at the fit's point
   std::vector<int> free_slots;     // slots of the free parameters
   std::vector<double> free_scale;  // dp/dθ of each (ParameterScale)
-  std::function<double(double t)> input;  // the measured input u(t)
+  std::function<double(double t)> input;       // the measured input u(t)
+  std::function<double(double t)> input_rate;  // du/dt, for the outputs' rates (null: 0)
   // Integration options; ode.atol has one value per state, and each sensitivity S_ij gets the
   // tolerance of its state x_i (it carries x_i's unit).
   OdeOptions ode;
   bool sensitivities = true;
 };
 
-// Outputs (and their sensitivities) at `times`, non-decreasing, starting at times.front().
+// Outputs (and, if request.sensitivities, their sensitivities and rates
+// ẏ = (∂y/∂x) f + (∂y/∂u) u̇, one directional Jet derivative) at `times`, non-decreasing,
+// starting at times.front().
 // kMaxFree: the Jet width, at least free_slots.size(). Throws SolverError from CVODES or
 // from the system's Outputs.
 template <int kMaxFree, typename System>
@@ -57,6 +60,8 @@ OutputRun IntegrateWithSensitivities(const System& system, const SensitivityRequ
   for (size_t j = 0; j < P; ++j)
     pj[static_cast<size_t>(request.free_slots[j])].v[static_cast<int>(j)] = request.free_scale[j];
   const auto at_jet = system.At(pj);
+  // Constant parameters in the same Jet type: v[0] then carries a time derivative.
+  const auto at_rate = system.At(std::vector<Jet>(request.parameters.begin(), request.parameters.end()));
 
   OdeIntegrator::Problem problem;
   problem.num_states = n;
@@ -91,10 +96,20 @@ OutputRun IntegrateWithSensitivities(const System& system, const SensitivityRequ
   run.num_free = with_sens ? P : 0;
   run.values.reserve(times.size() * Y);
   if (with_sens) run.sensitivities.reserve(times.size() * Y * P);
+  if (request.sensitivities) run.rates.reserve(times.size() * Y);
   double t = t0;
   for (double tk : times) {
     if (tk > t) integrator.AdvanceTo(tk, &t, X.data());
     const double u = request.input(t);
+    if (request.sensitivities) {
+      double f[S];
+      at.Rhs(t, u, X.data(), f);
+      Jet xr[S], yr[Y], ur(u);
+      for (size_t i = 0; i < S; ++i) xr[i] = Jet(X[i]), xr[i].v[0] = f[i];
+      ur.v[0] = request.input_rate ? request.input_rate(t) : 0.0;
+      at_rate.Outputs(t, ur, xr, yr);
+      for (size_t c = 0; c < Y; ++c) run.rates.push_back(yr[c].v[0]);
+    }
     if (!with_sens) {
       double y[Y];
       at.Outputs(t, u, X.data(), y);

@@ -17,6 +17,18 @@ double Waveform::Evaluate(double time) const {
          ((a * a * a - a) * curvature[i - 1] + (s * s * s - s) * curvature[i]) * h * h / 6.0;
 }
 
+double Waveform::Slope(double time) const {
+  if (t.size() < 2 || time < t.front() || time > t.back()) return 0.0;
+  auto it = std::upper_bound(t.begin(), t.end(), time);
+  const size_t i = it == t.end() ? t.size() - 1 : static_cast<size_t>(it - t.begin());
+  const double h = t[i] - t[i - 1];
+  const double s = (time - t[i - 1]) / h;
+  const double secant = (v[i] - v[i - 1]) / h;
+  if (curvature.empty()) return secant;
+  const double a = 1.0 - s;  // d/dt of Evaluate's cubic terms: (∓3a² ± 1, 3s² − 1) h / 6
+  return secant + ((1.0 - 3.0 * a * a) * curvature[i - 1] + (3.0 * s * s - 1.0) * curvature[i]) * h / 6.0;
+}
+
 void Waveform::FitCubicSpline() {
   // Natural spline: tridiagonal system for the second derivatives (Thomas algorithm).
   const size_t n = t.size();

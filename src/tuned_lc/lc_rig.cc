@@ -134,12 +134,14 @@ std::string TunedLcRig::CheckValues(const FreeParameters& p) const {
 OutputRun TunedLcRig::Simulate(const TraceData& trace, const FreeParameters& p,
                                const std::vector<double>& times, bool sensitivities) const {
   const Waveform& e = *trace.input;
-  return SimulateDriven([&e](double t) { return e.Evaluate(t); }, p, times, sensitivities);
+  return SimulateDriven([&e](double t) { return e.Evaluate(t); }, p, times, sensitivities,
+                        [&e](double t) { return e.Slope(t); });
 }
 
 OutputRun TunedLcRig::SimulateDriven(const std::function<double(double)>& supply,
                                      const FreeParameters& p, const std::vector<double>& times,
-                                     bool sensitivities) const {
+                                     bool sensitivities,
+                                     const std::function<double(double)>& supply_rate) const {
   const TunedLcParameters params = WithFree(model_.nominal, p);
   SensitivityRequest request;
   for (int s = 0; s < kNumLcSlots; ++s) request.parameters.push_back(TunedLcSlotValue(params, s));
@@ -148,6 +150,7 @@ OutputRun TunedLcRig::SimulateDriven(const std::function<double(double)>& supply
     request.free_scale.push_back(ParameterScale(p.slots[j].coordinate, p.values[j]));
   }
   request.input = supply;
+  request.input_rate = supply_rate;
   request.sensitivities = sensitivities;
   // Adams; each state's (and its sensitivities') atol is rtol times its scale on the orbit:
   // charge (|A_e| + |B_e|)/w, flux L_e (|A_e| + |B_e|), gap x_e, velocity x_e · 1/s.

@@ -132,6 +132,49 @@ TEST(TraceReader, TheBundledDialectExamplesReadAsTheirCanonicalFile) {
   }
 }
 
+TEST(TraceReader, PreTriggerRowsAreDroppedAtTheSwitchOn) {
+  // 50 ms of pre-trigger rows (v and i1 at the DAQ's noise, ~0.05 V and 2 mA; z frames at rest)
+  // before a supply switched on at its peak at t = 3.2 s. Given --switch-on 3.2, the trace
+  // equals the file without those rows counted from 3.2 s (to 1e-12, with a row added at
+  // t = 0 where the file had the switch-on between rows); `auto` finds the switch-on within
+  // one sample (0.2 ms) from v.
+  TempDir dir;
+  auto row = [](int k) {
+    const double t = 3.2 + k / 5000.0;
+    const bool on = k >= 0;
+    const double noise = 0.05 * std::sin(1e3 * k);  // deterministic "noise"
+    return Num(t) + "," + Num(on ? 170.0 * std::cos(377.0 * (t - 3.2)) : noise) + "," +
+           Num(on ? 12.5 * std::sin(377.0 * (t - 3.2)) : 0.04 * noise) + "," + (k % 5 == 0 ? Num(0.0123) : "");
+  };
+  std::string with = "t,v,i1,z\n", without = with;
+  for (int k = -250; k < 200; ++k) with += row(k) + "\n";
+  for (int k = 0; k < 200; ++k) without += row(k) + "\n";
+  TraceFormat at;
+  at.switch_on = 3.2;
+  const TraceData a = ReadTrace(dir.File("pre_trigger.csv", with), Ring(), at);
+  const TraceData b = ReadTrace(dir.File("from_switch_on.csv", without), Ring(), at);
+  ExpectSameTrace(a, b);
+  EXPECT_NEAR(a.t.front(), 0.0, 1e-12);
+  EXPECT_EQ(a.channels[0].values.size(), 200u);
+  TraceFormat detect;
+  detect.switch_on = std::nan("");
+  const TraceData c = ReadTrace(dir.File("pre_trigger.csv", with), Ring(), detect);
+  std::string from;
+  TraceData raw = ReadTrace(dir.File("pre_trigger.csv", with), Ring());
+  EXPECT_NEAR(SwitchOnTime(raw, &from), 3.2, 2e-4 + 1e-12);
+  EXPECT_EQ(from, "the input");
+  EXPECT_EQ(c.channels[0].values.size(), 201u);  // the last quiet row is kept, as the model's start
+  // A switch-on outside the trace is refused, naming the file.
+  at.switch_on = 9.0;
+  try {
+    ReadTrace(dir.File("pre_trigger.csv", with), Ring(), at);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pre_trigger.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("switch-on"), std::string::npos) << e.what();
+  }
+}
+
 // InputError whose message holds every fragment.
 void ExpectInputError(const std::function<void()>& f, std::initializer_list<std::string> fragments) {
   try {

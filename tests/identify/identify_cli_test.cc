@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <cmath>
 
 #include "io/csv.h"
 #include "test_support.h"
@@ -206,6 +208,58 @@ TEST(ValidateCli, HeldOutTracesOfTheTruthPassAndAWrongModelIsAMisfit) {
   const auto channel = RunMaglev("validate --model " + truth + " --trace " + held_out + " --noise x=1e-3");
   EXPECT_EQ(channel.status, 2) << channel.output;
   EXPECT_NE(channel.output.find("no channel 'x'"), std::string::npos) << channel.output;
+}
+
+TEST(IdentifyCli, ValidateOnCarriesTheFittedSensorsToHeldOutTraces) {
+  // Both traces (170 V to fit, 120 V held out) come from a camera whose zero sits 2 mm below
+  // the coil's top (z read 2 mm high). Fitted with z.offset free, the offset is recovered
+  // within 4 sigma and --validate-on predicts the held-out trace with that sensor: no misfit. The
+  // fitted model file alone (no sensors) is a misfit in z on the same trace, and
+  // `validate --sensors z.offset=<fitted>` is not.
+  TempDir dir;
+  auto shifted = [&](const std::string& name, const std::string& volts, const std::string& seed) {
+    const std::string raw = dir.File("raw_" + name);
+    EXPECT_EQ(RunMaglev("simulate --model " + SourcePath("datasets/thomson_ring/traces/truth.toml") + " --V-rms " +
+                        volts + " --duration 0.3 --noise i1=0.05,v=0.2,z=0.001 --seed " + seed +
+                        " --z-rate 120 --channels v,i1,z --out " + raw).status, 0);
+    CsvTable t = ReadCsv(raw);
+    for (size_t r = 0; r < t.rows(); ++r)  // camera frames only; the other z cells stay empty
+      t.columns[3][r] = t.present[3][r] ? t.columns[3][r] + 2e-3 : NAN;
+    WriteCsv(dir.File(name), t.names, t.columns);
+    return dir.File(name);
+  };
+  const std::string fit = shifted("fit.csv", "170", "3"), held = shifted("held.csv", "120", "4");
+  const std::string model = dir.File("fitted.toml"), json = dir.File("v.json");
+  const std::string base = "identify --model " + SourcePath("datasets/thomson_ring/traces/truth.toml") + " --trace " + fit +
+                           " --free R1,beta,z.offset --noise i1=0.05,z=0.001 --validate-on " + held;
+  const auto r = RunMaglev(base + " --out-model " + model + " --validation-json " + json);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("validation of the fitted model on held-out traces"), std::string::npos) << r.output;
+  const nlohmann::json v = nlohmann::json::parse(ReadFile(json));
+  EXPECT_EQ(v["termination"]["type"], "VALIDATION");
+  const double offset = v["parameters"]["z.offset"]["value"].get<double>();
+  EXPECT_TRUE(v["parameters"]["z.offset"]["fixed"].get<bool>());
+  EXPECT_NEAR(offset, 2e-3, 4.0 * 1e-3 / std::sqrt(36.0)) << v.dump();  // 36 frames of sd 1 mm
+  for (const auto& ch : v["statistics"]["channels"]) EXPECT_FALSE(ch["goodness"]["misfit"].get<bool>()) << ch.dump();
+  const auto plain = RunMaglev("validate --model " + model + " --trace " + held + " --noise i1=0.05,z=0.001");
+  EXPECT_NE(plain.output.find("misfit"), std::string::npos) << plain.output;
+  std::ostringstream known;
+  known.precision(17);
+  known << offset;
+  const auto with = RunMaglev("validate --model " + model + " --trace " + held + " --noise i1=0.05,z=0.001 --sensors z.offset=" + known.str());
+  EXPECT_EQ(with.status, 0) << with.output;
+  EXPECT_EQ(with.output.find("misfit"), std::string::npos) << with.output;
+  // Bad input, each refused before any fit: an empty held-out trace, an unknown sensor,
+  // --validation-json without --validate-on.
+  const auto empty = RunMaglev(base + " --validate-on " + dir.File("empty.csv", "t,v,i1\n"));
+  EXPECT_EQ(empty.status, 2) << empty.output;
+  EXPECT_NE(empty.output.find("empty.csv"), std::string::npos) << empty.output;
+  const auto sensor = RunMaglev(base + " --sensors q.gain=1");
+  EXPECT_EQ(sensor.status, 2) << sensor.output;
+  EXPECT_NE(sensor.output.find("--sensors: 'q.gain'"), std::string::npos) << sensor.output;
+  const auto lonely = RunMaglev("identify --model " + kModel + " --trace " + fit + " --free R1 --validation-json " + json);
+  EXPECT_EQ(lonely.status, 2) << lonely.output;
+  EXPECT_NE(lonely.output.find("--validate-on"), std::string::npos) << lonely.output;
 }
 
 }  // namespace

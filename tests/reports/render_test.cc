@@ -97,7 +97,7 @@ TEST(Render, ChromiumShowsSectionsAndPlots) {
 
   // The DOM Chromium parsed: every section, and every figure as an SVG element with content.
   const std::string dom = Chromium(dir, "--dump-dom", o.out);
-  for (const char* id : {"contents", "rig", "parameters", "traces", "mz", "heights", "poles", "verification"})
+  for (const char* id : {"contents", "rig", "parameters", "traces", "goodness", "mz", "heights", "poles", "verification"})
     EXPECT_NE(dom.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
   size_t svgs = 0;
   for (size_t at = dom.find("<svg"); at != std::string::npos; at = dom.find("<svg", at + 1)) ++svgs;

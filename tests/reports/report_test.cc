@@ -105,7 +105,7 @@ TEST(Report, SectionsFiguresAndSelfContainment) {
   const ReportOutcome outcome = WriteReport(o);
   const std::string html = ReadFile(o.out);
   // The outline of report_context.h: one section per part of the report.
-  for (const char* id : {"rig", "parameters", "traces", "mz", "heights", "poles", "verification"})
+  for (const char* id : {"rig", "parameters", "traces", "goodness", "mz", "heights", "poles", "verification"})
     EXPECT_NE(html.find(std::string("<section id=\"") + id + "\">"), std::string::npos) << id;
   EXPECT_EQ(html.find("<section id=\"regression\">"), std::string::npos);  // no baseline given
   // Figures: curve fit + residual, M(z), heights, two pole maps, one verification run.
@@ -129,7 +129,8 @@ TEST(Report, SectionsFiguresAndSelfContainment) {
 
 TEST(Report, TunedLcIdentificationShowsItsChannels) {
   // A tuned_lc identify run with --fitted-traces: the trace section draws each measured
-  // channel (i, x) and its residual, i.e. 4 figures, from the t,e,i,x files.
+  // channel (i, x) and its residual, i.e. 4 figures, from the t,e,i,x files; the goodness
+  // section adds one: the residual autocorrelation of both channels.
   TempDir dir;
   const std::string model = SourcePath("datasets/tuned_lc/jin_higuchi1996.toml");
   const std::string trace = dir.path() + "/lc.csv", json = dir.path() + "/r.json";
@@ -142,8 +143,9 @@ TEST(Report, TunedLcIdentificationShowsItsChannels) {
   o.results = {json};
   o.out = dir.path() + "/r.html";
   o.progress = false;
-  EXPECT_EQ(WriteReport(o).figures, 4u);
+  EXPECT_EQ(WriteReport(o).figures, 5u);
   const std::string html = ReadFile(o.out);
+  EXPECT_NE(html.find("residual autocorrelation"), std::string::npos);
   EXPECT_NE(html.find("Measured i of"), std::string::npos);
   EXPECT_NE(html.find("Measured x of"), std::string::npos);
   EXPECT_NE(html.find("first 0.02 s"), std::string::npos);  // 8 periods of the 400 Hz carrier

@@ -258,6 +258,97 @@ TEST(RigEngine, SensitivitiesOfTheTestRigMatchCentralDifferences) {
   }
 }
 
+TEST(RigEngine, OutputRatesMatchCentralDifferencesInTime) {
+  // ẏ of the generic integrator, (∂y/∂x) f + (∂y/∂u) u̇, against (y(t + h) − y(t − h)) / 2h with
+  // h = 1e-5 s: truncation h² y⃛ / 6 and integration noise rtol |y| / h; tolerance 1e-6 of each
+  // output's peak rate on top of the integration term.
+  TempDir dir;
+  std::unique_ptr<Rig> rig = LoadRig(dir.File("truth.toml", kTruth));
+  std::vector<TraceData> input = {InputOnly()};
+  std::vector<std::string> notes;
+  const double rtol = 1e-12;
+  rig->Prepare(input, rtol, &notes);
+  const double h = 1e-5;
+  std::vector<double> times = {0.0}, plus = {0.0}, minus = {0.0};  // each run starts at the trace's start
+  for (int k = 1; k <= 100; ++k) times.push_back(0.5 * k / 100.0 + 1.3e-4);
+  for (size_t k = 1; k < times.size(); ++k) plus.push_back(times[k] + h), minus.push_back(times[k] - h);
+  const OutputRun exact = rig->Simulate(input[0], {}, times, true);
+  ASSERT_EQ(exact.rates.size(), exact.values.size());
+  const OutputRun a = rig->Simulate(input[0], {}, plus, false);
+  const OutputRun b = rig->Simulate(input[0], {}, minus, false);
+  for (size_t c = 0; c < 3; ++c) {  // u too: its rate is the spline's slope
+    double peak = 0.0, worst = 0.0, scale = 0.0;
+    for (size_t k = 1; k < times.size(); ++k) {
+      const double fd = (a.Value(k, c) - b.Value(k, c)) / (2.0 * h);
+      peak = std::max(peak, std::fabs(fd));
+      scale = std::max(scale, std::fabs(exact.Value(k, c)));
+      worst = std::max(worst, std::fabs(exact.Rate(k, c) - fd));
+    }
+    EXPECT_LE(worst, 1e-6 * peak + 20.0 * rtol * scale / h) << "output " << c << ": worst " << worst << ", peak " << peak;
+  }
+}
+
+// The truth with its position sensor `delay` s late and reading `offset` m high, seeded noise
+// on i and y: y_measured(t) = y(t − delay) + offset (y(0) before the start).
+std::string WriteDelayedTrace(const std::string& model, double delay, double offset, const std::string& path,
+                              uint64_t seed) {
+  std::unique_ptr<Rig> truth = LoadRig(model);
+  std::vector<TraceData> input = {InputOnly()};
+  std::vector<std::string> notes;
+  truth->Prepare(input, 1e-10, &notes);
+  std::vector<double> shifted;
+  for (double t : input[0].t) shifted.push_back(std::max(t - delay, 0.0));
+  const OutputRun now = truth->Simulate(input[0], {}, input[0].t, false);
+  const OutputRun late = truth->Simulate(input[0], {}, shifted, false);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> ni(0.0, 2e-3), ny(0.0, 2e-6);
+  std::vector<std::vector<double>> columns(4);
+  for (size_t k = 0; k < input[0].t.size(); ++k) {
+    columns[0].push_back(input[0].t[k]);
+    columns[1].push_back(now.Value(k, 0));
+    columns[2].push_back(now.Value(k, 1) + ni(rng));
+    columns[3].push_back(late.Value(k, 2) + offset + ny(rng));
+  }
+  WriteCsv(path, {"t", "u", "i", "y"}, columns);
+  return path;
+}
+
+TEST(RigEngine, AChannelDelayAndOffsetAreRecoveredWithinTheirStandardErrors) {
+  // A position sensor 4 ms late and 0.3 mm high (beyond the rig's own y_offset, fixed at its
+  // truth). `y.delay` and `y.offset` in --free, with exact ∂/∂delay = −ẏ: over 10 seeded
+  // experiments each is within 2σ̂ of its truth in at least 8 (P = 0.988 if σ̂ is right), and
+  // in all 10 within 4σ̂. Without the delay the same data raise misfit.
+  TempDir dir;
+  const std::string truth = dir.File("truth.toml", kTruth);
+  std::string start = kStart;
+  start.replace(start.find("y_offset = 0.0"), 14, "y_offset = 1e-3");
+  std::unique_ptr<Rig> rig = LoadRig(dir.File("start.toml", start));
+  TraceIdentifyOptions o = DefaultIdentifyOptions(rig->Description());
+  o.free = {"R", "L0", "x0", "k", "c", "y.delay", "y.offset"};
+  o.noise = {{"i", 2e-3}, {"y", 2e-6}};
+  int within2_delay = 0, within2_offset = 0;
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    const std::string csv = WriteDelayedTrace(truth, 4e-3, 3e-4, dir.File("delayed" + std::to_string(seed) + ".csv"), seed);
+    const FitReport r = IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, o).report;
+    const FitParameter& d = r.Parameter("y.delay");
+    const FitParameter& off = r.Parameter("y.offset");
+    ASSERT_TRUE(d.std_error && off.std_error) << r.Summary();
+    EXPECT_EQ(d.unit, "s");
+    EXPECT_LT(std::fabs(d.value - 4e-3), 4.0 * *d.std_error) << r.Summary();
+    EXPECT_LT(std::fabs(off.value - 3e-4), 4.0 * *off.std_error) << r.Summary();
+    within2_delay += std::fabs(d.value - 4e-3) < 2.0 * *d.std_error;
+    within2_offset += std::fabs(off.value - 3e-4) < 2.0 * *off.std_error;
+    if (seed == 1) {
+      EXPECT_FALSE(HasWarning(r, "misfit")) << r.Summary();
+      TraceIdentifyOptions no_delay = o;
+      no_delay.free = {"R", "L0", "x0", "k", "c", "y.offset"};
+      EXPECT_TRUE(HasWarning(IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, no_delay).report, "misfit"));
+    }
+  }
+  EXPECT_GE(within2_delay, 8);
+  EXPECT_GE(within2_offset, 8);
+}
+
 TEST(RigEngine, BadInputNamesTheCause) {
   TempDir dir;
   std::unique_ptr<Rig> rig = LoadRig(dir.File("start.toml", kStart));

@@ -105,6 +105,7 @@ class RlSpringRig final : public Rig {
     }
     const Waveform& u = *trace.input;
     request.input = [&u](double t) { return u.Evaluate(t); };
+    request.input_rate = [&u](double t) { return u.Slope(t); };
     request.ode.rtol = rtol_;
     request.ode.atol = {rtol_ * 1e-1, rtol_ * 1e-4, rtol_ * 1e-3};  // A, m, m/s
     request.sensitivities = sensitivities;

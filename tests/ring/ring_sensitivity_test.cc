@@ -105,5 +105,32 @@ TEST(RingSensitivity, StatesMatchSimulateRing) {
   }
 }
 
+TEST(RingSensitivity, RatesMatchCentralDifferencesInTime) {
+  // The states' rates f(x) reported beside the outputs (a channel delay's derivative) against
+  // (x(t + h) − x(t − h)) / 2h, h = 1e-6 s, away from the events: truncation h² x⃛ / 6 (i1'' ~
+  // ω² i1) and integration noise ~ rtol |x| / h; tolerance 1e-5 of each rate's peak plus that.
+  RingModel model = testing::Table1Model();
+  model.supply.V_rms = 120.0;
+  std::vector<double> times = {0.0}, plus = {0.0}, minus = {0.0};  // every run starts from rest at 0
+  const double h = 1e-6;
+  for (int k = 1; k <= 60; ++k) times.push_back(0.01 + 0.3 * k / 60.0 + 1.7e-5);
+  for (size_t k = 1; k < times.size(); ++k) plus.push_back(times[k] + h), minus.push_back(times[k] - h);
+  const RingSensitivityResult s = SimulateRingSensitivities(model, {}, times, Tight(true));
+  ASSERT_EQ(s.outputs.rates.size(), s.outputs.values.size());
+  const RingSensitivityResult a = SimulateRingSensitivities(model, {}, plus, Tight(false));
+  const RingSensitivityResult b = SimulateRingSensitivities(model, {}, minus, Tight(false));
+  for (size_t i = 0; i < kRingStates; ++i) {
+    const size_t c = RingOutputOfState(i);
+    double peak = 0.0, worst = 0.0, scale = 0.0;
+    for (size_t k = 1; k < times.size(); ++k) {
+      const double fd = (a.outputs.Value(k, c) - b.outputs.Value(k, c)) / (2.0 * h);
+      peak = std::max(peak, std::fabs(fd));
+      scale = std::max(scale, std::fabs(s.outputs.Value(k, c)));
+      worst = std::max(worst, std::fabs(s.outputs.Rate(k, c) - fd));
+    }
+    EXPECT_LE(worst, 1e-5 * peak + 20.0 * 1e-11 * scale / h) << "state " << i << ": worst " << worst << ", peak " << peak;
+  }
+}
+
 }  // namespace
 }  // namespace maglev
