@@ -542,8 +542,13 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
            rig.ExtraRemedy(traces.size());
   };
   std::vector<bool> log_coordinate;
-  for (const FitBox& box : free.boxes) log_coordinate.push_back(box.coordinate == FitCoordinate::kLog);
-  ComputeUncertainty(search.problem.get(), search.theta.data(), log_coordinate, remedy, uopt, &report);
+  std::vector<double> linear_scale;  // a linear coordinate's directions are in units of half its box
+  for (const FitBox& box : free.boxes) {
+    log_coordinate.push_back(box.coordinate == FitCoordinate::kLog);
+    linear_scale.push_back(0.5 * (box.upper - box.lower));
+  }
+  ComputeUncertainty(search.problem.get(), search.theta.data(), log_coordinate, remedy, uopt, &report,
+                     linear_scale);
   FlagBounds(free, &report);
   FlagMisfit(true, &report);
   WarnOnDisagreeingStarts(search.best, &report);

@@ -4,6 +4,7 @@
 
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -50,7 +51,92 @@ std::string JoinNames(const std::vector<std::string>& names) {
   return s;
 }
 
+
+std::string Superscript(int n) {
+  static const char* digits[] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+  std::string s = n < 0 ? "⁻" : "";
+  for (char c : std::to_string(std::abs(n))) s += digits[c - '0'];
+  return s;
+}
+
 }  // namespace
+
+std::string CombinationName(const std::vector<std::string>& names, const std::vector<double>& exponents) {
+  std::string s;
+  for (size_t j = 0; j < names.size() && j < exponents.size(); ++j) {
+    const double e = exponents[j];
+    if (e == 0.0) continue;
+    s += (s.empty() ? "" : "·") + names[j];
+    if (e == std::round(e)) {
+      if (e != 1.0) s += Superscript(static_cast<int>(e));
+    } else {
+      std::ostringstream os;
+      os << "^" << e;
+      s += os.str();
+    }
+  }
+  return s;
+}
+
+FitDirections AnalyseDirections(const Eigen::MatrixXd& jacobian, const std::vector<std::string>& names,
+                                const std::vector<bool>& log_coordinate, const std::vector<double>& scale,
+                                double residual_variance, int null_directions,
+                                const UncertaintyOptions& options) {
+  const Eigen::Index P = jacobian.cols();
+  FitDirections out;
+  out.parameters = names;
+  out.scale.assign(static_cast<size_t>(P), 0.0);
+  out.threshold = options.poor_direction;
+  Eigen::MatrixXd Jphi = jacobian;
+  for (Eigen::Index j = 0; j < P; ++j)
+    if (!log_coordinate[static_cast<size_t>(j)]) {
+      out.scale[static_cast<size_t>(j)] = scale[static_cast<size_t>(j)];
+      Jphi.col(j) *= scale[static_cast<size_t>(j)];  // ∂r/∂(θ_j / scale_j)
+    }
+  Eigen::MatrixXd R = Jphi;
+  if (Jphi.rows() > P) {
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(Jphi);
+    R = qr.matrixQR().topRows(P).triangularView<Eigen::Upper>();
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeFullV);
+  Eigen::VectorXd sv = Eigen::VectorXd::Zero(P);
+  sv.head(svd.singularValues().size()) = svd.singularValues();
+  const Eigen::MatrixXd& V = svd.matrixV();
+  const double s = std::sqrt(residual_variance);
+  // Covariance of φ, s² Σ v vᵀ / σ², over the determined directions (the pseudo-inverse).
+  const Eigen::Index determined = std::max<Eigen::Index>(P - null_directions, 0);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(P, P);
+  for (Eigen::Index i = 0; i < determined; ++i)
+    C += residual_variance / (sv[i] * sv[i]) * V.col(i) * V.col(i).transpose();
+  for (Eigen::Index i = P - 1; i >= 0; --i) {  // weakest first
+    FitDirection d;
+    Eigen::VectorXd v = V.col(i);
+    Eigen::Index largest = 0;
+    v.cwiseAbs().maxCoeff(&largest);
+    const double vmax = std::fabs(v[largest]);
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(P);
+    for (Eigen::Index j = 0; j < P; ++j)
+      if (std::fabs(v[j]) >= options.dominant * vmax) e[j] = std::round(4.0 * v[j] / vmax) / 4.0;
+    Eigen::Index first = 0;
+    while (first < P && e[first] == 0.0) ++first;
+    if (first < P && e[first] < 0.0) {  // sign convention: the first named parameter's exponent > 0
+      v = -v;
+      e = -e;
+    }
+    d.components.assign(v.data(), v.data() + P);
+    d.exponents.assign(e.data(), e.data() + P);
+    for (double& x : d.exponents) x += 0.0;  // no -0
+    d.combination = CombinationName(names, d.exponents);
+    if (i < determined && sv[i] > 0.0) {
+      d.std_error = s / sv[i];
+      d.combination_std_error = std::sqrt(std::max(e.dot(C * e), 0.0));
+    }
+    d.poorly_determined = !d.std_error || *d.std_error > options.poor_direction;
+    out.directions.push_back(std::move(d));
+  }
+  return out;
+}
+
 
 std::string FixAtMeasuredValue(const FitReport& report, const std::vector<int>& involved) {
   std::string names;
@@ -82,7 +168,8 @@ std::vector<Eigen::VectorXd> NullDirections(const Eigen::MatrixXd& jacobian,
 
 void ComputeUncertainty(ceres::Problem* problem, double* theta,
                         const std::vector<bool>& log_coordinate, const RemedyFn& remedy,
-                        const UncertaintyOptions& options, FitReport* report) {
+                        const UncertaintyOptions& options, FitReport* report,
+                        const std::vector<double>& linear_scale) {
   const int P = static_cast<int>(log_coordinate.size());
   std::vector<FitParameter>& params = report->parameters;
   // The weighted Jacobian at the optimum, dense (N×P).
@@ -189,41 +276,52 @@ void ComputeUncertainty(ceres::Problem* problem, double* theta,
       if (identifiable[static_cast<size_t>(j)] && identifiable[static_cast<size_t>(k)])
         report->correlation(j, k) = C(j, k) / std::sqrt(C(j, j) * C(k, k));
 
-  // Strong correlations among the identifiable parameters, grouped into connected sets.
-  std::vector<int> group(static_cast<size_t>(P), -1);
-  int groups = 0;
+  // Directions of the scaled Fisher information (weakest first) and their warnings.
+  int null_directions = 0;
+  for (int i = 0; i < P; ++i) null_directions += a.singular_values[i] < options.rank_tolerance * smax;
+  std::vector<double> scale(static_cast<size_t>(P), 0.0);
+  std::vector<std::string> names;
   for (int j = 0; j < P; ++j) {
-    for (int k = j + 1; k < P; ++k) {
-      if (!(std::fabs(report->correlation(j, k)) > options.correlation_threshold)) continue;
-      int& gj = group[static_cast<size_t>(j)];
-      int& gk = group[static_cast<size_t>(k)];
-      if (gj < 0 && gk < 0) gj = gk = groups++;
-      else if (gj < 0) gj = gk;
-      else if (gk < 0) gk = gj;
-      else if (gj != gk) {
-        const int from = gk;
-        for (int& g : group) if (g == from) g = gj;
-      }
-    }
+    names.push_back(name(j));
+    if (log_coordinate[static_cast<size_t>(j)]) continue;
+    const double pj = std::fabs(params[static_cast<size_t>(j)].value);
+    scale[static_cast<size_t>(j)] =
+        static_cast<size_t>(j) < linear_scale.size() && linear_scale[static_cast<size_t>(j)] > 0.0
+            ? linear_scale[static_cast<size_t>(j)]
+            : (pj > 0.0 ? pj : 1.0);
   }
-  for (int g = 0; g < groups; ++g) {
-    std::vector<int> idx;
-    for (int j = 0; j < P; ++j) if (group[static_cast<size_t>(j)] == g) idx.push_back(j);
-    if (idx.empty()) continue;
-    std::ostringstream msg;
-    msg.precision(4);
-    msg << JoinNames(involved_names(idx)) << " are strongly correlated (";
-    bool first = true;
-    for (size_t u = 0; u < idx.size(); ++u)
-      for (size_t w = u + 1; w < idx.size(); ++w) {
-        const double rho = report->correlation(idx[u], idx[w]);
-        if (!(std::fabs(rho) > options.correlation_threshold)) continue;
-        msg << (first ? "" : ", ") << "rho(" << name(idx[u]) << ", " << name(idx[w]) << ") = " << rho;
-        first = false;
+  if (std::isfinite(s2)) {
+    report->directions = AnalyseDirections(J, names, log_coordinate, scale, s2, null_directions, options);
+    const std::vector<std::string> single_poor = [&] {
+      std::vector<std::string> n;  // parameters warned poorly_determined below
+      for (const FitParameter& p : params)
+        if (p.std_error && *p.std_error > options.poorly_determined * std::fabs(p.value)) n.push_back(p.name);
+      return n;
+    }();
+    for (const FitDirection& d : report->directions->directions) {
+      if (!d.poorly_determined || !d.std_error) continue;  // null directions: rank_deficient above
+      std::vector<int> idx;
+      for (int j = 0; j < P; ++j)
+        if (d.exponents[static_cast<size_t>(j)] != 0.0) idx.push_back(j);
+      if (idx.size() == 1 && std::count(single_poor.begin(), single_poor.end(), name(idx[0])))
+        continue;  // the same statement as its poorly_determined warning
+      std::ostringstream msg, dir;
+      dir.precision(2);
+      dir << std::fixed;
+      for (int j = 0; j < P; ++j) {
+        const double v = d.components[static_cast<size_t>(j)];
+        if (std::fabs(v) < 0.005) continue;
+        dir << (v >= 0 ? " +" : " -") << std::fabs(v) << " "
+            << (log_coordinate[static_cast<size_t>(j)] ? "log " + name(j) : name(j) + "/scale");
       }
-    msg << "): the data determine mainly a combination of them, and their standard errors "
-           "hold only jointly";
-    report->identifiability.push_back({"correlated", involved_names(idx), msg.str(), remedy(idx)});
+      msg.precision(2);
+      msg << (idx.size() > 1 ? JoinNames(involved_names(idx)) + " are fixed only together: the combination "
+                             : "the parameter ")
+          << d.combination << " has a relative standard error of " << 100.0 * d.combination_std_error.value_or(NAN)
+          << " % (the unit direction" << dir.str() << " has " << 100.0 * *d.std_error << " %, above "
+          << 100.0 * options.poor_direction << " %), while the combinations across it are better determined";
+      report->identifiability.push_back({"poor_direction", involved_names(idx), msg.str(), remedy(idx)});
+    }
   }
   for (int j = 0; j < P; ++j) {
     const FitParameter& p = params[static_cast<size_t>(j)];

@@ -1,6 +1,6 @@
 // Section "parameters": per fit, the parameter table (value, standard error, unit, fixed),
-// derived quantities, the correlation matrix, fit statistics, termination and the
-// identifiability warnings; the design's gains; the equilibrium and static-state tables.
+// derived quantities, the correlation matrix, the directions, fit statistics, termination and
+// the identifiability warnings; the design's gains; the equilibrium and static-state tables.
 #include <cmath>
 
 #include "reports/report_context.h"
@@ -60,6 +60,21 @@ void FitTables(ReportContext& ctx, const ResultFile& r) {
       rows.push_back(row);
     }
     ctx.html.Table(head, rows);
+  }
+
+  if (f.directions && !f.directions->directions.empty()) {
+    rows.clear();
+    for (const FitDirection& d : f.directions->directions) {
+      std::optional<double> rel, unit;
+      if (d.combination_std_error) rel = 100.0 * *d.combination_std_error;
+      if (d.std_error) unit = 100.0 * *d.std_error;
+      rows.push_back({{d.combination}, {FormatNumber(rel, 3), "num"}, {FormatNumber(unit, 3), "num"},
+                      d.poorly_determined ? Cell{"poorly determined", "warn"} : Cell{"determined", "pass"}});
+    }
+    ctx.html.Paragraph("Directions of the scaled Fisher information, weakest first (docs/identification.md): "
+                       "the combination each names, its relative standard error, and that of the unit direction; "
+                       "poorly determined above " + FormatNumber(100.0 * f.directions->threshold) + " %.");
+    ctx.html.Table({"combination", "std error %", "unit direction std error %", "verdict"}, rows);
   }
 
   if (sections.statistics) {

@@ -38,6 +38,19 @@ std::string FitReport::Summary() const {
                              << std::setprecision(6);
     os << "\n";
   }
+  if (directions && !directions->directions.empty()) {
+    os << "directions (eigenvectors of the scaled Fisher information, weakest first; relative "
+          "standard error of the named combination):\n";
+    for (const FitDirection& d : directions->directions) {
+      size_t width = 0;  // in characters: the superscripts take several bytes
+      for (unsigned char c : d.combination) width += (c & 0xC0) != 0x80;
+      os << "  " << d.combination << std::string(width < 30 ? 30 - width : 1, ' ');
+      if (d.combination_std_error) os << "  +- " << std::setprecision(3) << 100.0 * *d.combination_std_error << " %";
+      else os << "  +- ? (a null direction)";
+      if (d.poorly_determined) os << "  POORLY DETERMINED";
+      os << std::setprecision(6) << "\n";
+    }
+  }
   for (const DerivedQuantity& d : derived) {
     os << "  " << std::left << std::setw(8) << d.name << std::right << std::setw(14) << d.value
        << " " << d.unit;

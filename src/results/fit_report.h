@@ -62,7 +62,8 @@ struct ChannelStatistics {
 };
 
 struct IdentifiabilityWarning {
-  // no_effect | rank_deficient | correlated | poorly_determined (identifiability); misfit (a
+  // no_effect | rank_deficient | poor_direction | poorly_determined (identifiability; older
+  // files: correlated); misfit (a
   // channel's residuals are not noise); at_bound (a parameter ended on a bound); local_minima,
   // starts_disagree (converged starts far apart, identify/trace_least_squares.h)
   std::string kind;
@@ -79,6 +80,29 @@ struct DerivedQuantity {
   std::optional<double> std_error;
 };
 
+
+// The directions of the fit coordinates φ (φ_j = log p_j; a linear parameter divided by its
+// scale) along which the data determine the free parameters: the eigenvectors of the scaled
+// Fisher information J_φᵀ J_φ (identify/uncertainty.h). Along a unit direction v the standard
+// error of v·φ is s/√λ, relative for the log coordinates; a direction is poorly determined when
+// that exceeds `threshold` (a property of the design, stable across noise realisations).
+struct FitDirection {
+  std::vector<double> components;  // unit vector over FitDirections::parameters
+  // The combination the direction names, Π p_j^e_j over its dominant parameters (e_j: v_j over
+  // the largest |v|, rounded to 1/4; the first one positive), e.g. "R2·l2⁻¹".
+  std::string combination;
+  std::vector<double> exponents;   // e_j, 0 for the parameters left out
+  std::optional<double> std_error;              // s/√λ along v; absent for a null direction
+  std::optional<double> combination_std_error;  // of Σ e_j φ_j: the named product's relative σ
+  bool poorly_determined = false;  // std_error absent or above the threshold
+};
+
+struct FitDirections {
+  std::vector<std::string> parameters;  // the free parameters, in fit order
+  std::vector<double> scale;            // a linear coordinate's divisor; 0 for a log coordinate
+  double threshold = 0.1;               // relative standard error above which v is poorly determined
+  std::vector<FitDirection> directions; // weakest (largest std_error) first
+};
 
 // One start of a multi-start fit.
 struct StartOutcome {
@@ -109,6 +133,7 @@ struct FitReport {
   std::vector<ChannelStatistics> channels;
   std::vector<DerivedQuantity> derived;
   std::vector<IdentifiabilityWarning> identifiability;
+  std::optional<FitDirections> directions;  // fits with uncertainty (identify/uncertainty.h)
   std::vector<std::string> notes;  // e.g. estimated noise levels, ignored columns
   std::vector<StartOutcome> starts;  // trace fits: every start of the multi-start search
   // Trace fits: (measured trace, file of its fitted trace), recorded when written.

@@ -373,6 +373,29 @@ FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, Fit
                                    w.Has("parameters") ? w.At("parameters").Strings() : std::vector<std::string>{},
                                    w.StrOr("message", ""), w.StrOr("remedy", "")});
   }
+  if (root.Has("directions")) {
+    const Node d = root.At("directions");
+    FitDirections& out = r.directions.emplace();
+    out.parameters = d.At("parameters").Strings();
+    out.scale = d.At("scale").Numbers();
+    out.threshold = d.At("threshold").Num();
+    if (out.scale.size() != out.parameters.size())
+      d.At("scale").Fail("expected " + std::to_string(out.parameters.size()) + " entries, one per parameter");
+    for (const Node& v : d.At("list").Elements()) {
+      FitDirection f;
+      f.combination = v.At("combination").Str();
+      f.components = v.At("components").Numbers();
+      f.exponents = v.At("exponents").Numbers();
+      if (f.components.size() != out.parameters.size())
+        v.At("components").Fail("expected " + std::to_string(out.parameters.size()) + " entries, one per parameter");
+      if (f.exponents.size() != out.parameters.size())
+        v.At("exponents").Fail("expected " + std::to_string(out.parameters.size()) + " entries, one per parameter");
+      f.std_error = v.At("std_error").OptNum();
+      f.combination_std_error = v.At("combination_std_error").OptNum();
+      f.poorly_determined = v.At("poorly_determined").Bool();
+      out.directions.push_back(std::move(f));
+    }
+  }
   if (root.Has("notes")) r.notes = root.At("notes").Strings();
   if (root.Has("starts")) {
     for (const Node& s : root.At("starts").Elements()) {
@@ -585,6 +608,18 @@ std::string ToJsonText(const FitReport& r) {
   for (const IdentifiabilityWarning& w : r.identifiability)
     warnings.push_back({{"kind", w.kind}, {"parameters", w.parameters}, {"message", w.message}, {"remedy", w.remedy}});
   j["identifiability"] = warnings;
+  if (r.directions) {
+    const FitDirections& d = *r.directions;
+    json list = json::array();
+    for (const FitDirection& v : d.directions)
+      list.push_back({{"combination", v.combination},
+                      {"components", v.components},
+                      {"exponents", v.exponents},
+                      {"std_error", NumberOrNull(v.std_error)},
+                      {"combination_std_error", NumberOrNull(v.combination_std_error)},
+                      {"poorly_determined", v.poorly_determined}});
+    j["directions"] = {{"parameters", d.parameters}, {"scale", d.scale}, {"threshold", d.threshold}, {"list", list}};
+  }
   j["notes"] = r.notes;
   if (!r.starts.empty()) {
     json list = json::array();

@@ -1,3 +1,3 @@
-maglev_add_test(test_identify curve_fits_test.cc goodness_of_fit_test.cc start_agreement_test.cc
+maglev_add_test(test_identify curve_fits_test.cc goodness_of_fit_test.cc start_agreement_test.cc directions_test.cc
   ring_identification_test.cc identify_cli_test.cc lc_identification_test.cc LIBS maglev::identify)
 add_dependencies(test_identify maglev)
