@@ -194,6 +194,43 @@ TEST(ResultsJson, FitReportRoundTrip) {
   EXPECT_EQ(ToJsonText(b), ToJsonText(r));
 }
 
+TEST(ResultsJson, DirectionsBlockRoundTrip) {
+  // The `directions` block alone (identify/uncertainty.h fills it): a null direction (no
+  // standard error, written null) and a determined one, read back member by member.
+  TempDir dir;
+  FitReport r;
+  r.command = "maglev identify --model m.toml --free p1,p2,o";
+  r.inputs = {InputFile(dir)};
+  r.parameters = {{"p1", "1", 2.0, 2.0, std::nullopt, false, false, ""},
+                  {"p2", "1", 3.0, 3.0, std::nullopt, false, false, ""},
+                  {"o", "m", 1e-3, 0.0, 1e-5, false, true, ""}};
+  FitDirections& d = r.directions.emplace();
+  d.parameters = {"p1", "p2", "o"};
+  d.scale = {0.0, 0.0, 0.01};
+  d.threshold = 0.1;
+  d.directions = {{{M_SQRT1_2, -M_SQRT1_2, 0.0}, "p1·p2⁻¹", {1.0, -1.0, 0.0}, std::nullopt, std::nullopt, true},
+                  {{0.0, 0.0, 1.0}, "o", {0.0, 0.0, 1.0}, 1e-3, 1e-3, false}};
+  const ResultsDocument doc = RoundTrip(dir, "fit.json", ToJsonText(r));
+  ASSERT_TRUE(doc.fit.directions.has_value());
+  const FitDirections& b = *doc.fit.directions;
+  EXPECT_EQ(b.parameters, d.parameters);
+  EXPECT_EQ(b.scale, d.scale);
+  EXPECT_EQ(b.threshold, d.threshold);
+  ASSERT_EQ(b.directions.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(b.directions[k].combination, d.directions[k].combination);
+    EXPECT_EQ(b.directions[k].components, d.directions[k].components);
+    EXPECT_EQ(b.directions[k].exponents, d.directions[k].exponents);
+    EXPECT_EQ(b.directions[k].std_error, d.directions[k].std_error);
+    EXPECT_EQ(b.directions[k].combination_std_error, d.directions[k].combination_std_error);
+    EXPECT_EQ(b.directions[k].poorly_determined, d.directions[k].poorly_determined);
+  }
+  EXPECT_EQ(ToJsonText(doc.fit), ToJsonText(r));
+  // A file without the block reads back without directions.
+  r.directions.reset();
+  EXPECT_FALSE(RoundTrip(dir, "plain.json", ToJsonText(r)).fit.directions.has_value());
+}
+
 TEST(ResultsJson, CurveFitKindsFollowTheCommand) {
   TempDir dir;
   FitReport r;
