@@ -44,7 +44,7 @@ std::string FitReport::Summary() const {
     for (const FitDirection& d : directions->directions) {
       size_t width = 0;  // in characters: the superscripts take several bytes
       for (unsigned char c : d.combination) width += (c & 0xC0) != 0x80;
-      os << "  " << d.combination << std::string(width < 30 ? 30 - width : 1, ' ');
+      os << "  " << d.combination << std::string(width < 30 ? 30 - width : 3, ' ');
       if (d.combination_std_error) os << "  +- " << std::setprecision(3) << 100.0 * *d.combination_std_error << " %";
       else os << "  +- ? (a null direction)";
       if (d.poorly_determined) os << "  POORLY DETERMINED";

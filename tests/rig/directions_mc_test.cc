@@ -41,6 +41,7 @@ TraceData StepAndSine() {
 // although every pair correlates at |ρ| > 0.9999: no direction is poor.
 struct DirectionTally {
   int replicates = 0, poor = 0, along_analytic = 0, along_first = 0, strong_correlation = 0;
+  double min_std_error = INFINITY, max_std_error = 0.0;  // σ_k of the weakest direction
 };
 
 DirectionTally TallyDirections(double x0, int replicates) {
@@ -77,7 +78,13 @@ DirectionTally TallyDirections(double x0, int replicates) {
     for (int a = 0; a < 4; ++a)
       for (int b = a + 1; b < 4; ++b) max_rho = std::max(max_rho, std::fabs(rep.correlation(a, b)));
     t.strong_correlation += max_rho > 0.99;
+    if (weak.std_error) {
+      t.min_std_error = std::min(t.min_std_error, *weak.std_error);
+      t.max_std_error = std::max(t.max_std_error, *weak.std_error);
+    }
     if (r == 0 && x0 > 0.1) {
+      for (const IdentifiabilityWarning& w : rep.identifiability)
+        if (w.kind == "poor_direction") std::printf("%s\n", w.message.c_str());
       EXPECT_EQ(weak.combination, "x0·m⁻¹·k⁻¹·c⁻¹") << rep.Summary();
       EXPECT_NE(rep.Summary().find("POORLY DETERMINED"), std::string::npos) << rep.Summary();
     }
@@ -89,6 +96,7 @@ TEST(DirectionsMonteCarlo, TheForceScaleDegeneracyIsNamedInEveryReplicate) {
   // 30 seeded replicates; "≥ 95 % give the same verdict and direction" is asserted as at most
   // one disagreement: were the true rate of disagreement 0.5 %, P(≥ 2 of 30) = 1 %.
   const DirectionTally poor = TallyDirections(0.15, 30);
+  std::printf("x0 = 0.15 m: weakest sigma_k %.3g ... %.3g\n", poor.min_std_error, poor.max_std_error);
   EXPECT_EQ(poor.replicates, 30);
   EXPECT_GE(poor.poor, 29);
   EXPECT_GE(poor.along_analytic, 29);  // the derived direction (1, −1, −1, −1)/2, cosine > 0.99
@@ -96,6 +104,7 @@ TEST(DirectionsMonteCarlo, TheForceScaleDegeneracyIsNamedInEveryReplicate) {
   // A better design (x0 = 0.04 m): strongly correlated pairs in every replicate (the former
   // `correlated` warning), but the combination is fixed to ~2 %: no poor direction.
   const DirectionTally fixed = TallyDirections(0.04, 10);
+  std::printf("x0 = 0.04 m: weakest sigma_k %.3g ... %.3g\n", fixed.min_std_error, fixed.max_std_error);
   EXPECT_EQ(fixed.strong_correlation, 10);
   EXPECT_EQ(fixed.poor, 0);
   EXPECT_GE(fixed.along_first, 9);
