@@ -35,9 +35,9 @@ TraceData StepAndSine() {
 //   x = −½ i² (L0/(x0 m)) / (s² + (c/m) s + k/m):
 // y depends on x0·m, c/m and k/m only, and (x0, m, k, c) → (x0/a, a m, a k, a c) leaves it
 // unchanged; only the O(x/x0) terms of L(x) and L'(x) break it. With x0 = 0.15 m (x/x0 ≈ 1e-3;
-// the peak force 10 % of the audit design's, m, k, c and R, L0 as there) the data fix
-// x0·m⁻¹·k⁻¹·c⁻¹, the direction (1, −1, −1, −1)/2 in log coordinates, to ~35 % (unit
-// direction), 3× the 10 % threshold. With x0 = 0.04 m the same direction is fixed to ~1.8 %
+// the peak force 13 % of rig_engine_test.cc's, m, k, c and R, L0 as there) the data fix
+// x0·m⁻¹·k⁻¹·c⁻¹, the direction (1, −1, −1, −1)/2 in log coordinates, to 25–60 % (unit
+// direction, over the replicates), 2.5–6× the 10 % threshold. With x0 = 0.04 m the same direction is fixed to ~1.8 %
 // although every pair correlates at |ρ| > 0.9999: no direction is poor.
 struct DirectionTally {
   int replicates = 0, poor = 0, along_analytic = 0, along_first = 0, strong_correlation = 0;
@@ -151,6 +151,9 @@ TEST(DirectionsMonteCarlo, LocalMinimaFiresExactlyWhenAStartEndsInASecondMinimum
   for (int r = 0; r < 10; ++r) {
     const std::string csv = testing::WriteRlSpringTrace(clean, sigma_i, sigma_y, 200 + r, dir.File("trace.csv"));
     o.seed = 1 + static_cast<uint64_t>(r);
+    // The default spread (0.3 in log k) reaches the neighbouring basins; a narrow one (0.02)
+    // mostly stays in the global basin (±8 %), so that both outcomes occur.
+    o.start_spread = r % 2 == 0 ? LeastSquaresOptions{}.start_spread : 0.02;
     const FitReport rep = IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, o).report;
     const FitParameter& k = rep.Parameter("k");
     ASSERT_TRUE(k.std_error.has_value());
@@ -161,9 +164,10 @@ TEST(DirectionsMonteCarlo, LocalMinimaFiresExactlyWhenAStartEndsInASecondMinimum
     EXPECT_EQ(HasWarning(rep, "local_minima"), in_second) << "replicate " << r << "\n" << rep.Summary();
     (in_second ? warned : quiet)++;
   }
-  // Both branches are exercised: the starts (sd 0.3 in log k) reach the neighbouring basins often.
+  // Both branches are exercised.
   EXPECT_GT(warned, 0);
-  EXPECT_GT(quiet + warned, 0);
+  EXPECT_GT(quiet, 0);
+  std::printf("local_minima in %d of 10 replicates (no start in a second minimum: %d)\n", warned, quiet);
 }
 
 TEST(DirectionsMonteCarlo, ASingleMinimumRarelyRaisesStartWarnings) {
