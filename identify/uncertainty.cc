@@ -299,7 +299,7 @@ void ComputeUncertainty(ceres::Problem* problem, double* theta,
       return n;
     }();
     for (const FitDirection& d : report->directions->directions) {
-      if (!d.poorly_determined || !d.std_error) continue;  // null directions: rank_deficient above
+      if (!d.poorly_determined || !d.std_error || !d.combination_std_error) continue;  // null: rank_deficient
       std::vector<int> idx;
       for (int j = 0; j < P; ++j)
         if (d.exponents[static_cast<size_t>(j)] != 0.0) idx.push_back(j);
@@ -317,7 +317,7 @@ void ComputeUncertainty(ceres::Problem* problem, double* theta,
       msg.precision(2);
       msg << (idx.size() > 1 ? JoinNames(involved_names(idx)) + " are fixed only together: the combination "
                              : "the parameter ")
-          << d.combination << " has a relative standard error of " << 100.0 * d.combination_std_error.value_or(NAN)
+          << d.combination << " has a relative standard error of " << 100.0 * *d.combination_std_error
           << " % (the unit direction" << dir.str() << " has " << 100.0 * *d.std_error << " %, above "
           << 100.0 * options.poor_direction << " %), while the combinations across it are better determined";
       report->identifiability.push_back({"poor_direction", involved_names(idx), msg.str(), remedy(idx)});
