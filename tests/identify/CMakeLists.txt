@@ -1,3 +1,4 @@
-maglev_add_test(test_identify curve_fits_test.cc goodness_of_fit_test.cc start_agreement_test.cc directions_test.cc
+maglev_add_test(test_identify curve_fits_test.cc goodness_of_fit_test.cc start_agreement_test.cc
   ring_identification_test.cc identify_cli_test.cc lc_identification_test.cc LIBS maglev::identify)
 add_dependencies(test_identify maglev)
+target_sources(test_identify PRIVATE directions_test.cc)
