@@ -1,6 +1,8 @@
 #include "tuned_lc/lc_rig.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <sstream>
 
 #include "common/errors.h"
@@ -100,7 +102,7 @@ void TunedLcRig::SetOption(const std::string& name, const std::vector<double>& v
 }
 
 void TunedLcRig::Prepare(std::vector<TraceData>& traces, double rtol,
-                         std::vector<std::string>* notes) {
+                         std::vector<std::string>* /*notes*/) {
   rtol_ = rtol;
   const double f = model_.nominal.f, period = 1.0 / f;
   for (const TraceData& trace : traces) {
@@ -114,16 +116,13 @@ void TunedLcRig::Prepare(std::vector<TraceData>& traces, double rtol,
          << "period (spacing <= " << period / 10.0 << " s)";
       throw InputError(os.str());
     }
-    if (widest > period / 40.0 * (1.0 + 1e-9)) {
-      const double wh = 2.0 * M_PI * f * widest;
-      std::ostringstream os;
-      os.precision(3);
-      os << trace.file << ": the supply e has only " << period / widest << " samples per period; "
-         << "its cubic spline errs by up to (5/384)(w h)^4 = " << 5.0 / 384.0 * std::pow(wh, 4)
-         << " of the carrier, which shifts the mean force and biases the gap x (sample e at >= "
-         << 40.0 * f << " Hz)";
-      notes->push_back(os.str());
-    }
+    if (trace.input->t.size() < 4)
+      throw InputError(trace.file + ": the supply e has fewer than 4 samples");
+    const bool known = std::any_of(supplies_.begin(), supplies_.end(),
+                                   [&](const auto& s) { return s.first == trace.input; });
+    if (!known)
+      supplies_.emplace_back(trace.input,
+                             CarrierInterpolant(trace.input->t, trace.input->v, 2.0 * M_PI * f));
   }
 }
 
@@ -133,8 +132,10 @@ std::string TunedLcRig::CheckValues(const FreeParameters& p) const {
 
 OutputRun TunedLcRig::Simulate(const TraceData& trace, const FreeParameters& p,
                                const std::vector<double>& times, bool sensitivities) const {
-  const Waveform& e = *trace.input;
-  return SimulateDriven([&e](double t) { return e.Evaluate(t); }, p, times, sensitivities);
+  for (const auto& [input, e] : supplies_)
+    if (input == trace.input)
+      return SimulateDriven([&e = e](double t) { return e(t); }, p, times, sensitivities);
+  throw std::logic_error("TunedLcRig::Simulate: the trace " + trace.file + " was not prepared");
 }
 
 OutputRun TunedLcRig::SimulateDriven(const std::function<double(double)>& supply,

@@ -1,14 +1,18 @@
 // The tuned-LC suspension as a rig of the identification engine (rig/rig.h): parameters R, C,
 // L_inf, k1, k2, m and K_s (spring rigs) of dynamics.h; the model is driven by the measured
-// supply voltage e = E(t) sin(wt) and starts on the equilibrium orbit at the trace's first row
-// with the gap x_e + gap offset; outputs e [V], the coil current i [A] and the gap x [m].
+// supply voltage e = E(t) sin(wt), interpolated at the carrier (carrier_interpolant.h), and
+// starts on the equilibrium orbit at the trace's first row with the gap x_e + gap offset;
+// outputs e [V], the coil current i [A] and the gap x [m].
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rig/registry.h"
+#include "tuned_lc/carrier_interpolant.h"
 #include "tuned_lc/model.h"
 
 namespace maglev {
@@ -44,6 +48,8 @@ class TunedLcRig final : public Rig {
   TunedLcModel model_;
   double gap_offset_ = 1e-6;  // [m] initial x - x_e, as `maglev simulate --gap-offset`
   double rtol_ = 1e-8;
+  // Each prepared trace's supply (the trace's input, kept alive) and its carrier interpolant.
+  std::vector<std::pair<std::shared_ptr<const Waveform>, CarrierInterpolant>> supplies_;
 };
 
 }  // namespace maglev

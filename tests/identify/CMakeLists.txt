@@ -1,3 +1,5 @@
 maglev_add_test(test_identify curve_fits_test.cc goodness_of_fit_test.cc start_agreement_test.cc
   ring_identification_test.cc identify_cli_test.cc lc_identification_test.cc LIBS maglev::identify)
 add_dependencies(test_identify maglev)
+# Seeded Monte-Carlo calibration of the trace identification (with the RL test rig).
+maglev_add_test(test_calibration calibration_test.cc ../rig/rl_spring_rig.cc LIBS maglev::identify)
