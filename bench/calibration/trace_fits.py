@@ -32,12 +32,12 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 LC_START = os.path.join(ROOT, "datasets/tuned_lc/jin_higuchi1996.toml")
-RING_START = os.path.join(ROOT, "datasets/thomson_ring/maximov2020.toml")
 RING_TRUTH = os.path.join(ROOT, "datasets/thomson_ring/traces/truth.toml")
 
 # The tuned-LC audit of tests/identify/lc_identification_test.cc: R, C, m a few per cent off
 # Table I, 0.25 s of the controlled (growing) run from a 2 um gap offset, noise-free e.
 LC_TRUTH = {"R": 17.1, "C": 9.70e-6, "m": 1.12}
+# The ring of datasets/thomson_ring/traces/truth.toml, fitted from Table 1 values of R1, l1, beta.
 RING_TRUTH_VALUES = {"R1": 10.6, "l1": 35.2e-3, "beta": 0.45, "i1.gain": 1.0, "i1.offset": 0.0,
                      "z.offset": 0.0}
 
@@ -57,19 +57,20 @@ def ring_case(sensor):
     free = "R1,l1,beta" + (",i1.gain,i1.offset,z.offset" if sensor else "")
     return {
         "name": "thomson_ring" + (" + sensors" if sensor else ""),
-        "truth_file": None, "start": RING_START, "truth": RING_TRUTH_VALUES,
+        "truth_file": None, "start": "ring_start.toml", "truth": RING_TRUTH_VALUES,
         "simulate": ["--V-rms", "120", "--duration", "0.3", "--rate", "5000",
                      "--noise", "i1=0.05,z=0.001", "--z-rate", "120", "--channels", "v,i1,z"],
         "identify": ["--free", free, "--noise", "i1=0.05,z=0.001"],
     }
 
 
-def write_lc_truth(path):
-    text = open(LC_START).read()
-    for key, value in LC_TRUTH.items():
+def write_with(source, values, path):
+    """`source` with the top-level-or-table keys in `values` replaced (one match each)."""
+    text = open(source).read()
+    for key, value in values.items():
         text, count = re.subn(r"(?m)^%s = [^#\n]*" % re.escape(key), "%s = %r  " % (key, value), text)
         if count != 1:
-            sys.exit("trace_fits: cannot set %s in %s" % (key, LC_START))
+            sys.exit("trace_fits: cannot set %s in %s" % (key, source))
     open(path, "w").write(text)
 
 
@@ -166,7 +167,14 @@ def main():
     cases += [lc_case(float(r)) for r in a.rate.split(",") if r]
     with tempfile.TemporaryDirectory(prefix="trace_fits_") as workdir:
         lc_truth = os.path.join(workdir, "lc_truth.toml")
-        write_lc_truth(lc_truth)
+        write_with(LC_START, LC_TRUTH, lc_truth)
+        # The ring starts from the truth with the fitted R1, l1, beta at Table 1 (the other
+        # parameters of truth.toml differ from Table 1 too, and are not fitted).
+        ring_start = os.path.join(workdir, "ring_start.toml")
+        write_with(RING_TRUTH, {"R1": 10.2, "l1": 36.303e-3, "beta": 0.404}, ring_start)
+        for case in cases:
+            if case["start"] == "ring_start.toml":
+                case["start"] = ring_start
         print("| case | N | parameter | σ_emp/σ̂ | coverage ±1.96σ̂ | bias [σ̂] | mean | σ̂ |")
         print("|---|---|---|---|---|---|---|---|")
         bands = []

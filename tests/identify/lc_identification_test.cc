@@ -131,8 +131,7 @@ TEST(LcSensitivity, MatchesCentralDifferences) {
 
 // A noisy synthetic trace of `truth` with the model file's controller (sign -1, Table I gains,
 // growing at +4.7 1/s, docs/tuned_lc.md section 6), 40 samples per period, e noise-free.
-// (At 20 per period the spline of e errs by (5/384)(w h)^4 = 1.3e-4 of the carrier, which
-// shifts the mean force and so the gap by ~1e-7 m: chi²/n of x was 1.97 instead of 1.)
+// (e drives the model through the rig's carrier interpolation, docs/tuned_lc.md section 11.)
 std::string WriteLcTrace(const TunedLcModel& truth, double sigma_i, double sigma_x,
                          const std::string& path) {
   TunedLcSimOptions so;
