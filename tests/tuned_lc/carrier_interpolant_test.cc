@@ -1,6 +1,6 @@
 // The supply interpolation of the tuned-LC identification (carrier_interpolant.h,
 // docs/tuned_lc.md section 11): the cubic spline's carrier gain against eq 11.1, the carrier
-// interpolant exact for a linearly modulated carrier (eq 11.3) and within eq 11.4 for a curved
+// interpolant exact for a linearly modulated carrier (eq 11.2) and within eq 11.3 for a curved
 // envelope. (The R bias it removes: tests/identify/calibration_test.cc.)
 #include <gtest/gtest.h>
 
@@ -57,7 +57,7 @@ TEST(CarrierInterpolant, CubicSplineShrinksTheCarrierAsEq11_1) {
 }
 
 TEST(CarrierInterpolant, ReproducesALinearlyModulatedCarrierExactly) {
-  // Eq 11.3 spans (a0 + a1 t) sin wt + (b0 + b1 t) cos wt, so such an e is reproduced to
+  // Eq 11.2 spans (a0 + a1 t) sin wt + (b0 + b1 t) cos wt, so such an e is reproduced to
   // rounding (1e-12 of its size; the basis' condition is ~(wh)^-3 <= 1e3) at any rate, at the
   // ends too, and between the samples, where the cubic spline errs by ~(5/384)(wh)^4.
   auto e = [](double t) { return (42.4 + 80.0 * t) * std::sin(kOmega * t + 0.3) + (1.5 - 9.0 * t) * std::cos(kOmega * t); };
@@ -73,8 +73,8 @@ TEST(CarrierInterpolant, ReproducesALinearlyModulatedCarrierExactly) {
   }
 }
 
-TEST(CarrierInterpolant, ErrOnACurvedEnvelopeAsEq11_4) {
-  // Eq 11.4: with the envelope E(t) = E0 (1 + d sin(W t)), the four-point interpolation error
+TEST(CarrierInterpolant, ErrOnACurvedEnvelopeAsEq11_3) {
+  // Eq 11.3: with the envelope E(t) = E0 (1 + d sin(W t)), the four-point interpolation error
   // is ~ max|(D^2 + w^2)^2 e| h^4 max|prod (s - s_j)| / 4! = 4 w^2 E0 d W^2 h^4 (9/16) / 24
   // to leading order in W/w and wh. The measured worst error must lie within a factor 2 of
   // it (the other terms of (D^2 + w^2)^2 e add O(W/w)); and below 1e-2 of the spline's
