@@ -2,3 +2,5 @@ maglev_add_test(test_identify curve_fits_test.cc curve_fits_calibration_test.cc 
   ring_identification_test.cc identify_cli_test.cc lc_identification_test.cc LIBS maglev::identify)
 add_dependencies(test_identify maglev)
 target_sources(test_identify PRIVATE directions_test.cc)
+# Seeded Monte-Carlo calibration of the trace identification (with the RL test rig).
+maglev_add_test(test_calibration calibration_test.cc ../rig/rl_spring_rig.cc LIBS maglev::identify)
