@@ -2,8 +2,8 @@
 # The main job on the bundled data: installs what is missing, builds, then
 #   0. simulates the Table 1 ring's switch-on transient at 120 V and solves its equilibrium,
 #   1. identifies the jumping ring's parameters from its two bundled switch-on traces, with
-#      the goodness of fit of every channel, and validates the identified model on a held-out
-#      trace simulated from the truth (datasets/thomson_ring/traces/truth.toml) at 150 V,
+#      the goodness of fit of every channel, and validates the identified model on the bundled
+#      held-out 150 V trace (datasets/thomson_ring/traces/held_out_150V.csv),
 #   2. fits the semi-empirical M(z) (eq 50/52) to the bundled equilibrium heights,
 #   3. designs the tuned-LC rig's feedback gains (both sign conventions, nonlinear check),
 #   4. writes one HTML report of everything and checks it against the stored baselines.
@@ -41,9 +41,7 @@ excerpt() { awk '/^parameters:/{p=1} /^(channels|note):/{p=0} p' "$1"; }
 excerpt "$out/thomson_ring_maximov2020/identify.log"
 grep -E "samples, rms|goodness of fit|fit warning" "$out/thomson_ring_maximov2020/identify.log"
 echo "== The identified ring predicting a held-out 150 V trace (maglev validate) =="
-held_out="$out/thomson_ring_maximov2020/held_out_150V.csv"
-"$maglev" simulate --model datasets/thomson_ring/traces/truth.toml --V-rms 150 --duration 1 \
-  --noise i1=0.05,v=0.2,z=0.001 --seed 7 --z-rate 120 --channels v,i1,z --out "$held_out" > /dev/null
+held_out=datasets/thomson_ring/traces/held_out_150V.csv  # generate_lab_traces.py, not fitted
 "$maglev" validate --model "$out/thomson_ring_maximov2020/fitted.toml" --trace "$held_out" \
   --noise i1=0.05,z=0.001 --json "$out/thomson_ring_maximov2020/validate.json" \
   | grep -E "samples|goodness of fit|fit warning"

@@ -26,3 +26,9 @@ add_subdirectory(results)
 
 # The folders' one-way dependency chain (docs/architecture.md).
 add_test(NAME Architecture.IncludesRunOneWay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture_test.sh)
+
+# The lab-like ring traces (datasets/thomson_ring/traces): reproduced by their generator, and
+# what identification makes of them.
+add_test(NAME datasets.LabTraces
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/datasets/lab_traces_test.py $<TARGET_FILE:maglev>)
+set_tests_properties(datasets.LabTraces PROPERTIES TIMEOUT 600)
