@@ -1,6 +1,6 @@
 #!/bin/bash
 # Identification benchmark: identify R1, l1, R2, beta, alpha1, alpha2, beta1, beta2 (l2 fixed) from
-# the two 2.5 s switch-on traces of datasets/thomson_ring/traces (V_rms 120 and 170 V; i1 and v
+# the two 2.5 s synthetic switch-on traces in bench/identify/traces (V_rms 120 and 170 V; i1 and v
 # at 5 kHz, z at 120 fps, with noise), starting from Table 1 -- with maglev and with the SciPy
 # peer (identify_scipy.py: least_squares + solve_ivp, same model, data, weights and start).
 # Prints both wall times, both final costs, the cost of maglev's optimum under the SciPy
@@ -11,7 +11,7 @@ root="$(cd "$here/../.." && pwd)"
 build="${MAGLEV_BUILD_DIR:-$root/build}"
 maglev="${1:-$build/cli/maglev}"
 [ -n "${1:-}" ] || bash "$root/scripts/build.sh" --target maglev
-traces="$root/datasets/thomson_ring/traces"
+traces="$here/traces"  # the former synthetic traces, kept for comparable figures (bench/README.md)
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 free="R1,l1,R2,beta,alpha1,alpha2,beta1,beta2"
