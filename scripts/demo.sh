@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The main job on the bundled data: installs what is missing, builds, then
 #   0. simulates the Table 1 ring's switch-on transient at 120 V and solves its equilibrium,
-#   1. identifies the jumping ring's parameters from its two bundled switch-on traces, with
-#      the goodness of fit of every channel, and validates the identified model on the bundled
-#      held-out 150 V trace (datasets/thomson_ring/traces/held_out_150V.csv),
+#   1. identifies the jumping ring's parameters and its camera's latency and offset from its two
+#      bundled lab-like switch-on traces (made from a richer truth than the fitted model), with
+#      the goodness of fit of every channel, and validates the identified model with its sensors
+#      on the bundled held-out 150 V trace (datasets/thomson_ring/traces/held_out_150V.csv),
 #   2. fits the semi-empirical M(z) (eq 50/52) to the bundled equilibrium heights,
 #   3. designs the tuned-LC rig's feedback gains (both sign conventions, nonlinear check),
 #   4. writes one HTML report of everything and checks it against the stored baselines.
@@ -36,18 +37,17 @@ echo "== Switch-on transient of the Table 1 ring at 120 V (maglev simulate) =="
   --out "$out/thomson_ring_maximov2020/switch_on_120V.csv"
 echo "== Its equilibrium: first-order theory and exact periodic state (maglev equilibrium) =="
 "$maglev" equilibrium --model datasets/thomson_ring/maximov2020.toml --V-rms 120
-echo "== Ring parameters identified from the switch-on traces (maglev identify) =="
-excerpt() { awk '/^parameters:/{p=1} /^(channels|note):/{p=0} p' "$1"; }
-excerpt "$out/thomson_ring_maximov2020/identify.log"
-grep -E "samples, rms|goodness of fit|fit warning" "$out/thomson_ring_maximov2020/identify.log"
-echo "== The identified ring predicting a held-out 150 V trace (maglev validate) =="
-held_out=datasets/thomson_ring/traces/held_out_150V.csv  # generate_lab_traces.py, not fitted
-"$maglev" validate --model "$out/thomson_ring_maximov2020/fitted.toml" --trace "$held_out" \
-  --noise i1=0.05,z=0.001 --json "$out/thomson_ring_maximov2020/validate.json" \
-  | grep -E "samples|goodness of fit|fit warning"
-all+=("$out/thomson_ring_maximov2020/validate.json")
+echo "== Ring parameters and the camera's latency and offset, identified from the lab-like traces (maglev identify) =="
+log="$out/thomson_ring_maximov2020/identify.log"
+fit_part() { awk '/^== validation/{exit} {print}' "$log"; }
+held_part() { awk '/^== validation/{p=1} p' "$log"; }
+excerpt() { awk '/^parameters:/{p=1} /^(channels|note):/{p=0} p'; }
+fit_part | excerpt
+fit_part | grep -E "samples, rms|goodness of fit|fit warning|warning \(poor_direction\)"
+echo "== The identified ring, with its sensors, predicting the held-out 150 V trace (identify --validate-on) =="
+held_part | grep -E "samples|goodness of fit|fit warning"
 echo "== Semi-empirical fit of the equilibrium heights (maglev fit semi-empirical) =="
-excerpt "$out/thomson_ring_maximov2020/semi_empirical.log"
+excerpt < "$out/thomson_ring_maximov2020/semi_empirical.log"
 echo "== Tuned-LC gain design (maglev design --sign both --verify) =="
 cat "$out/tuned_lc_jin_higuchi1996/design.log"
 echo

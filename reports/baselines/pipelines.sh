@@ -22,16 +22,19 @@ quiet() { "$@" > "$out/$(basename "${@: -1}" .json).log" 2>&1 || { cat "$out/$(b
 
 case "$dataset" in
   thomson_ring_maximov2020)
-    # Table 1 ring: equilibrium heights; the ring parameters identified from the two
-    # bundled switch-on traces; the semi-empirical M(z) (eq 50/52) from the bundled heights.
+    # Table 1 ring: equilibrium heights; the ring parameters and the camera's latency and
+    # offset identified from the two bundled lab-like switch-on traces, the fitted model (with
+    # its sensors) validated on the held-out 150 V trace; the semi-empirical M(z) (eq 50/52)
+    # from the bundled heights.
     quiet "$maglev" equilibrium --model $ring/maximov2020.toml --V-rms 120 140 160 180 --json "$out/equilibrium.json"
     quiet "$maglev" identify --model $ring/maximov2020.toml \
       --trace $ring/traces/switch_on_120V.csv --trace $ring/traces/switch_on_170V.csv \
-      --free R1,l1,R2,beta,alpha1,alpha2,beta1,beta2 --fitted-traces "$out/fitted" \
+      --free R1,l1,R2,beta,alpha1,alpha2,beta1,beta2,z.delay,z.offset --fitted-traces "$out/fitted" \
+      --validate-on $ring/traces/held_out_150V.csv --validation-json "$out/validation.json" \
       --out-model "$out/fitted.toml" --json "$out/identify.json"
     quiet "$maglev" fit semi-empirical --heights $ring/heights_synthetic.csv --model $ring/maximov2020.toml \
       --json "$out/semi_empirical.json"
-    printf '%s\n' "$out/identify.json" "$out/semi_empirical.json" "$out/equilibrium.json" ;;
+    printf '%s\n' "$out/identify.json" "$out/validation.json" "$out/semi_empirical.json" "$out/equilibrium.json" ;;
   thomson_ring_semi_empirical)
     # The same ring with the paper's semi-empirical M(z) (Table 1 gamma, delta).
     quiet "$maglev" equilibrium --model $ring/maximov2020_semi_empirical.toml --V-rms 120 140 160 180 \
