@@ -1,6 +1,7 @@
 // maglev identify: fit the parameters of any registered rig's model jointly to measured traces
 // (identify/trace_identification.h); the rigs' own options come from their descriptions.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -32,6 +33,8 @@ struct IdentifyCliOptions {
   int threads = 2;
   int max_iterations = 50;
   std::string json, out_model, fitted_traces;
+  std::optional<std::string> profile;  // --profile R2,beta | all
+  int profile_points = 6, profile_steps = 30;
 };
 
 std::vector<std::string> SplitList(const std::string& s) {
@@ -71,6 +74,9 @@ std::string CommandLine(const IdentifyCliOptions& o, double rtol) {
   if (!o.bounds.empty()) os << " --bounds " << o.bounds;
   if (o.loss != "none") os << " --loss " << o.loss << " --loss-scale " << Exact(o.loss_scale);
   if (o.starts > 1) os << " --starts " << o.starts << " --seed " << o.seed;
+  if (o.profile)
+    os << " --profile " << *o.profile << " --profile-points " << o.profile_points << " --profile-steps "
+       << o.profile_steps;
   os << " --max-iterations " << o.max_iterations << " --threads " << o.threads
      << TraceCommandLine(o.in, rtol);
   return os.str();
@@ -122,6 +128,15 @@ void RunIdentify(const IdentifyCliOptions& o) {
   io.threads = o.threads;
   io.max_iterations = o.max_iterations;
   if (o.in.rtol) io.rtol = *o.in.rtol;
+  if (o.profile) {
+    std::vector<std::string> names = SplitList(*o.profile);
+    if (names.size() == 1 && names[0] == "all") names = io.free;
+    else if (std::find(names.begin(), names.end(), "all") != names.end())
+      throw InputError("--profile: 'all' stands alone (every free parameter); got '" + *o.profile + "'");
+    io.profile.parameters = names;
+    io.profile.points = o.profile_points;
+    io.profile.max_steps = o.profile_steps;
+  }
 
   Progress progress("identify");
   identify::TraceIdentifyResult r = identify::IdentifyTraces(*rig, std::move(traces), io, &progress);
@@ -167,6 +182,20 @@ void RegisterIdentify(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "worker threads")->check(CLI::Range(1, 64))->capture_default_str();
   cmd->add_option("--max-iterations", o->max_iterations, "Levenberg-Marquardt iterations per start")
       ->check(CLI::Range(1, 10000))->capture_default_str();
+  cmd->add_option("--profile", o->profile,
+                  "after the fit, the profile likelihood of these free parameters (comma-separated, or\n"
+                  "all): each held at a sequence of values on its fit coordinate while the others are\n"
+                  "re-optimised, both ways until 2*(cost - optimum) exceeds the 95 % threshold (3.84 with\n"
+                  "--noise for every channel; s2*F(1,N-P) when a noise is estimated), the bound or the step\n"
+                  "limit. Reports the likelihood-ratio interval beside the Gaussian one and flags a profile\n"
+                  "that stays below the threshold as practically non-identifiable. Profiles run on\n"
+                  "--threads workers, one side of a parameter each");
+  cmd->add_option("--profile-points", o->profile_points,
+                  "about this many points per side of a profile up to the threshold (coarser: faster)")
+      ->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_option("--profile-steps", o->profile_steps,
+                  "at most this many points per side of a profile (then it stops as step_limit)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--json", o->json, "write the results JSON here (atomically)");
   cmd->add_option("--out-model", o->out_model, "write the fitted model file here");
   cmd->add_option("--fitted-traces", o->fitted_traces,

@@ -257,6 +257,27 @@ FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o, const std::ve
   return out;
 }
 
+std::vector<std::string> FreeNames(const FreeSet& free) {
+  std::vector<std::string> names;
+  for (const ParameterSlot& s : free.slots) names.push_back(s.name);
+  for (const SensorParameter& s : free.sensors) names.push_back(s.name);
+  return names;
+}
+
+// The rig's parameters and the measurable channels' sensors that are not free.
+std::vector<std::string> FixedNames(const Rig& rig, const FreeSet& free) {
+  std::vector<std::string> names;
+  for (const ParameterSlot& s : rig.Parameters())
+    if (std::none_of(free.slots.begin(), free.slots.end(), [&](const ParameterSlot& f) { return f.slot == s.slot; }))
+      names.push_back(s.name);
+  for (const OutputInfo& out : rig.Description().outputs)
+    for (const char* kind : {".gain", ".offset"})
+      if (out.measurable && std::none_of(free.sensors.begin(), free.sensors.end(),
+                                         [&](const SensorParameter& s) { return s.name == out.name + kind; }))
+        names.push_back(out.name + kind);
+  return names;
+}
+
 // Sets ch.sigma to the user's --noise value for its channel, or else estimates it from the
 // data (EstimateNoise, floored at 1e-6 of the channel's rms for noise-free data) and returns a
 // note saying so, with `caveat` appended.
@@ -433,6 +454,7 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   if (traces.empty()) throw InputError("give at least one --trace");
   const FreeSet free = ResolveFree(rig, options, traces);
   const size_t P = free.size();
+  const std::vector<size_t> profiled = ResolveProfiled(options.profile, FreeNames(free), FixedNames(rig, free));
   TraceIdentifyResult result;
   FitReport& report = result.report;
   for (const TraceData& trace : traces)
@@ -547,6 +569,14 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   FlagBounds(free, &report);
   FlagMisfit(true, &report);
   WarnOnDisagreeingStarts(search.best, &report);
+  if (!profiled.empty()) {
+    bool estimated = false;
+    for (const ChannelStatistics& c : report.channels) estimated |= c.sigma_estimated;
+    ProfileStart at{&free.boxes, search.theta, report.final_cost, &report, 0.0, ""};
+    at.threshold = ProfileThreshold(options.profile.level, estimated, report.final_cost, residuals, P, &at.rule);
+    report.profiles = ProfileLikelihoods(build, at, profiled, options.profile, options, options.threads,
+                                         &report.identifiability, &report.notes, progress);
+  }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return result;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "identify/parameter_bounds.h"
+#include "identify/profile_likelihood.h"
 #include "identify/trace_least_squares.h"
 #include "results/fit_report.h"
 #include "rig/rig.h"
@@ -35,6 +36,7 @@ struct TraceModelOptions {
 struct TraceIdentifyOptions : LeastSquaresOptions, TraceModelOptions {
   std::vector<std::string> free;  // names of Rig::Parameters()
   BoundsMap bounds;               // on the physical values; default FreeParameterBox
+  ProfileOptions profile;         // profile likelihoods after the fit (profile_likelihood.h)
   std::string Validate() const;  // reason, or "" if usable
 };
 
@@ -56,8 +58,8 @@ struct TraceIdentifyResult {
 
 // Validates the options against the rig and traces (InputError: unknown or repeated names in
 // free, bounds or noise; a start outside its bounds; too few residuals; what Rig::Prepare
-// rejects), prepares the traces, fits, and returns the best converged start with its
-// uncertainty. SolverError if the model cannot be simulated at its start or no start
+// rejects; a --profile name that is not free), prepares the traces, fits, and returns the best
+// converged start with its uncertainty and, if asked, the profile likelihoods. SolverError if the model cannot be simulated at its start or no start
 // converges, with each start's reason. `progress` (may be null) shows the search.
 TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
                                    const TraceIdentifyOptions& options,

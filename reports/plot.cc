@@ -67,6 +67,7 @@ std::string GnuplotScript(const Plot& plot) {
      << "set format y '%g'\nset format x '%g'\nset border lw 0.8\n";
   if (plot.xrange) os << "set xrange [" << plot.xrange->first << ":" << plot.xrange->second << "]\n";
   if (plot.yrange) os << "set yrange [" << plot.yrange->first << ":" << plot.yrange->second << "]\n";
+  if (plot.log_x) os << "set logscale x\n";
   if (plot.axes_through_origin) os << "set xzeroaxis lt -1 lw 0.6\nset yzeroaxis lt -1 lw 0.6\n";
   os << "plot ";
   for (size_t n = 0; n < drawn.size(); ++n) {

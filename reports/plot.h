@@ -24,6 +24,7 @@ struct Plot {
   int width = 760, height = 420;  // px
   std::optional<std::pair<double, double>> xrange, yrange;
   bool axes_through_origin = false;  // draw x = 0 and y = 0 (pole maps)
+  bool log_x = false;                // logarithmic x axis (x > 0)
   bool HasData() const;              // some series has a finite point
 };
 

@@ -33,7 +33,7 @@ ReportOutcome WriteReport(const ReportOptions& o) {
 
   Progress progress("report", o.progress);
   ReportContext ctx(std::move(results), std::move(rigs), o.title, &progress);
-  ctx.SetSteps(8 + static_cast<int>(ctx.rigs.rings.size()));
+  ctx.SetSteps(9 + static_cast<int>(ctx.rigs.rings.size()));
   ReportOutcome outcome;
   if (baseline) {
     std::vector<Quantity> current;
@@ -54,6 +54,8 @@ ReportOutcome WriteReport(const ReportOptions& o) {
   WriteRigSection(ctx);
   ctx.Step("parameters");
   WriteParametersSection(ctx);
+  ctx.Step("profiles");
+  WriteProfilesSection(ctx);
   ctx.Step("traces");
   WriteTracesSection(ctx);
   ctx.Step("M(z)");

@@ -48,6 +48,7 @@ class ReportContext {
 // says so in a note, so every report has the same outline.
 void WriteRigSection(ReportContext& ctx);           // id "rig": rigs, results and data files
 void WriteParametersSection(ReportContext& ctx);    // id "parameters"
+void WriteProfilesSection(ReportContext& ctx);      // id "profiles": profile likelihoods
 void WriteTracesSection(ReportContext& ctx);        // id "traces": measured vs fitted, residuals
 void WriteMzSection(ReportContext& ctx);            // id "mz"
 void WriteHeightsSection(ReportContext& ctx);       // id "heights": height vs V_rms

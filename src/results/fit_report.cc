@@ -64,10 +64,29 @@ std::string FitReport::Summary() const {
     if (g.input_p) os << "; input correlation p = " << *g.input_p;
     os << ")\n" << std::setprecision(6);
   }
+  if (!profiles.parameters.empty()) {
+    os << "profiles: " << 100.0 * profiles.level << " % likelihood-ratio intervals (Δ(2 cost) <= "
+       << std::setprecision(4) << profiles.threshold << ", " << profiles.rule << "; Gaussian: +- "
+       << "1.96 sigma on the fit coordinate)\n" << std::setprecision(6);
+    auto end = [](const ProfileSide& s, const char* open) {
+      std::ostringstream e;
+      e.precision(6);
+      if (s.end) e << *s.end;
+      else e << open << " (" << s.termination << ")";
+      return e.str();
+    };
+    for (const ParameterProfile& p : profiles.parameters) {
+      os << "  " << std::left << std::setw(8) << p.name << std::right << " [" << end(p.lower, "-inf") << ", "
+         << end(p.upper, "+inf") << "] " << p.unit;
+      if (p.gaussian_lower && p.gaussian_upper)
+        os << "; Gaussian [" << *p.gaussian_lower << ", " << *p.gaussian_upper << "]";
+      os << "; " << p.verdict << " (" << p.points.size() << " points, " << p.solves << " solves)\n";
+    }
+  }
   for (const std::string& n : notes) os << "note: " << n << "\n";
   for (const IdentifiabilityWarning& w : identifiability) {
     const bool fit = w.kind == "misfit" || w.kind == "at_bound" || w.kind == "local_minima" ||
-                     w.kind == "starts_disagree";
+                     w.kind == "starts_disagree" || w.kind == "profile_better_optimum";
     os << (fit ? "fit warning (" : "identifiability warning (") << w.kind << "): " << w.message
        << "\n  remedy: " << w.remedy << "\n";
   }

@@ -64,7 +64,8 @@ struct ChannelStatistics {
 struct IdentifiabilityWarning {
   // no_effect | rank_deficient | correlated | poorly_determined (identifiability); misfit (a
   // channel's residuals are not noise); at_bound (a parameter ended on a bound); local_minima,
-  // starts_disagree (converged starts far apart, identify/trace_least_squares.h)
+  // starts_disagree (converged starts far apart, identify/trace_least_squares.h);
+  // practically_non_identifiable, profile_better_optimum (identify/profile_likelihood.h)
   std::string kind;
   std::vector<std::string> parameters;  // the parameters involved
   std::string message;                  // what the data cannot determine
@@ -90,6 +91,52 @@ struct StartOutcome {
   int iterations = 0;
 };
 
+// The profile likelihood of one free parameter (identify/profile_likelihood.h): the cost
+// minimised over the other free parameters with this one held at each value, on its fit
+// coordinate, both ways from the optimum until Δ(2 cost) exceeds the threshold.
+struct ProfilePoint {
+  double value = 0.0;  // the parameter (physical value)
+  double delta = 0.0;  // 2 (profile cost − optimum cost)
+};
+
+// How one side of a profile ended.
+//   threshold: crossed it (the interval's end is interpolated in √Δ between the two points);
+//   bound: reached the parameter's bound below it (no end: one-sided or unbounded interval);
+//   step_limit: the step limit below it (no end);
+//   optimum_on_bound: the optimum lies on this bound (the parameter is at_bound);
+//   solver_failure: a re-optimisation failed even with the smallest step (no end).
+struct ProfileSide {
+  std::optional<double> end;  // the interval's end on this side, if the profile crossed
+  std::string termination = "solver_failure";
+  double max_delta = 0.0;     // the largest Δ(2 cost) reached on this side
+  std::string message;        // why it stopped, in words
+};
+
+struct ParameterProfile {
+  std::string name, unit;
+  bool log_coordinate = true;           // profiled on log p (else on p)
+  double value = 0.0;                   // the optimum
+  std::optional<double> std_error;      // σ̂ of the fit (the Gaussian interval), if reported
+  std::optional<double> gaussian_lower, gaussian_upper;  // θ̂ ∓ 1.96 σ̂_θ on the fit coordinate
+  std::vector<ProfilePoint> points;     // by value, the optimum (delta 0) included
+  ProfileSide lower, upper;
+  // identifiable (both sides crossed); practically_non_identifiable (a side stays below the
+  // threshold up to the bound or the step limit); one_sided (optimum on a bound, the other
+  // side crossed); incomplete (a side failed).
+  std::string verdict = "incomplete";
+  int solves = 0;                       // re-optimisations run
+  int resolved = 0;                     // points solved again after the profile jumped down
+};
+
+// Every profile of one fit, with the likelihood-ratio threshold they share.
+struct LikelihoodProfiles {
+  double level = 0.95;
+  double threshold = 0.0;  // Δ(2 cost) of the level's interval
+  std::string rule;        // "chi2(1)" (σ given) or "s2 F(1, N-P)" (σ estimated)
+  double seconds = 0.0;    // wall time of all profiles
+  std::vector<ParameterProfile> parameters;
+};
+
 // Pessimistic defaults in the manner of ceres::Solver::Summary: a report that was never
 // filled in says so.
 struct FitReport {
@@ -113,6 +160,7 @@ struct FitReport {
   std::vector<StartOutcome> starts;  // trace fits: every start of the multi-start search
   // Trace fits: (measured trace, file of its fitted trace), recorded when written.
   std::vector<std::pair<std::string, std::string>> fitted_traces;
+  LikelihoodProfiles profiles;  // trace fits with --profile; empty parameters: not computed
 
   const FitParameter& Parameter(const std::string& name) const;  // std::out_of_range if absent
   const DerivedQuantity& Derived(const std::string& name) const;  // std::out_of_range if absent

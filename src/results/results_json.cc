@@ -1,8 +1,10 @@
 // The only file that knows nlohmann::json: every results file is written and read here.
 #include "results/results_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -117,6 +119,36 @@ json EquilibriumJson(const RingEquilibrium& eq) {
   j["mean_force_exact"] = eq.mean_force_exact;
   j["ripple_amplitude"] = eq.ripple_amplitude;
   return j;
+}
+
+// The `profiles` block of a trace fit: self-contained (threshold, rule, and per parameter its
+// optimum, Gaussian interval, points and likelihood-ratio interval).
+json ProfileSideJson(const ProfileSide& s) {
+  return {{"end", NumberOrNull(s.end)}, {"termination", s.termination}, {"max_delta", NumberOrNull(s.max_delta)},
+          {"message", s.message}};
+}
+
+json ProfilesJson(const LikelihoodProfiles& p) {
+  json list = json::array();
+  for (const ParameterProfile& q : p.parameters) {
+    json points = json::array();
+    for (const ProfilePoint& x : q.points) points.push_back({NumberOrNull(x.value), NumberOrNull(x.delta)});
+    list.push_back({{"name", q.name},
+                    {"unit", q.unit},
+                    {"coordinate", q.log_coordinate ? "log" : "linear"},
+                    {"value", NumberOrNull(q.value)},
+                    {"std_error", NumberOrNull(q.std_error)},
+                    {"gaussian_interval", {NumberOrNull(q.gaussian_lower), NumberOrNull(q.gaussian_upper)}},
+                    {"interval", {NumberOrNull(q.lower.end), NumberOrNull(q.upper.end)}},
+                    {"lower", ProfileSideJson(q.lower)},
+                    {"upper", ProfileSideJson(q.upper)},
+                    {"verdict", q.verdict},
+                    {"solves", q.solves},
+                    {"resolved", q.resolved},
+                    {"points", points}});
+  }
+  return {{"level", p.level}, {"threshold", p.threshold}, {"rule", p.rule}, {"seconds", p.seconds},
+          {"parameters", list}};
 }
 
 // ---------------------------------------------------------------------------------------
@@ -269,6 +301,60 @@ TunedLcModes ReadModes(const Node& m, const char* abscissa = "spectral_abscissa"
   return out;
 }
 
+ProfileSide ReadProfileSide(const Node& n) {
+  ProfileSide s;
+  s.end = n.At("end").OptNum();
+  s.termination = n.At("termination").Str();
+  static const char* const kinds[] = {"threshold", "bound", "step_limit", "optimum_on_bound", "solver_failure"};
+  if (std::find(std::begin(kinds), std::end(kinds), s.termination) == std::end(kinds))
+    n.At("termination").Fail("expected threshold, bound, step_limit, optimum_on_bound or solver_failure");
+  s.max_delta = n.At("max_delta").NumOrNaN();
+  s.message = n.StrOr("message", "");
+  return s;
+}
+
+// ProfilesJson read back.
+LikelihoodProfiles ReadProfiles(const Node& n) {
+  LikelihoodProfiles p;
+  p.level = n.At("level").Num();
+  p.threshold = n.At("threshold").Num();
+  p.rule = n.At("rule").Str();
+  p.seconds = n.NumOr("seconds", NAN);
+  for (const Node& e : n.At("parameters").Elements()) {
+    ParameterProfile q;
+    q.name = e.At("name").Str();
+    q.unit = e.StrOr("unit", "");
+    const std::string coordinate = e.At("coordinate").Str();
+    if (coordinate != "log" && coordinate != "linear") e.At("coordinate").Fail("expected \"log\" or \"linear\"");
+    q.log_coordinate = coordinate == "log";
+    q.value = e.At("value").Num();
+    q.std_error = e.At("std_error").OptNum();
+    const std::vector<Node> gaussian = e.At("gaussian_interval").Elements();
+    const std::vector<Node> interval = e.At("interval").Elements();
+    if (gaussian.size() != 2) e.At("gaussian_interval").Fail("expected [lower, upper]");
+    if (interval.size() != 2) e.At("interval").Fail("expected [lower, upper]");
+    q.gaussian_lower = gaussian[0].OptNum();
+    q.gaussian_upper = gaussian[1].OptNum();
+    q.lower = ReadProfileSide(e.At("lower"));
+    q.upper = ReadProfileSide(e.At("upper"));
+    if (interval[0].OptNum() != q.lower.end || interval[1].OptNum() != q.upper.end)
+      e.At("interval").Fail("disagrees with lower.end and upper.end");
+    q.verdict = e.At("verdict").Str();
+    static const char* const verdicts[] = {"identifiable", "practically_non_identifiable", "one_sided", "incomplete"};
+    if (std::find(std::begin(verdicts), std::end(verdicts), q.verdict) == std::end(verdicts))
+      e.At("verdict").Fail("expected identifiable, practically_non_identifiable, one_sided or incomplete");
+    q.solves = static_cast<int>(e.At("solves").Int());
+    q.resolved = static_cast<int>(e.At("resolved").Int());
+    for (const Node& x : e.At("points").Elements()) {
+      const std::vector<double> pair = x.Numbers();
+      if (pair.size() != 2) x.Fail("expected [value, delta]");
+      q.points.push_back({pair[0], pair[1]});
+    }
+    p.parameters.push_back(std::move(q));
+  }
+  return p;
+}
+
 FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, FitSections* sections) {
   FitReport r;
   r.command = root.StrOr("command", "");
@@ -388,6 +474,7 @@ FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, Fit
       r.starts.push_back(std::move(o));
     }
   }
+  if (root.Has("profiles")) r.profiles = ReadProfiles(root.At("profiles"));
   if (root.Has("fitted_traces"))
     for (const auto& [measured, fitted] : root.At("fitted_traces").Members())
       r.fitted_traces.emplace_back(measured, fitted.Str());
@@ -597,6 +684,7 @@ std::string ToJsonText(const FitReport& r) {
                       {"iterations", s.iterations}});
     j["starts"] = list;
   }
+  if (!r.profiles.parameters.empty()) j["profiles"] = ProfilesJson(r.profiles);
   if (!r.fitted_traces.empty()) {
     json traces = json::object();
     for (const auto& [measured, fitted] : r.fitted_traces) traces[measured] = fitted;

@@ -131,6 +131,51 @@ TEST(IdentifyCli, BadInputExitsWith2AndNamesTheCause) {
   EXPECT_NE(nan.output.find("nan.csv:"), std::string::npos) << nan.output;
 }
 
+TEST(IdentifyCli, BadProfileListsExitWith2AndNameTheParameter) {
+  // Checked before the fit: an unknown name, a fixed parameter or sensor, an empty list, a
+  // name given twice, and 'all' among names.
+  TempDir dir;
+  const std::string trace = MakeTrace(dir, "a.csv", 0.1);
+  struct Case {
+    std::string args, needle;
+  } cases[] = {
+      {"--profile R1,foo", "--profile: unknown parameter 'foo'"},
+      {"--profile m", "--profile: 'm' is fixed (not in --free)"},
+      {"--profile z.offset", "--profile: 'z.offset' is fixed (not in --free)"},
+      {"--profile ''", "--profile: the list is empty"},
+      {"--profile ,", "--profile: the list is empty"},
+      {"--profile l1,l1", "--profile: 'l1' is given twice"},
+      {"--profile all,R1", "--profile: 'all' stands alone"},
+  };
+  for (const Case& c : cases) {
+    const auto r = RunMaglev("identify --model " + kModel + " --trace " + trace + " --free R1,l1 " + c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.needle), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
+TEST(IdentifyCli, ProfilesAreWrittenToTheJsonAndTheCommand) {
+  // --profile all on a well-determined two-parameter ring fit: both profiles cross the
+  // threshold on both sides, and each likelihood-ratio interval holds the estimate.
+  TempDir dir;
+  const std::string trace = MakeTrace(dir, "a.csv", 0.1);
+  const std::string json = dir.File("out.json");
+  const auto r = RunMaglev("identify --model " + kModel + " --trace " + trace +
+                           " --free R1,l1 --noise i1=0.05,z=0.001 --profile all --profile-points 3 --json " + json);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_NE(j["command"].get<std::string>().find("--profile all --profile-points 3"), std::string::npos);
+  const nlohmann::json& p = j["profiles"];
+  EXPECT_EQ(p["rule"], "chi2(1)");
+  ASSERT_EQ(p["parameters"].size(), 2u);
+  for (const nlohmann::json& q : p["parameters"]) {
+    EXPECT_EQ(q["verdict"], "identifiable") << q.dump();
+    const double value = q["value"].get<double>();
+    EXPECT_LT(q["interval"][0].get<double>(), value) << q.dump();
+    EXPECT_GT(q["interval"][1].get<double>(), value) << q.dump();
+  }
+}
+
 TEST(IdentifyCli, NonConvergenceExitsWith1AndWritesNothing) {
   TempDir dir;
   const std::string trace = MakeTrace(dir, "a.csv", 0.2);

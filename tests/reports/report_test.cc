@@ -105,7 +105,7 @@ TEST(Report, SectionsFiguresAndSelfContainment) {
   const ReportOutcome outcome = WriteReport(o);
   const std::string html = ReadFile(o.out);
   // The outline of report_context.h: one section per part of the report.
-  for (const char* id : {"rig", "parameters", "traces", "mz", "heights", "poles", "verification"})
+  for (const char* id : {"rig", "parameters", "profiles", "traces", "mz", "heights", "poles", "verification"})
     EXPECT_NE(html.find(std::string("<section id=\"") + id + "\">"), std::string::npos) << id;
   EXPECT_EQ(html.find("<section id=\"regression\">"), std::string::npos);  // no baseline given
   // Figures: curve fit + residual, M(z), heights, two pole maps, one verification run.
@@ -147,6 +147,34 @@ TEST(Report, TunedLcIdentificationShowsItsChannels) {
   EXPECT_NE(html.find("Measured i of"), std::string::npos);
   EXPECT_NE(html.find("Measured x of"), std::string::npos);
   EXPECT_NE(html.find("first 0.02 s"), std::string::npos);  // 8 periods of the 400 Hz carrier
+}
+
+TEST(Report, ProfilesAreDrawnBesideTheirIntervals) {
+  // maglev identify --profile all on a tuned_lc trace (R and C free, from i and x): the
+  // results' profiles block becomes the "profiles" section, one figure per profiled parameter
+  // with the threshold, the Gaussian approximation and the likelihood-ratio interval, and a
+  // table of both intervals; the terminal output lists the intervals too.
+  TempDir dir;
+  const std::string model = SourcePath("datasets/tuned_lc/jin_higuchi1996.toml");
+  const std::string trace = dir.path() + "/lc.csv", json = dir.path() + "/r.json";
+  ASSERT_EQ(maglev::testing::RunMaglev("simulate --model " + model + " --duration 0.05 --noise i=0.001,x=1e-9 "
+                                       "--seed 2 --out " + trace).status, 0);
+  const auto id = maglev::testing::RunMaglev("identify --model " + model + " --trace " + trace +
+                                             " --free R,C --noise i=0.001,x=1e-9 --profile all "
+                                             "--profile-points 3 --json " + json);
+  ASSERT_EQ(id.status, 0) << id.output;
+  EXPECT_NE(id.output.find("profiles: 95 % likelihood-ratio intervals"), std::string::npos) << id.output;
+  ReportOptions o;
+  o.results = {json};
+  o.out = dir.path() + "/r.html";
+  o.progress = false;
+  EXPECT_EQ(WriteReport(o).figures, 2u);  // no fitted traces written: only the two profiles
+  const std::string html = ReadFile(o.out);
+  EXPECT_NE(html.find("<section id=\"profiles\">"), std::string::npos);
+  for (const char* text : {"profile of R", "profile of C", "likelihood-ratio interval", "threshold 3.84",
+                           "Gaussian: reaches it at +-1.96 sigma", "LR lower"})
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+  EXPECT_EQ(LoadResultFile(json).doc.fit.profiles.parameters.size(), 2u);
 }
 
 TEST(Report, ChangedInputIsFlagged) {

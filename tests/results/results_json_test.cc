@@ -194,6 +194,97 @@ TEST(ResultsJson, FitReportRoundTrip) {
   EXPECT_EQ(ToJsonText(b), ToJsonText(r));
 }
 
+// A profiles block as identify writes it: one profile crossing on both sides, one open above
+// (practically non-identifiable, no upper end, no standard error).
+LikelihoodProfiles SampleProfiles() {
+  LikelihoodProfiles p;
+  p.level = 0.95;
+  p.threshold = 3.841458820694124;
+  p.rule = "chi2(1)";
+  p.seconds = 2.5;
+  ParameterProfile a;
+  a.name = "R1";
+  a.unit = "Ohm";
+  a.value = 10.2;
+  a.std_error = 0.01;
+  a.gaussian_lower = 10.18;
+  a.gaussian_upper = 10.22;
+  a.points = {{10.17, 4.5}, {10.19, 1.0}, {10.2, 0.0}, {10.21, 1.1}, {10.23, 4.2}};
+  a.lower = {10.181, "threshold", 4.5, "crossed the threshold"};
+  a.upper = {10.219, "threshold", 4.2, "crossed the threshold"};
+  a.verdict = "identifiable";
+  a.solves = 9;
+  ParameterProfile b;
+  b.name = "y.offset";
+  b.unit = "m";
+  b.log_coordinate = false;
+  b.value = 1e-3;
+  b.points = {{0.0, 2.0}, {1e-3, 0.0}, {2e-3, 0.01}};
+  b.lower = {-1e-4, "threshold", 4.0, "crossed the threshold"};
+  b.upper = {std::nullopt, "bound", 0.01, "the profile stays below the threshold up to the upper bound"};
+  b.verdict = "practically_non_identifiable";
+  b.solves = 4;
+  b.resolved = 1;
+  p.parameters = {a, b};
+  return p;
+}
+
+void ExpectSideEqual(const ProfileSide& a, const ProfileSide& b) {
+  EXPECT_EQ(a.end, b.end);
+  EXPECT_EQ(a.termination, b.termination);
+  EXPECT_DOUBLE_EQ(a.max_delta, b.max_delta);
+  EXPECT_EQ(a.message, b.message);
+}
+
+TEST(ResultsJson, ProfilesBlockRoundTrip) {
+  TempDir dir;
+  FitReport r;
+  r.command = "maglev identify --model m.toml --free R1,y.offset --profile all";
+  r.parameters = {{"R1", "Ohm", 10.2, 9.0, 0.01, false, true, ""}};
+  r.profiles = SampleProfiles();
+  const FitReport b = RoundTrip(dir, "p.json", ToJsonText(r)).fit;
+  const LikelihoodProfiles& x = r.profiles;
+  const LikelihoodProfiles& y = b.profiles;
+  EXPECT_DOUBLE_EQ(y.level, x.level);
+  EXPECT_DOUBLE_EQ(y.threshold, x.threshold);
+  EXPECT_EQ(y.rule, x.rule);
+  EXPECT_DOUBLE_EQ(y.seconds, x.seconds);
+  ASSERT_EQ(y.parameters.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    const ParameterProfile &p = x.parameters[k], &q = y.parameters[k];
+    EXPECT_EQ(q.name, p.name);
+    EXPECT_EQ(q.unit, p.unit);
+    EXPECT_EQ(q.log_coordinate, p.log_coordinate);
+    EXPECT_DOUBLE_EQ(q.value, p.value);
+    EXPECT_EQ(q.std_error, p.std_error);
+    EXPECT_EQ(q.gaussian_lower, p.gaussian_lower);
+    EXPECT_EQ(q.gaussian_upper, p.gaussian_upper);
+    ASSERT_EQ(q.points.size(), p.points.size());
+    for (size_t i = 0; i < p.points.size(); ++i) {
+      EXPECT_DOUBLE_EQ(q.points[i].value, p.points[i].value);
+      EXPECT_DOUBLE_EQ(q.points[i].delta, p.points[i].delta);
+    }
+    ExpectSideEqual(q.lower, p.lower);
+    ExpectSideEqual(q.upper, p.upper);
+    EXPECT_EQ(q.verdict, p.verdict);
+    EXPECT_EQ(q.solves, p.solves);
+    EXPECT_EQ(q.resolved, p.resolved);
+  }
+  // Without profiles no block is written, and none is read.
+  r.profiles = {};
+  EXPECT_EQ(ToJsonText(r).find("\"profiles\""), std::string::npos);
+  EXPECT_TRUE(RoundTrip(dir, "q.json", ToJsonText(r)).fit.profiles.parameters.empty());
+  // A bad verdict or termination is named with its key.
+  r.profiles = SampleProfiles();
+  r.profiles.parameters[0].verdict = "maybe";
+  try {
+    RoundTrip(dir, "v.json", ToJsonText(r));
+    ADD_FAILURE() << "no error for a bad verdict";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("profiles.parameters[0].verdict"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ResultsJson, CurveFitKindsFollowTheCommand) {
   TempDir dir;
   FitReport r;
