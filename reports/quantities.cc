@@ -51,6 +51,13 @@ void FitQuantities(const FitReport& f, const FitSections& sections, Collector& c
     }
   }
   if (sections.termination) c.AddFlag("converged", f.converged);
+  // Profile likelihoods: how far each likelihood-ratio end lies from the estimate (null: open).
+  for (const ParameterProfile& p : f.profiles.parameters) {
+    const std::string prefix = "profile." + p.name + ".";
+    c.Add(prefix + "below", p.lower.end ? std::optional<double>(p.value - *p.lower.end) : std::nullopt, p.unit);
+    c.Add(prefix + "above", p.upper.end ? std::optional<double>(*p.upper.end - p.value) : std::nullopt, p.unit);
+    c.AddFlag(prefix + "identifiable", p.verdict == "identifiable");
+  }
 }
 
 // `abscissa` is the loop's recorded spectral abscissa (for a design: the worst over the sets).

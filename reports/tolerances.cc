@@ -44,6 +44,8 @@ Tolerances Tolerances::Defaults() {
   // statistics, the Prony fit of a simulated trace), exact for flags and integers.
   const std::vector<std::pair<const char*, Tolerance>> rules = {
       {"*.std_error", {0.0, 1e-2}},
+      {"*:profile.*.identifiable", {0.0, 0.0}},
+      {"*:profile.*", {0.0, 2e-2}},  // interval ends: second order, on a cost with integration noise
       {"*channel[*", {0.0, 1e-3}},
       {"*:final_cost", {0.0, 1e-3}},
       {"*:residual_variance", {0.0, 1e-3}},

@@ -2,7 +2,7 @@
 # The main job on the bundled data: installs what is missing, builds, then
 #   0. simulates the Table 1 ring's switch-on transient at 120 V and solves its equilibrium,
 #   1. identifies the jumping ring's parameters from its two bundled switch-on traces, with
-#      the goodness of fit of every channel, and validates the identified model on a held-out
+#      the goodness of fit of every channel and the profile likelihood of every parameter, and validates the identified model on a held-out
 #      trace simulated from the truth (datasets/thomson_ring/traces/truth.toml) at 150 V,
 #   2. fits the semi-empirical M(z) (eq 50/52) to the bundled equilibrium heights,
 #   3. designs the tuned-LC rig's feedback gains (both sign conventions, nonlinear check),
@@ -40,6 +40,9 @@ echo "== Ring parameters identified from the switch-on traces (maglev identify) 
 excerpt() { awk '/^parameters:/{p=1} /^(channels|note):/{p=0} p' "$1"; }
 excerpt "$out/thomson_ring_maximov2020/identify.log"
 grep -E "samples, rms|goodness of fit|fit warning" "$out/thomson_ring_maximov2020/identify.log"
+echo "== Their profile likelihoods: likelihood-ratio beside Gaussian 95 % intervals (identify --profile all) =="
+grep -A20 "^profiles:" "$out/thomson_ring_maximov2020/identify.log" | awk 'NR == 1 || /^  /{print; next} {exit}'
+grep "(practically_non_identifiable)" "$out/thomson_ring_maximov2020/identify.log" || true
 echo "== The identified ring predicting a held-out 150 V trace (maglev validate) =="
 held_out="$out/thomson_ring_maximov2020/held_out_150V.csv"
 "$maglev" simulate --model datasets/thomson_ring/traces/truth.toml --V-rms 150 --duration 1 \

@@ -23,11 +23,12 @@ quiet() { "$@" > "$out/$(basename "${@: -1}" .json).log" 2>&1 || { cat "$out/$(b
 case "$dataset" in
   thomson_ring_maximov2020)
     # Table 1 ring: equilibrium heights; the ring parameters identified from the two
-    # bundled switch-on traces; the semi-empirical M(z) (eq 50/52) from the bundled heights.
+    # bundled switch-on traces, with the profile likelihood of each (coarse: about 3 points a
+    # side); the semi-empirical M(z) (eq 50/52) from the bundled heights.
     quiet "$maglev" equilibrium --model $ring/maximov2020.toml --V-rms 120 140 160 180 --json "$out/equilibrium.json"
     quiet "$maglev" identify --model $ring/maximov2020.toml \
       --trace $ring/traces/switch_on_120V.csv --trace $ring/traces/switch_on_170V.csv \
-      --free R1,l1,R2,beta,alpha1,alpha2,beta1,beta2 --fitted-traces "$out/fitted" \
+      --free R1,l1,R2,beta,alpha1,alpha2,beta1,beta2 --profile all --profile-points 3 --fitted-traces "$out/fitted" \
       --out-model "$out/fitted.toml" --json "$out/identify.json"
     quiet "$maglev" fit semi-empirical --heights $ring/heights_synthetic.csv --model $ring/maximov2020.toml \
       --json "$out/semi_empirical.json"

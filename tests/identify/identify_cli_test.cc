@@ -135,7 +135,7 @@ TEST(IdentifyCli, BadProfileListsExitWith2AndNameTheParameter) {
   // Checked before the fit: an unknown name, a fixed parameter or sensor, an empty list, a
   // name given twice, and 'all' among names.
   TempDir dir;
-  const std::string trace = MakeTrace(dir, "a.csv", 0.1);
+  const std::string trace = MakeTrace(dir, "a.csv", 0.3);
   struct Case {
     std::string args, needle;
   } cases[] = {
@@ -158,7 +158,7 @@ TEST(IdentifyCli, ProfilesAreWrittenToTheJsonAndTheCommand) {
   // --profile all on a well-determined two-parameter ring fit: both profiles cross the
   // threshold on both sides, and each likelihood-ratio interval holds the estimate.
   TempDir dir;
-  const std::string trace = MakeTrace(dir, "a.csv", 0.1);
+  const std::string trace = MakeTrace(dir, "a.csv", 0.3);
   const std::string json = dir.File("out.json");
   const auto r = RunMaglev("identify --model " + kModel + " --trace " + trace +
                            " --free R1,l1 --noise i1=0.05,z=0.001 --profile all --profile-points 3 --json " + json);
