@@ -8,8 +8,6 @@
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <mutex>
 #include <set>
@@ -114,7 +112,7 @@ class SideTracer {
         continue;
       }
       const double rise = next.root() - previous.root();
-      if (rise > 2.0 * target && step > 4.0 * min_step && previous.delta < start_.threshold) {
+      if (rise > 2.0 * target && step > 4.0 * min_step) {
         h = step / 2.0;  // too coarse a step: the profile would be drawn with a kink
         continue;
       }
@@ -158,9 +156,6 @@ class SideTracer {
     } else {
       ceres::Solver::Summary summary;
       ceres::Solve(so_, problem_.get(), &summary);
-      if (std::getenv("MAGLEV_PROFILE_DEBUG"))
-        std::fprintf(stderr, "j=%zu dir=%d theta_j=%g iters=%zu cost %g -> %g %s\n", j_, direction_, theta_j,
-                     summary.iterations.size(), summary.initial_cost, summary.final_cost, summary.message.c_str());
       if (summary.termination_type != ceres::CONVERGENCE) {
         *why = summary.message;
         return false;
