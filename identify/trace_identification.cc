@@ -257,6 +257,7 @@ FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o, const std::ve
   return out;
 }
 
+// The free parameters' names, in θ order.
 std::vector<std::string> FreeNames(const FreeSet& free) {
   std::vector<std::string> names;
   for (const ParameterSlot& s : free.slots) names.push_back(s.name);
