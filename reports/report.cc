@@ -54,6 +54,8 @@ ReportOutcome WriteReport(const ReportOptions& o) {
   WriteRigSection(ctx);
   ctx.Step("parameters");
   WriteParametersSection(ctx);
+  ctx.Step("profiles");
+  WriteProfilesSection(ctx);
   ctx.Step("traces");
   WriteTracesSection(ctx);
   ctx.Step("goodness of fit");

@@ -3,7 +3,8 @@
 #   0. simulates the Table 1 ring's switch-on transient at 120 V and solves its equilibrium,
 #   1. identifies the jumping ring's parameters and its camera's latency and offset from its two
 #      bundled lab-like switch-on traces (made from a richer truth than the fitted model), with
-#      the goodness of fit of every channel, and validates the identified model with its sensors
+#      the goodness of fit of every channel and the profile likelihood of every parameter, and
+#      validates the identified model with its sensors
 #      on the bundled held-out 150 V trace (datasets/thomson_ring/traces/held_out_150V.csv),
 #   2. fits the semi-empirical M(z) (eq 50/52) to the bundled equilibrium heights,
 #   3. designs the tuned-LC rig's feedback gains (both sign conventions, nonlinear check),
@@ -44,6 +45,9 @@ held_part() { awk '/^== validation/{p=1} p' "$log"; }
 excerpt() { awk '/^parameters:/{p=1} /^(channels|note):/{p=0} p'; }
 fit_part | excerpt
 fit_part | grep -E "samples, rms|goodness of fit|fit warning|warning \(poor_direction\)"
+echo "== Their profile likelihoods: likelihood-ratio beside Gaussian 95 % intervals (identify --profile all) =="
+fit_part | grep -A24 "^profiles:" | awk 'NR == 1 || /^  /{print; next} {exit}'
+fit_part | grep "(practically_non_identifiable)" || true
 echo "== The identified ring, with its sensors, predicting the held-out 150 V trace (identify --validate-on) =="
 held_part | grep -E "samples|goodness of fit|fit warning"
 echo "== Semi-empirical fit of the equilibrium heights (maglev fit semi-empirical) =="
