@@ -33,7 +33,7 @@ ReportOutcome WriteReport(const ReportOptions& o) {
 
   Progress progress("report", o.progress);
   ReportContext ctx(std::move(results), std::move(rigs), o.title, &progress);
-  ctx.SetSteps(9 + static_cast<int>(ctx.rigs.rings.size()));
+  ctx.SetSteps(10 + static_cast<int>(ctx.rigs.rings.size()));
   ReportOutcome outcome;
   if (baseline) {
     std::vector<Quantity> current;

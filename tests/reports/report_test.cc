@@ -170,7 +170,8 @@ TEST(Report, ProfilesAreDrawnBesideTheirIntervals) {
   o.results = {json};
   o.out = dir.path() + "/r.html";
   o.progress = false;
-  EXPECT_EQ(WriteReport(o).figures, 2u);  // no fitted traces written: only the two profiles
+  // No fitted traces written: the two profiles and the goodness section's autocorrelation.
+  EXPECT_EQ(WriteReport(o).figures, 3u);
   const std::string html = ReadFile(o.out);
   EXPECT_NE(html.find("<section id=\"profiles\">"), std::string::npos);
   for (const char* text : {"profile of R", "profile of C", "likelihood-ratio interval", "threshold 3.84",
