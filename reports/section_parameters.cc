@@ -33,7 +33,12 @@ void FitTables(ReportContext& ctx, const ResultFile& r) {
     if (p.std_error && p.value != 0.0) rel = 100.0 * *p.std_error / std::fabs(p.value);
     Cell status_cell{p.fixed ? "fixed" : "free"};
     if (!p.fixed && !p.identifiable) status_cell = {"free, NOT identifiable", "warn"};
-    rows.push_back({{p.name}, NumCell(p.value), NumCell(p.std_error), {FormatNumber(rel, 3), "num"},
+    // On a bound the standard error is no two-sided interval (the profile gives the one-sided one).
+    if (!p.at_bound.empty()) {
+      status_cell = {"free, on its " + p.at_bound + " bound: no two-sided interval", "warn"};
+      rel.reset();
+    }
+    rows.push_back({{p.name}, NumCell(p.value), NumCell(p.at_bound.empty() ? p.std_error : std::nullopt), {FormatNumber(rel, 3), "num"},
                     {p.unit}, NumCell(p.start), status_cell});
   }
   ctx.html.Table({"parameter", "value", "std error", "std error %", "unit", "start", "status"}, rows);

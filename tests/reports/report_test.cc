@@ -13,6 +13,7 @@
 #include "reports/quantities.h"
 #include "reports/report.h"
 #include "reports/result_file.h"
+#include "results/results_json.h"
 #include "report_fixtures.h"
 #include "test_support.h"
 
@@ -224,4 +225,27 @@ TEST(Report, GnuplotErrorIsASolverErrorWithItsDiagnostics) {
 }
 
 }  // namespace
+TEST(Report, AParameterOnABoundShowsNoTwoSidedInterval) {
+  // An identify result whose R1 ended on its lower bound with a standard error of 0.0123 Ohm:
+  // the parameter table says so and does not show that standard error as an interval (the
+  // profile gives the one-sided one); beta, inside its box, keeps its standard error.
+  TempDir dir;
+  FitReport r;
+  r.command = "maglev identify --model m.toml --free R1,beta";
+  r.converged = true;
+  r.termination = "CONVERGENCE";
+  r.parameters = {{"R1", "Ohm", 10.2, 9.0, 0.0123, false, true, "lower"},
+                  {"beta", "kg/s", 0.404, 0.5, 0.00456, false, true, ""}};
+  const std::string json = dir.File("r.json", ToJsonText(r));
+  ReportOptions o;
+  o.results = {json};
+  o.out = dir.path() + "/r.html";
+  o.progress = false;
+  WriteReport(o);
+  const std::string html = ReadFile(o.out);
+  EXPECT_NE(html.find("free, on its lower bound: no two-sided interval"), std::string::npos);
+  EXPECT_EQ(html.find("0.0123"), std::string::npos);
+  EXPECT_NE(html.find("0.00456"), std::string::npos);
+}
+
 }  // namespace maglev::reports
