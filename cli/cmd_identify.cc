@@ -28,7 +28,7 @@ struct IdentifyCliOptions {
   std::string free, bounds;
   std::string loss = "none";
   double loss_scale = 3.0;
-  int starts = 1;
+  int starts = 4;  // one start can stop in a local minimum; several find it and say so
   uint64_t seed = 1;
   int threads = 2;
   int max_iterations = 50;
@@ -200,7 +200,10 @@ void RegisterIdentify(CLI::App& app) {
       ->check(CLI::IsMember({"none", "huber", "cauchy"}))->capture_default_str();
   cmd->add_option("--loss-scale", o->loss_scale, "where the robust loss departs from quadratic, in sigmas")
       ->check(CLI::Range(1e-6, 1e6))->capture_default_str();
-  cmd->add_option("--starts", o->starts, "number of starts (the model file, then seeded perturbations)")
+  cmd->add_option("--starts", o->starts,
+                  "number of starts: the model file, then seeded perturbations of it; the best is\n"
+                  "reported, and a start ending in a higher minimum raises `local_minima` (1: the model\n"
+                  "file only)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the multi-start perturbations")->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads")->check(CLI::Range(1, 64))->capture_default_str();

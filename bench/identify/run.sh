@@ -19,7 +19,7 @@ free="R1,l1,R2,beta,alpha1,alpha2,beta1,beta2"
 start=$(date +%s.%N)
 "$maglev" identify --model "$root/datasets/thomson_ring/maximov2020.toml" \
   --trace "$traces/switch_on_120V.csv" --trace "$traces/switch_on_170V.csv" \
-  --free "$free" --noise i1=0.05,z=0.001 --json "$out/maglev.json" > "$out/maglev.txt"
+  --free "$free" --noise i1=0.05,z=0.001 --starts 1 --json "$out/maglev.json" > "$out/maglev.txt"  # as the SciPy peer
 stop=$(date +%s.%N)
 maglev_wall=$(/usr/bin/python3 -c "print($stop - $start)")
 

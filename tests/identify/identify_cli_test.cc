@@ -97,6 +97,13 @@ TEST(IdentifyCli, FitsAndWritesJsonModelAndFittedTraces) {
                           "termination", "identifiability"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["parameters"]["R1"]["unit"], "Ohm");
+  // Four starts by default (the model file, then three seeded perturbations), recorded with
+  // the seed; this well-posed fit brings every one to the same optimum: costs within 0.5, i.e.
+  // 2 Δcost < 1, far below χ²₁'s 3.84 (the stopping tolerances and rtol 1e-6 leave ~0.1).
+  ASSERT_EQ(j["starts"].size(), 4u);
+  for (const auto& s : j["starts"])
+    EXPECT_NEAR(s["final_cost"].get<double>(), j["starts"][0]["final_cost"].get<double>(), 0.5) << s.dump();
+  EXPECT_NE(j["command"].get<std::string>().find("--starts 4 --seed 1"), std::string::npos);
   EXPECT_FALSE(j["parameters"]["R1"]["fixed"].get<bool>());
   EXPECT_TRUE(j["parameters"]["m"]["fixed"].get<bool>());
   EXPECT_TRUE(j["parameters"]["m"]["std_error"].is_null());
