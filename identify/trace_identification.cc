@@ -82,6 +82,17 @@ struct Sensor {
   int gain_index = -1, offset_index = -1, delay_index = -1;
 };
 
+// Every output's sensor with the given sensor parameters at their values, the others at their
+// defaults (gain 1, offset 0, delay 0).
+std::vector<Sensor> SensorsAt(const std::vector<std::pair<SensorParameter, double>>& values, size_t num_outputs) {
+  std::vector<Sensor> out(num_outputs);
+  for (const auto& [sp, value] : values) {
+    Sensor& s = out[sp.output];
+    (sp.kind == SensorKind::kGain ? s.gain : sp.kind == SensorKind::kOffset ? s.offset : s.delay) = value;
+  }
+  return out;
+}
+
 // The free parameters named by options.free: the rig's, then the sensors', with their boxes
 // in that order (θ is one block).
 struct FreeSet {
@@ -117,14 +128,7 @@ struct FreeSet {
     }
     return out;
   }
-  std::vector<Sensor> FixedOnly(size_t num_outputs) const {
-    std::vector<Sensor> out(num_outputs);
-    for (const auto& [sp, value] : fixed_sensors) {
-      Sensor& s = out[sp.output];
-      (sp.kind == SensorKind::kGain ? s.gain : sp.kind == SensorKind::kOffset ? s.offset : s.delay) = value;
-    }
-    return out;
-  }
+  std::vector<Sensor> FixedOnly(size_t num_outputs) const { return SensorsAt(fixed_sensors, num_outputs); }
 };
 
 // The model's times of every measured sample of `trace` under `sensors` (t − delay).
@@ -221,8 +225,8 @@ class TraceCost final : public ceres::CostFunction {
     if (!rig_.CheckValues(p).empty()) return false;  // outside the physical region
     const std::vector<Sensor> sensors = free_.Sensors(values, rig_.Description().outputs.size());
     // A free delay moves the model's sample times; otherwise they are those of schedule_.
-    const TraceSchedule moved = free_.HasDelay() ? MeasuredSchedule(trace_, sensors) : TraceSchedule{};
-    const TraceSchedule& schedule = free_.HasDelay() ? moved : schedule_;
+    const TraceSchedule moved = moving_times_ ? MeasuredSchedule(trace_, sensors) : TraceSchedule{};
+    const TraceSchedule& schedule = moving_times_ ? moved : schedule_;
     OutputRun run;
     try {
       run = rig_.Simulate(trace_, p, schedule.times, true);
@@ -257,6 +261,7 @@ class TraceCost final : public ceres::CostFunction {
   const FreeSet& free_;
   const RobustResidual& robust_;
   TraceSchedule schedule_;
+  const bool moving_times_ = free_.HasDelay();
   mutable Cache cache_;
 };
 
@@ -711,9 +716,8 @@ TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces, cons
   FitReport& report = result.report;
   for (const TraceData& trace : traces)
     report.notes.insert(report.notes.end(), trace.notes.begin(), trace.notes.end());
-  FreeSet fixed;
-  fixed.fixed_sensors = FixedSensors(rig, options.sensors);
-  const std::vector<Sensor> sensors = fixed.FixedOnly(rig.Description().outputs.size());
+  const std::vector<std::pair<SensorParameter, double>> fixed = FixedSensors(rig, options.sensors);
+  const std::vector<Sensor> sensors = SensorsAt(fixed, rig.Description().outputs.size());
   AssignNoise(rig, traces, options.noise, &report.notes);
   rig.Prepare(traces, options.rtol, &report.notes);
   for (const ParameterSlot& s : rig.Parameters()) {
@@ -721,7 +725,7 @@ TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces, cons
     const double v = given == p.slots.end() ? rig.Value(s.slot) : p.values[static_cast<size_t>(given - p.slots.begin())];
     report.parameters.push_back({s.name, s.unit, v, v, std::nullopt, true, true, ""});
   }
-  for (const auto& [sp, value] : fixed.fixed_sensors)
+  for (const auto& [sp, value] : fixed)
     report.parameters.push_back({sp.name, sp.unit, value, value, std::nullopt, true, true, ""});
   for (const TraceData& trace : traces) {
     RowRun run;

@@ -79,7 +79,7 @@ struct OutputRun {
   std::vector<double> values;         // output c at time k: values[num_outputs k + c]
   std::vector<double> sensitivities;  // ∂ of that by θ_j: [(num_outputs k + c) num_free + j]
   // dy_c/dt at time k, laid out as values, whenever sensitivities were asked for (even with no
-  // free parameter); exact for the measurable outputs, 0 for the others.
+  // free parameter); exact for the measurable outputs (the others may be 0).
   std::vector<double> rates;
   double Value(size_t k, size_t c) const { return values[num_outputs * k + c]; }
   double Rate(size_t k, size_t c) const { return rates[num_outputs * k + c]; }

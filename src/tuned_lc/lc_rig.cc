@@ -140,8 +140,7 @@ OutputRun TunedLcRig::Simulate(const TraceData& trace, const FreeParameters& p,
 
 OutputRun TunedLcRig::SimulateDriven(const std::function<double(double)>& supply,
                                      const FreeParameters& p, const std::vector<double>& times,
-                                     bool sensitivities,
-                                     const std::function<double(double)>& supply_rate) const {
+                                     bool sensitivities) const {
   const TunedLcParameters params = WithFree(model_.nominal, p);
   SensitivityRequest request;
   for (int s = 0; s < kNumLcSlots; ++s) request.parameters.push_back(TunedLcSlotValue(params, s));
@@ -150,7 +149,6 @@ OutputRun TunedLcRig::SimulateDriven(const std::function<double(double)>& supply
     request.free_scale.push_back(ParameterScale(p.slots[j].coordinate, p.values[j]));
   }
   request.input = supply;
-  request.input_rate = supply_rate;
   request.sensitivities = sensitivities;
   // Adams; each state's (and its sensitivities') atol is rtol times its scale on the orbit:
   // charge (|A_e| + |B_e|)/w, flux L_e (|A_e| + |B_e|), gap x_e, velocity x_e · 1/s.

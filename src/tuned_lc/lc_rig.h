@@ -37,11 +37,10 @@ class TunedLcRig final : public Rig {
   std::string ExtraRemedy(size_t traces) const override;
   std::string NoiseCaveat() const override;
 
-  // The experiment driven by `supply` with its time derivative `supply_rate` (may be null)
-  // (Simulate with the trace's measured e).
+  // The experiment driven by `supply` (Simulate with the trace's measured e). The outputs'
+  // rates leave out de/dt: of the measurable outputs none depends on e directly.
   OutputRun SimulateDriven(const std::function<double(double)>& supply, const FreeParameters& p,
-                           const std::vector<double>& times, bool sensitivities,
-                           const std::function<double(double)>& supply_rate = nullptr) const;
+                           const std::vector<double>& times, bool sensitivities) const;
   // The model with `p`; a robust set overrides some keys of the nominal parameters (k1 and
   // L_inf as scale factors, docs/tuned_lc.md §8) and elsewhere follows the fitted values.
   TunedLcModel Fitted(const FreeParameters& p) const;
