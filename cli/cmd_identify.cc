@@ -36,6 +36,7 @@ struct IdentifyCliOptions {
   std::vector<std::string> validate_on;  // held-out traces for the fitted model
   std::string validation_json;
   std::optional<std::string> profile;  // --profile R2,beta | all
+  std::string initial_state = "rest";  // rest | fit | fit:i1,z
   int profile_points = 6, profile_steps = 30;
 };
 
@@ -76,6 +77,7 @@ std::string CommandLine(const IdentifyCliOptions& o, double rtol) {
   if (!o.bounds.empty()) os << " --bounds " << o.bounds;
   if (o.loss != "none") os << " --loss " << o.loss << " --loss-scale " << Exact(o.loss_scale);
   if (o.starts > 1) os << " --starts " << o.starts << " --seed " << o.seed;
+  if (o.initial_state != "rest") os << " --initial-state " << o.initial_state;
   if (o.profile)
     os << " --profile " << *o.profile << " --profile-points " << o.profile_points << " --profile-steps "
        << o.profile_steps;
@@ -92,6 +94,20 @@ void ExpectOutputs(const IdentifyCliOptions& o, const std::vector<std::string>& 
   if (!o.out_model.empty()) outputs->Expect("--out-model", o.out_model);
   if (!o.validation_json.empty()) outputs->Expect("--validation-json", o.validation_json);
   ExpectPerTraceOutputs(outputs, "--fitted-traces", o.fitted_traces, fitted);
+}
+
+// --initial-state: "rest" (the rig's own start), "fit" (every state of the rig) or
+// "fit:i1,z" (those states), fitted for each trace.
+std::vector<std::string> InitialStates(const std::string& spec, const RigDescription& d) {
+  if (spec == "rest") return {};
+  if (spec == "fit") {
+    std::vector<std::string> all;
+    for (const StateInfo& s : d.states) all.push_back(s.name);
+    if (all.empty()) throw InputError("--initial-state fit: the " + d.system + " model does not support fitted initial states");
+    return all;
+  }
+  if (spec.rfind("fit:", 0) == 0 && spec.size() > 4) return SplitList(spec.substr(4));
+  throw InputError("--initial-state: expected rest, fit or fit:<state>,..., got '" + spec + "'");
 }
 
 // Writes them all together.
@@ -141,6 +157,7 @@ void RunIdentify(const IdentifyCliOptions& o) {
   io.seed = o.seed;
   io.threads = o.threads;
   io.max_iterations = o.max_iterations;
+  io.initial_state = InitialStates(o.initial_state, d);
   if (o.profile) {
     std::vector<std::string> names = SplitList(*o.profile);
     if (names.size() == 1 && names[0] == "all") names = io.free;
@@ -185,7 +202,8 @@ void RegisterIdentify(CLI::App& app) {
       "loss and seeded parallel multi-start. Reports standard errors, correlations,\n"
       "identifiability warnings and the goodness of fit of every channel. A ring trace starts at\n"
       "switch-on with the ring resting on the coil; a tuned_lc trace on the equilibrium orbit,\n"
-      "driven by its measured e. Exit 1 if the fit does not converge, 2 for bad input.");
+      "driven by its measured e; a log that starts mid-run needs --initial-state fit. Exit 1 if\n"
+      "the fit does not converge, 2 for bad input.");
   AddTraceOptions(cmd, &o->in, "model file (starting values and fixed parameters)",
                   "trace CSV: t, the rig's input and any of its channels (fitted); empty cells\n"
                   "= not sampled. Repeat for a joint fit.");
@@ -223,6 +241,19 @@ void RegisterIdentify(CLI::App& app) {
   cmd->add_option("--profile-steps", o->profile_steps,
                   "at most this many points per side of a profile (then it stops as step_limit)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
+  std::string states;
+  for (const RigEntry& e : RegisteredRigs()) {
+    std::string names;
+    for (const StateInfo& st : e.description.states) names += (names.empty() ? "" : ",") + st.name + " [" + st.unit + "]";
+    if (!names.empty()) states += "\n    " + e.description.system + ": " + names;
+  }
+  cmd->add_option("--initial-state", o->initial_state,
+                  "where each trace's model starts: rest (the rig's own start: the ring at rest on the\n"
+                  "coil at switch-on, the tuned_lc circuit on its orbit), fit (every state's value at the\n"
+                  "trace's first row is fitted, for a log that starts mid-run; reported as\n"
+                  "x0.<state>[<trace number>], bounds with --bounds x0.z[1]=lower:upper) or\n"
+                  "fit:<state>,... (those states; the others from the rig's start). The states:" + states)
+      ->capture_default_str();
   cmd->add_option("--json", o->json, "write the results JSON here (atomically)");
   cmd->add_option("--out-model", o->out_model, "write the fitted model file here");
   cmd->add_option("--fitted-traces", o->fitted_traces,

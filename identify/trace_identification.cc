@@ -93,14 +93,43 @@ std::vector<Sensor> SensorsAt(const std::vector<std::pair<SensorParameter, doubl
   return out;
 }
 
-// The free parameters named by options.free: the rig's, then the sensors', with their boxes
-// in that order (θ is one block).
+// A state's initial value in one trace, fitted (--initial-state fit).
+struct InitialParameter {
+  std::string name;  // "x0.z[2]": state z of the second trace
+  std::string unit;
+  size_t trace = 0, state = 0;
+};
+
+// Where the sensitivity columns of one trace's OutputRun sit in θ: the rig's parameters at
+// θ_0…, then that trace's initial states from θ_first_initial on.
+struct RunColumns {
+  size_t parameters = 0, initial = 0, first_initial = 0;
+  // row[θ index] += gain · s[column] for every column of s (one output at one time).
+  void Scatter(const double* s, double gain, double* row) const {
+    for (size_t j = 0; j < parameters; ++j) row[j] = gain * s[j];
+    for (size_t q = 0; q < initial; ++q) row[first_initial + q] = gain * s[parameters + q];
+  }
+};
+
+// The free parameters named by options.free: the rig's, then the sensors', then each trace's
+// initial states, with their boxes in that order (θ is one block).
 struct FreeSet {
   std::vector<ParameterSlot> slots;
   std::vector<SensorParameter> sensors;
+  std::vector<InitialParameter> initial;  // trace by trace, the same states in each
+  size_t initial_per_trace = 0;
   std::vector<FitBox> boxes;
   std::vector<std::pair<SensorParameter, double>> fixed_sensors;  // --sensors not in --free
   size_t size() const { return boxes.size(); }
+  size_t FirstInitial(size_t trace) const { return slots.size() + sensors.size() + trace * initial_per_trace; }
+  RunColumns Columns(size_t trace) const { return {slots.size(), initial_per_trace, FirstInitial(trace)}; }
+  // The rig's free parameters and trace `trace`'s initial states at physical values `p`.
+  FreeParameters ForTrace(const std::vector<double>& p, size_t trace) const {
+    FreeParameters f = At(p);
+    for (size_t q = 0; q < initial_per_trace; ++q)
+      f.initial.emplace_back(initial[trace * initial_per_trace + q].state, p[FirstInitial(trace) + q]);
+    return f;
+  }
   bool HasDelay() const {  // a free delay: the model's sample times move with θ
     return std::any_of(sensors.begin(), sensors.end(), [](const SensorParameter& s) { return s.kind == SensorKind::kDelay; });
   }
@@ -153,13 +182,12 @@ TraceSchedule RowSchedule(const TraceData& trace, const std::vector<Sensor>& sen
 
 // The measured prediction of a sample of channel `ch` at time index `at` of `run` (`clamped`:
 // its delayed time lies outside the trace), and its derivatives by θ into `row` (P = free.size()
-// values).
+// values, the run's columns placed by `columns`).
 double Predict(const OutputRun& run, size_t at, bool clamped, const MeasuredChannel& ch,
-               const Sensor& sensor, size_t rig_free, double* row) {
+               const Sensor& sensor, const RunColumns& columns, double* row) {
   const double y = run.Value(at, ch.output);
   if (row != nullptr) {
-    const double* s = run.Sensitivity(at, ch.output);
-    for (size_t j = 0; j < rig_free; ++j) row[j] = sensor.gain * s[j];
+    columns.Scatter(run.Sensitivity(at, ch.output), sensor.gain, row);
     if (sensor.gain_index >= 0) row[sensor.gain_index] = sensor.gain * y;  // ∂/∂ log g
     if (sensor.offset_index >= 0) row[sensor.offset_index] = 1.0;
     if (sensor.delay_index >= 0) row[sensor.delay_index] = clamped ? 0.0 : -sensor.gain * run.Rate(at, ch.output);
@@ -172,9 +200,10 @@ struct RowRun {
   OutputRun run;
   TraceSchedule at;
   // Predict for the k-th sample of `ch`.
-  double Measured(const MeasuredChannel& ch, size_t k, const Sensor& sensor, size_t rig_free, double* row) const {
+  double Measured(const MeasuredChannel& ch, size_t k, const Sensor& sensor, const RunColumns& columns,
+                  double* row) const {
     const size_t r = ch.rows[k];
-    return Predict(run, at.index[ch.output][r], at.clamped[ch.output][r], ch, sensor, rig_free, row);
+    return Predict(run, at.index[ch.output][r], at.clamped[ch.output][r], ch, sensor, columns, row);
   }
   double Value(size_t r, size_t output) const { return run.Value(at.index[output][r], output); }
 };
@@ -194,9 +223,9 @@ RowRun SimulateRows(const Rig& rig, const TraceData& trace, const FreeParameters
 // cache saves a whole forward solve per iteration at the price of a costlier rejected step.
 class TraceCost final : public ceres::CostFunction {
  public:
-  TraceCost(const Rig& rig, const TraceData& trace, const FreeSet& free,
+  TraceCost(const Rig& rig, const TraceData& trace, size_t trace_index, const FreeSet& free,
             const RobustResidual& robust)
-      : rig_(rig), trace_(trace), free_(free), robust_(robust),
+      : rig_(rig), trace_(trace), trace_index_(trace_index), free_(free), robust_(robust),
         schedule_(MeasuredSchedule(trace, free.FixedOnly(rig.Description().outputs.size()))) {
     set_num_residuals(static_cast<int>(schedule_.residuals));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(free.size()));
@@ -221,7 +250,7 @@ class TraceCost final : public ceres::CostFunction {
   bool Compute(const double* theta) const {
     const size_t P = free_.size();
     const std::vector<double> values = free_.Physical(theta);
-    const FreeParameters p = free_.At(values);
+    const FreeParameters p = free_.ForTrace(values, trace_index_);
     if (!rig_.CheckValues(p).empty()) return false;  // outside the physical region
     const std::vector<Sensor> sensors = free_.Sensors(values, rig_.Description().outputs.size());
     // A free delay moves the model's sample times; otherwise they are those of schedule_.
@@ -241,7 +270,7 @@ class TraceCost final : public ceres::CostFunction {
       for (size_t k = 0; k < ch.values.size(); ++k, ++row) {
         double* jac = &cache_.jacobian[row * P];
         const double y = Predict(run, schedule.index[c][k], schedule.clamped[c][k], ch, sensors[ch.output],
-                                 p.slots.size(), jac);
+                                 columns_, jac);
         double slope = 1.0;
         cache_.residuals[row] = robust_.Apply((y - ch.values[k]) / ch.sigma, &slope);
         for (size_t j = 0; j < P; ++j) jac[j] = slope * jac[j] / ch.sigma;
@@ -258,8 +287,10 @@ class TraceCost final : public ceres::CostFunction {
 
   const Rig& rig_;
   const TraceData& trace_;
+  const size_t trace_index_;
   const FreeSet& free_;
   const RobustResidual& robust_;
+  const RunColumns columns_ = free_.Columns(trace_index_);
   TraceSchedule schedule_;
   const bool moving_times_ = free_.HasDelay();
   mutable Cache cache_;
@@ -371,8 +402,85 @@ FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o, const std::ve
   }
   for (const auto& fixed : FixedSensors(rig, o.sensors))
     if (!seen.count(fixed.first.name)) out.fixed_sensors.push_back(fixed);
+  for (const auto& [name, range] : o.bounds)  // the initial states' come later (AddInitialStates)
+    if (name.rfind("x0.", 0) == 0 && !o.initial_state.empty()) seen.insert(name);
   RequireBoundsOnFreeParameters(o.bounds, seen);
   return out;
+}
+
+std::vector<std::string> FreeNames(const FreeSet& free);
+
+// The value and slope at t0 of a straight line fitted to the first samples of `ch` (at most 8,
+// within the first 5 % of the trace), as its sensor reads back: (y − offset) / gain.
+std::pair<double, double> EarlyLine(const TraceData& trace, const MeasuredChannel& ch, const Sensor& sensor) {
+  const double t0 = trace.t.front(), window = 0.05 * (trace.t.back() - t0);
+  double n = 0.0, st = 0.0, sy = 0.0, stt = 0.0, sty = 0.0;
+  for (size_t k = 0; k < ch.rows.size() && k < 8; ++k) {
+    const double t = trace.t[ch.rows[k]] - t0, y = (ch.values[k] - sensor.offset) / sensor.gain;
+    if (k > 1 && t > window) break;
+    n += 1.0, st += t, sy += y, stt += t * t, sty += t * y;
+  }
+  const double det = n * stt - st * st;
+  if (!(det > 0.0)) return {sy / n, 0.0};
+  const double slope = (n * sty - st * sy) / det;
+  return {(sy - slope * st) / n, slope};
+}
+
+// Adds each trace's initial states named by o.initial_state to θ (after Prepare): each starts
+// at the rig's own start, or where a channel reads it (or its rate) at the first samples, within
+// the rig's range of the state (or --bounds).
+void AddInitialStates(const Rig& rig, const TraceIdentifyOptions& o, const std::vector<TraceData>& traces,
+                      FreeSet* free) {
+  if (o.initial_state.empty()) return;
+  const std::vector<StateInfo>& states = rig.Description().states;
+  if (states.empty())
+    throw InputError("--initial-state fit: the " + rig.Description().system +
+                     " model does not support fitted initial states");
+  std::vector<size_t> chosen;
+  for (const std::string& name : o.initial_state) {
+    const auto it = std::find_if(states.begin(), states.end(), [&](const StateInfo& st) { return st.name == name; });
+    if (it == states.end()) {
+      std::vector<std::string> known;
+      for (const StateInfo& st : states) known.push_back(st.name);
+      throw InputError("--initial-state: the " + rig.Description().system + " model has no state '" + name +
+                       "' (its states: " + Join(known) + ")");
+    }
+    const auto index = static_cast<size_t>(it - states.begin());
+    if (std::find(chosen.begin(), chosen.end(), index) != chosen.end())
+      throw InputError("--initial-state: '" + name + "' is given twice");
+    chosen.push_back(index);
+  }
+  std::vector<double> starts;
+  for (const FitBox& box : free->boxes) starts.push_back(box.start);
+  const std::vector<Sensor> sensors = free->Sensors(starts, rig.Description().outputs.size());
+  free->initial_per_trace = chosen.size();
+  for (size_t k = 0; k < traces.size(); ++k) {
+    const TraceData& trace = traces[k];
+    const std::vector<double> own = rig.InitialState(trace);
+    const std::vector<std::pair<double, double>> ranges = rig.StateRanges(trace);
+    if (own.size() != states.size() || ranges.size() != states.size())
+      throw std::logic_error("Rig::InitialState/StateRanges: one value per state");
+    for (size_t q : chosen) {
+      const StateInfo& info = states[q];
+      double start = own[q];
+      for (const MeasuredChannel& ch : trace.channels) {
+        if (static_cast<int>(ch.output) == info.measured_by) start = EarlyLine(trace, ch, sensors[ch.output]).first;
+        if (static_cast<int>(ch.output) == info.rate_of) start = EarlyLine(trace, ch, sensors[ch.output]).second;
+      }
+      const InitialParameter ip{"x0." + info.name + "[" + std::to_string(k + 1) + "]", info.unit, k, q};
+      const auto given = o.bounds.find(ip.name);
+      const std::pair<double, double> range = given != o.bounds.end() ? given->second : ranges[q];
+      if (range.second > range.first) start = std::clamp(start, range.first, range.second);
+      const ParameterSlot as_slot(-1, ip.name, ip.unit, FitCoordinate::kLinear, ranges[q]);
+      const ParameterBox box = FreeParameterBox(as_slot, start, o.bounds, "--initial-state " + info.name);
+      free->initial.push_back(ip);
+      free->boxes.push_back({start, box.lower, box.upper, FitCoordinate::kLinear});
+    }
+  }
+  for (const auto& [name, range] : o.bounds)
+    if (name.rfind("x0.", 0) == 0 &&
+        std::none_of(free->initial.begin(), free->initial.end(), [&](const InitialParameter& ip) { return ip.name == name; }))
+      throw InputError("--bounds: '" + name + "' is not a fitted initial state (" + Join(FreeNames(*free)) + ")");
 }
 
 // The free parameters' names, in θ order.
@@ -380,6 +488,7 @@ std::vector<std::string> FreeNames(const FreeSet& free) {
   std::vector<std::string> names;
   for (const ParameterSlot& s : free.slots) names.push_back(s.name);
   for (const SensorParameter& s : free.sensors) names.push_back(s.name);
+  for (const InitialParameter& s : free.initial) names.push_back(s.name);
   return names;
 }
 
@@ -573,27 +682,31 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   const auto t_begin = std::chrono::steady_clock::now();
   if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
   if (traces.empty()) throw InputError("give at least one --trace");
-  const FreeSet free = ResolveFree(rig, options, traces);
-  const size_t P = free.size();
-  const std::vector<size_t> profiled = ResolveProfiled(options.profile, FreeNames(free), FixedNames(rig, free));
+  FreeSet free = ResolveFree(rig, options, traces);
   TraceIdentifyResult result;
   FitReport& report = result.report;
   for (const TraceData& trace : traces)
     report.notes.insert(report.notes.end(), trace.notes.begin(), trace.notes.end());
   AssignNoise(rig, traces, options.noise, &report.notes);
+  rig.Prepare(traces, options.rtol, &report.notes);
+  AddInitialStates(rig, options, traces, &free);
+  const size_t P = free.size();
+  const std::vector<size_t> profiled = ResolveProfiled(options.profile, FreeNames(free), FixedNames(rig, free));
   size_t residuals = 0;
   for (const TraceData& trace : traces)
     for (const MeasuredChannel& ch : trace.channels) residuals += ch.values.size();
   if (residuals <= P)
     throw InputError("the traces hold " + std::to_string(residuals) + " samples, too few for " +
                      std::to_string(P) + " free parameters");
-  rig.Prepare(traces, options.rtol, &report.notes);
+  if (!free.initial.empty())
+    report.notes.push_back("the initial state of every trace is fitted (" + Join(options.initial_state) +
+                           " as x0.<state>[<trace>]); --out-model and --validate-on use the rig's parameters only");
 
   const RobustResidual robust(options.loss, options.loss_scale);
   auto build = [&](double* theta) {
     auto problem = std::make_unique<ceres::Problem>();
-    for (const TraceData& trace : traces)
-      problem->AddResidualBlock(new TraceCost(rig, trace, free, robust), nullptr, theta);
+    for (size_t k = 0; k < traces.size(); ++k)
+      problem->AddResidualBlock(new TraceCost(rig, traces[k], k, free, robust), nullptr, theta);
     for (size_t j = 0; j < P; ++j) {
       const FitBox& box = free.boxes[j];
       problem->SetParameterLowerBound(theta, static_cast<int>(j), box.ToTheta(box.lower));
@@ -615,12 +728,14 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   result.fitted = free.At(fitted);
   for (const auto& [sp, value] : free.fixed_sensors) result.sensors[sp.name] = value;
   for (size_t k = 0; k < free.sensors.size(); ++k) result.sensors[free.sensors[k].name] = fitted[free.slots.size() + k];
+  const std::vector<std::string> free_names = FreeNames(free);
   for (size_t j = 0; j < P; ++j) {
-    const bool rig_parameter = j < free.slots.size();
-    const std::string& name = rig_parameter ? free.slots[j].name : free.sensors[j - free.slots.size()].name;
-    const std::string& unit = rig_parameter ? free.slots[j].unit : free.sensors[j - free.slots.size()].unit;
-    report.parameters.push_back({name, unit, fitted[j], free.boxes[j].start, std::nullopt, false, true, ""});
+    const size_t s = free.slots.size(), n = s + free.sensors.size();
+    const std::string& unit = j < s ? free.slots[j].unit : j < n ? free.sensors[j - s].unit : free.initial[j - n].unit;
+    report.parameters.push_back({free_names[j], unit, fitted[j], free.boxes[j].start, std::nullopt, false, true, ""});
   }
+  if (!free.initial.empty())
+    for (size_t k = 0; k < traces.size(); ++k) result.initial.push_back(free.ForTrace(fitted, k));
   for (const ParameterSlot& s : rig.Parameters()) {
     if (std::any_of(free.slots.begin(), free.slots.end(), [&](const ParameterSlot& f) { return f.slot == s.slot; }))
       continue;
@@ -639,7 +754,7 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
     std::atomic<size_t> next_trace{0};
     auto simulate = [&] {
       for (size_t k = next_trace++; k < traces.size(); k = next_trace++)
-        finals[k] = SimulateRows(rig, traces[k], result.fitted, sensors, check.Needed() || free.HasDelay());
+        finals[k] = SimulateRows(rig, traces[k], free.ForTrace(fitted, k), sensors, check.Needed() || free.HasDelay());
     };
     std::vector<std::thread> helpers;
     for (int w = 1; w < threads; ++w) helpers.emplace_back(simulate);
@@ -650,16 +765,17 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   for (size_t tk = 0; tk < traces.size(); ++tk) {
     const TraceData& trace = traces[tk];
     const RowRun& run = finals[tk];
+    const RunColumns columns = free.Columns(tk);
     for (const MeasuredChannel& ch : trace.channels) {
       const Sensor& sensor = sensors[ch.output];
-      auto predicted = [&](size_t k) { return run.Measured(ch, k, sensor, 0, nullptr); };
+      auto predicted = [&](size_t k) { return run.Measured(ch, k, sensor, columns, nullptr); };
       report.channels.push_back(ChannelFitStatistics(trace.file, ch, predicted));
       report.channels.back().goodness =
           Goodness(trace, ch, predicted,
                    static_cast<double>(P) * static_cast<double>(ch.values.size()) / static_cast<double>(residuals));
       check.AddMeasured(ch.values.size(), ch.sigma, [&](size_t k) {
         std::fill(row.begin(), row.end(), 0.0);
-        run.Measured(ch, k, sensor, free.slots.size(), row.data());
+        run.Measured(ch, k, sensor, columns, row.data());
         return row.data();
       });
     }
@@ -667,7 +783,7 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
       const size_t output = check.missing()[c].output;
       check.AddMissing(c, trace.t.size(), [&](size_t r) { return run.Value(r, output); }, [&](size_t r) {
         std::fill(row.begin(), row.end(), 0.0);  // no sensor parameter moves an unmeasured output
-        std::copy_n(run.run.Sensitivity(run.at.index[output][r], output), free.slots.size(), row.begin());
+        columns.Scatter(run.run.Sensitivity(run.at.index[output][r], output), 1.0, row.data());
         return row.data();
       });
     }
@@ -736,7 +852,7 @@ TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces, cons
                         ": " + e.what());
     }
     for (const MeasuredChannel& ch : trace.channels) {
-      auto predicted = [&](size_t k) { return run.Measured(ch, k, sensors[ch.output], 0, nullptr); };
+      auto predicted = [&](size_t k) { return run.Measured(ch, k, sensors[ch.output], {}, nullptr); };
       report.channels.push_back(ChannelFitStatistics(trace.file, ch, predicted));
       report.channels.back().goodness = Goodness(trace, ch, predicted, 0.0);
       report.residuals += ch.values.size();

@@ -39,6 +39,9 @@ struct TraceModelOptions {
 struct TraceIdentifyOptions : LeastSquaresOptions, TraceModelOptions {
   std::vector<std::string> free;  // names of Rig::Parameters()
   BoundsMap bounds;               // on the physical values; default FreeParameterBox
+  // States whose initial value is fitted for each trace (RigDescription::states names; a log
+  // that starts mid-run), as parameters "x0.<state>[<trace number>]"; empty: the rig's start.
+  std::vector<std::string> initial_state;
   ProfileOptions profile;         // profile likelihoods after the fit (profile_likelihood.h)
   std::string Validate() const;  // reason, or "" if usable
 };
@@ -56,6 +59,7 @@ struct FittedTrace {
 struct TraceIdentifyResult {
   FitReport report;       // converged == true (else IdentifyTraces throws); report.starts
   FreeParameters fitted;  // the free parameters at the optimum (Rig::FormatModel writes them)
+  std::vector<FreeParameters> initial;  // per trace, its fitted initial states (else empty)
   std::map<std::string, double> sensors;  // every sensor parameter not at its default, fitted or fixed
   std::vector<FittedTrace> fitted_traces;
 };

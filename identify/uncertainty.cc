@@ -140,10 +140,15 @@ FitDirections AnalyseDirections(const Eigen::MatrixXd& jacobian, const std::vect
 
 std::string FixAtMeasuredValue(const FitReport& report, const std::vector<int>& involved) {
   std::string names;
-  for (int j : involved)
-    names += (names.empty() ? "" : ", ") + report.parameters[static_cast<size_t>(j)].name;
+  bool initial = false;  // a fitted initial state x0.<state>[k] comes from --initial-state
+  for (int j : involved) {
+    const std::string& name = report.parameters[static_cast<size_t>(j)].name;
+    names += (names.empty() ? "" : ", ") + name;
+    initial |= name.rfind("x0.", 0) == 0;
+  }
   return "fix " + std::string(involved.size() > 1 ? "one of " : "") + names +
-         " at an independently measured value (leave it out of --free)";
+         " at an independently measured value (leave it out of --free" +
+         (initial ? "; an initial state out of --initial-state fit:<states>" : "") + ")";
 }
 
 std::vector<Eigen::VectorXd> NullDirections(const Eigen::MatrixXd& jacobian,

@@ -46,6 +46,7 @@ class ReportContext {
 
 // Each writes one <section> with the id in its name; a section whose data the results lack
 // says so in a note, so every report has the same outline.
+void WriteSummarySection(ReportContext& ctx);       // id "summary": the first screen
 void WriteRigSection(ReportContext& ctx);           // id "rig": rigs, results and data files
 void WriteParametersSection(ReportContext& ctx);    // id "parameters"
 void WriteProfilesSection(ReportContext& ctx);      // id "profiles": profile likelihoods

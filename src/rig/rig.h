@@ -36,16 +36,28 @@ struct ParameterSlot {
 // dp/dθ of a parameter with value p in its fit coordinate.
 inline double ParameterScale(FitCoordinate c, double p) { return c == FitCoordinate::kLog ? p : 1.0; }
 
-// The free parameters at one point of a fit: which, and their physical values.
+// The free parameters at one point of a fit: which, and their physical values; and, for a
+// trace that starts mid-run (--initial-state fit), initial states given in place of the rig's
+// own start (RigDescription::states index, value), each free in its own unit (θ = x0). The
+// sensitivity columns of an OutputRun follow this order: the slots, then the initial states.
 struct FreeParameters {
   std::vector<ParameterSlot> slots;
   std::vector<double> values;
+  std::vector<std::pair<size_t, double>> initial;
+  size_t size() const { return slots.size() + initial.size(); }
 };
 
 // A column of the rig's simulated trace (after t), in CSV order.
 struct OutputInfo {
   std::string name, unit;
   bool measurable = true;  // a channel a trace can measure and a fit can use (not the input)
+};
+
+// A state of the rig's model, for an initial state fitted per trace (--initial-state fit).
+struct StateInfo {
+  std::string name, unit;
+  int measured_by = -1;  // the output that reads the state itself, or -1
+  int rate_of = -1;      // the output whose time derivative the state is, or -1
 };
 
 // A rig-specific option of `maglev identify` (--gap-offset, --V-rms-per-trace, ...).
@@ -65,6 +77,7 @@ struct RigDescription {
   bool input_required = false;  // a trace without it is an error
   double max_span = 100.0;      // [s] the longest plausible trace (a longer one needs --force)
   std::vector<OutputInfo> outputs;
+  std::vector<StateInfo> states;  // empty: its initial state cannot be fitted
   std::vector<RigOptionInfo> options;
   std::string parameters_help;  // the names --free accepts, for --help
   // Defaults of the fit: CVODES rtol and Ceres' stopping tolerances (trace_least_squares.h).
@@ -112,9 +125,15 @@ class Rig {
   // "" if the model with `p` is physical (the fit rejects a step otherwise), else why.
   virtual std::string CheckValues(const FreeParameters& p) const = 0;
   // The trace's experiment with `p`: every output at `times` (non-decreasing, from the trace's
-  // first row), with the sensitivities and rates if asked. SolverError if the integration fails.
+  // first row), with the sensitivities and rates if asked; from p.initial where given, else
+  // from the rig's own start. SolverError if the integration fails.
   virtual OutputRun Simulate(const TraceData& trace, const FreeParameters& p,
                              const std::vector<double>& times, bool sensitivities) const = 0;
+  // For --initial-state fit (Description().states not empty), after Prepare: the rig's own
+  // state at the first row of `trace` with the model's values (from rest, on its orbit), and
+  // the range of each state where the model holds (the box of a fitted initial state).
+  virtual std::vector<double> InitialState(const TraceData& /*trace*/) const { return {}; }
+  virtual std::vector<std::pair<double, double>> StateRanges(const TraceData& /*trace*/) const { return {}; }
   // The model file with `p` (--out-model); `header` lines become comments.
   virtual std::string FormatModel(const FreeParameters& p,
                                   const std::vector<std::string>& header) const = 0;

@@ -21,6 +21,7 @@ const RigDescription& Describe() {
     r.input_unit = "V";
     r.outputs = {{"v", "V", false}, {"i1", "A", true}, {"i2", "A", true}, {"z", "m", true},
                  {"zdot", "m/s", false}};
+    r.states = {{"i1", "A", kOutI1, -1}, {"i2", "A", kOutI2, -1}, {"z", "m", kOutZ, -1}, {"zdot", "m/s", -1, kOutZ}};
     r.options = {
         {"V-rms-per-trace", "V",
          "supply V_rms of each trace, V, for traces without a v column (one per --trace)", true,
@@ -154,7 +155,11 @@ void RingRig::Prepare(std::vector<TraceData>& traces, double rtol, std::vector<s
   }
   const double floors[kRingStates] = {1e-3, 1e-3, 1e-4, 1e-3};  // A, A, m, m/s
   atol_.clear();
-  for (int i = 0; i < kRingStates; ++i) atol_.push_back(rtol * std::max(peak[i], floors[i]));
+  peak_.clear();
+  for (int i = 0; i < kRingStates; ++i) {
+    peak_.push_back(std::max(peak[i], floors[i]));
+    atol_.push_back(rtol * peak_.back());
+  }
 }
 
 RingModel RingRig::With(const FreeParameters& p) const {
@@ -186,7 +191,21 @@ OutputRun RingRig::Simulate(const TraceData& trace, const FreeParameters& p,
     slots.push_back(p.slots[j].slot);
     options.free_scale.push_back(ParameterScale(p.slots[j].coordinate, p.values[j]));
   }
+  options.initial = p.initial;
   return SimulateRingSensitivities(model, slots, times, options).outputs;
+}
+
+std::vector<double> RingRig::InitialState(const TraceData&) const { return std::vector<double>(kRingStates, 0.0); }
+
+std::vector<std::pair<double, double>> RingRig::StateRanges(const TraceData&) const {
+  if (peak_.empty()) throw std::logic_error("RingRig::StateRanges before Prepare");
+  // Currents and speed within 10× their peak in the switch-on runs at the model's values; the
+  // height on the coil (0) or within the range of M(z).
+  const double z_max = std::min(model_.mutual_inductance.z_max(), 10.0 * std::max(peak_[kZ], 0.01));
+  return {{-10.0 * peak_[kI1], 10.0 * peak_[kI1]},
+          {-10.0 * peak_[kI2], 10.0 * peak_[kI2]},
+          {0.0, z_max},
+          {-10.0 * peak_[kZdot], 10.0 * peak_[kZdot]}};
 }
 
 std::string RingRig::FormatModel(const FreeParameters& p,

@@ -28,6 +28,8 @@ class RingRig final : public Rig {
   std::string CheckValues(const FreeParameters& p) const override;
   OutputRun Simulate(const TraceData& trace, const FreeParameters& p,
                      const std::vector<double>& times, bool sensitivities) const override;
+  std::vector<double> InitialState(const TraceData& trace) const override;  // rest
+  std::vector<std::pair<double, double>> StateRanges(const TraceData& trace) const override;
   std::string FormatModel(const FreeParameters& p,
                           const std::vector<std::string>& header) const override;
   std::string ExtraRemedy(size_t traces) const override;
@@ -44,6 +46,7 @@ class RingRig final : public Rig {
   double v_smoothing_ = 10.0;
   double rtol_ = 1e-6;
   std::vector<double> atol_;  // per state: rtol × its peak in a run at the model's values
+  std::vector<double> peak_;  // that peak, floored (A, A, m, m/s)
 };
 
 }  // namespace maglev

@@ -13,20 +13,17 @@
 namespace maglev {
 namespace {
 
-using Jet = ceres::Jet<double, kMaxFreeRingParameters>;
 using StateJet = ceres::Jet<double, kRingStates>;
 
 constexpr size_t SensIndex(size_t i, size_t j) { return SensitivityIndex(kRingStates, i, j); }
 
-}  // namespace
-
-RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
-                                                const std::vector<int>& free_slots,
-                                                const std::vector<double>& times,
-                                                const RingSensitivityOptions& options) {
-  const size_t P = free_slots.size();
-  if (P > static_cast<size_t>(kMaxFreeRingParameters))
-    throw std::logic_error("SimulateRingSensitivities: too many free parameters");
+// kWidth: the Jet width, at least the number of sensitivity columns (a narrower Jet when no
+// initial state is free keeps the usual fit as fast as before).
+template <int kWidth>
+RingSensitivityResult Simulate(const RingModel& model, const std::vector<int>& free_slots,
+                               const std::vector<double>& times, const RingSensitivityOptions& options) {
+  using Jet = ceres::Jet<double, kWidth>;
+  const size_t P = free_slots.size() + options.initial.size();
   if (times.empty()) throw std::logic_error("SimulateRingSensitivities: no output times");
   const bool with_sens = options.sensitivities && P > 0;
   const size_t n = with_sens ? kRingStates * (1 + P) : kRingStates;
@@ -36,14 +33,25 @@ RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
   const Supply& supply = model.supply;
 
   // Parameters as Jets: ∂p_slot/∂θ_j = dp/dθ of the free slot j (p_slot for θ = log p).
-  if (!options.free_scale.empty() && options.free_scale.size() != P)
-    throw std::logic_error("SimulateRingSensitivities: one free_scale per free parameter");
   RingParameters<Jet> pj = CastParameters<Jet>(p);
-  for (size_t j = 0; j < P; ++j) {
+  for (size_t j = 0; j < free_slots.size(); ++j) {
     const size_t slot = static_cast<size_t>(free_slots[j]);
     pj[slot].v[static_cast<int>(j)] = options.free_scale.empty() ? p[slot] : options.free_scale[j];
   }
-  RingContact contact = RingContact::kResting;
+  if (!options.free_scale.empty() && options.free_scale.size() != free_slots.size())
+    throw std::logic_error("SimulateRingSensitivities: one free_scale per free parameter");
+
+  // The initial state and S(t0): rest, or the given states (∂x_i/∂x0_q = 1).
+  std::vector<double> X(n, 0.0);
+  for (size_t q = 0; q < options.initial.size(); ++q) {
+    const auto [state, value] = options.initial[q];
+    if (state >= static_cast<size_t>(kRingStates)) throw std::logic_error("SimulateRingSensitivities: no such state");
+    X[state] = value;
+    if (with_sens) X[SensIndex(state, free_slots.size() + q)] = 1.0;
+  }
+  RingContact contact = X[kZ] > 0.0 ? RingContact::kFlying : RingContact::kResting;
+  if (contact == RingContact::kResting)  // on the coil: z = ż = 0 whatever was given
+    for (size_t j = 0; j < n / kRingStates; ++j) X[j * kRingStates + kZ] = X[j * kRingStates + kZdot] = 0.0;
 
   OdeIntegrator::Problem problem;
   problem.num_states = n;
@@ -80,7 +88,6 @@ RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
       for (size_t i = 0; i < kRingStates; ++i) ode.atol.push_back(options.ode.atol[i]);
   OdeIntegrator integrator(std::move(problem), ode);
 
-  std::vector<double> X(n, 0.0);
   double t = times.front();
   integrator.Reset(t, X.data());
 
@@ -167,6 +174,18 @@ RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
   }
   result.statistics = integrator.Statistics();
   return result;
+}
+
+}  // namespace
+
+RingSensitivityResult SimulateRingSensitivities(const RingModel& model, const std::vector<int>& free_slots,
+                                                const std::vector<double>& times,
+                                                const RingSensitivityOptions& options) {
+  if (free_slots.size() > static_cast<size_t>(kMaxFreeRingParameters) ||
+      options.initial.size() > static_cast<size_t>(kRingStates))
+    throw std::logic_error("SimulateRingSensitivities: too many free parameters");
+  if (options.initial.empty()) return Simulate<kMaxFreeRingParameters>(model, free_slots, times, options);
+  return Simulate<kMaxFreeRingColumns>(model, free_slots, times, options);
 }
 
 }  // namespace maglev

@@ -17,14 +17,20 @@
 
 namespace maglev {
 
-// Free parameters at most: R1, l1, R2, l2, m, beta and four M(z) parameters.
+// Free parameters at most: R1, l1, R2, l2, m, beta and four M(z) parameters; and with them
+// the four initial states of a trace that starts mid-run.
 constexpr int kMaxFreeRingParameters = 10;
+constexpr int kMaxFreeRingColumns = kMaxFreeRingParameters + 4;
 
 struct RingSensitivityOptions {
   OdeOptions ode;                 // Adams by default; sensitivities share the error test
   bool sensitivities = true;      // false: the state only (a plain forward solve)
   // dp/dθ of each free parameter; empty: θ = log p for all (dp/dθ = p).
   std::vector<double> free_scale;
+  // Initial states (RingState, value) in place of rest, each free: their sensitivity columns
+  // follow the parameters'. The ring starts flying if its initial z > 0, else resting at z = 0
+  // with ż = 0 (then the z and ż columns are 0).
+  std::vector<std::pair<size_t, double>> initial;
 };
 
 // The outputs of the ring's experiment, in this order: the supply v [V] and the states.
@@ -39,8 +45,9 @@ struct RingSensitivityResult {
   OdeStatistics statistics;
 };
 
-// Integrates from rest (currents 0, z = ż = 0, resting) at t0 = times.front() and reports
-// the state (and sensitivities) at every time in `times` (non-decreasing). free_slots:
+// Integrates from rest (currents 0, z = ż = 0, resting), or from options.initial, at
+// t0 = times.front() and reports the state (and sensitivities) at every time in `times`
+// (non-decreasing). free_slots:
 // RingParameter slots of the free parameters (at most kMaxFreeRingParameters, all > 0).
 // Throws SolverError when CVODES fails or the ring leaves the range of M(z).
 RingSensitivityResult SimulateRingSensitivities(const RingModel& model,

@@ -31,6 +31,9 @@ struct SensitivityRequest {
   std::vector<double> parameters;  // every slot's value, the free ones at the fit's point
   std::vector<int> free_slots;     // slots of the free parameters
   std::vector<double> free_scale;  // dp/dθ of each (ParameterScale)
+  // Free initial states (state index, value) in place of System::Initial's; their columns
+  // follow the parameters' (S(t0) = ∂x0/∂x0_q = e_q).
+  std::vector<std::pair<size_t, double>> initial;
   std::function<double(double t)> input;       // the measured input u(t)
   std::function<double(double t)> input_rate;  // du/dt, for the outputs' rates (null: 0)
   // Integration options; ode.atol has one value per state, and each sensitivity S_ij gets the
@@ -42,14 +45,14 @@ struct SensitivityRequest {
 // Outputs (and, if request.sensitivities, their sensitivities and rates
 // ẏ = (∂y/∂x) f + (∂y/∂u) u̇, one directional Jet derivative) at `times`, non-decreasing,
 // starting at times.front().
-// kMaxFree: the Jet width, at least free_slots.size(). Throws SolverError from CVODES or
+// kMaxFree: the Jet width, at least free_slots.size() + initial.size(). Throws SolverError from CVODES or
 // from the system's Outputs.
 template <int kMaxFree, typename System>
 OutputRun IntegrateWithSensitivities(const System& system, const SensitivityRequest& request,
                                      const std::vector<double>& times) {
   using Jet = ceres::Jet<double, kMaxFree>;
   constexpr size_t S = System::kStates, Y = System::kOutputs;
-  const size_t P = request.free_slots.size();
+  const size_t P = request.free_slots.size() + request.initial.size();
   if (P > static_cast<size_t>(kMaxFree)) throw std::logic_error("too many free parameters");
   if (times.empty()) throw std::logic_error("no output times");
   const bool with_sens = request.sensitivities && P > 0;
@@ -57,7 +60,7 @@ OutputRun IntegrateWithSensitivities(const System& system, const SensitivityRequ
 
   const auto at = system.At(request.parameters);
   std::vector<Jet> pj(request.parameters.begin(), request.parameters.end());
-  for (size_t j = 0; j < P; ++j)
+  for (size_t j = 0; j < request.free_slots.size(); ++j)
     pj[static_cast<size_t>(request.free_slots[j])].v[static_cast<int>(j)] = request.free_scale[j];
   const auto at_jet = system.At(pj);
   // Constant parameters in the same Jet type: v[0] then carries a time derivative.
@@ -87,6 +90,11 @@ OutputRun IntegrateWithSensitivities(const System& system, const SensitivityRequ
   {
     Jet xj[S];
     at_jet.Initial(t0, xj);
+    for (size_t q = 0; q < request.initial.size(); ++q) {
+      const auto [state, value] = request.initial[q];
+      if (state >= S) throw std::logic_error("IntegrateWithSensitivities: no such state");
+      xj[state] = Jet(value, static_cast<int>(request.free_slots.size() + q));
+    }
     StoreAugmented(xj, S, with_sens ? P : 0, X.data());
   }
   integrator.Reset(t0, X.data());

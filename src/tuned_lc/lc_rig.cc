@@ -58,6 +58,7 @@ const RigDescription& Describe() {
     r.input_unit = "V";
     r.input_required = true;
     r.outputs = {{"e", "V", false}, {"i", "A", true}, {"x", "m", true}};
+    r.states = {{"q", "C", -1, -1}, {"lambda", "Wb", -1, -1}, {"x", "m", kOutX, -1}, {"xdot", "m/s", -1, kOutX}};
     r.options = {{"gap-offset", "m",
                   "initial gap x - x_e at the trace's first row, m (default 1e-6, as\n"
                   "simulate); the circuit starts on its equilibrium orbit", false, -1.0, 1.0}};
@@ -148,6 +149,7 @@ OutputRun TunedLcRig::SimulateDriven(const std::function<double(double)>& supply
     request.free_slots.push_back(p.slots[j].slot);
     request.free_scale.push_back(ParameterScale(p.slots[j].coordinate, p.values[j]));
   }
+  request.initial = p.initial;
   request.input = supply;
   request.sensitivities = sensitivities;
   // Adams; each state's (and its sensitivities') atol is rtol times its scale on the orbit:
@@ -160,7 +162,29 @@ OutputRun TunedLcRig::SimulateDriven(const std::function<double(double)>& supply
   request.ode.atol = {rtol_ * amplitude / d.omega, rtol_ * orbit.L_e * amplitude, rtol_ * d.x_e,
                       rtol_ * d.x_e};
   request.ode.max_step = 2.0 * M_PI / (20.0 * d.omega);  // as SimulateTunedLc
-  return IntegrateWithSensitivities<kNumLcSlots>(LcSystem{params, gap_offset_}, request, times);
+  const LcSystem system{params, gap_offset_};
+  if (p.initial.empty()) return IntegrateWithSensitivities<kNumLcSlots>(system, request, times);
+  return IntegrateWithSensitivities<kNumLcSlots + LcSystem::kStates>(system, request, times);
+}
+
+std::vector<double> TunedLcRig::InitialState(const TraceData& trace) const {
+  std::vector<double> y(LcSystem::kStates);
+  std::vector<double> slots;
+  for (int s = 0; s < kNumLcSlots; ++s) slots.push_back(TunedLcSlotValue(model_.nominal, s));
+  LcSystem{model_.nominal, gap_offset_}.At(slots).Initial(trace.t.front(), y.data());
+  return y;
+}
+
+std::vector<std::pair<double, double>> TunedLcRig::StateRanges(const TraceData&) const {
+  // Charge and flux within 10× their amplitude on the equilibrium orbit; the gap open and
+  // below 10 x_e; the speed below 1000 x_e per second.
+  const TunedLcDynamics<double> d = MakeTunedLcDynamics<double>(model_.nominal);
+  const TunedLcOrbit<double> orbit = TunedLcEquilibriumOrbit(d);
+  const double amplitude = std::fabs(orbit.A_e) + std::fabs(orbit.B_e), x_e = d.x_e;
+  return {{-10.0 * amplitude / d.omega, 10.0 * amplitude / d.omega},
+          {-10.0 * orbit.L_e * amplitude, 10.0 * orbit.L_e * amplitude},
+          {0.01 * x_e, 10.0 * x_e},
+          {-1000.0 * x_e, 1000.0 * x_e}};
 }
 
 TunedLcModel TunedLcRig::Fitted(const FreeParameters& p) const {

@@ -32,6 +32,8 @@ class TunedLcRig final : public Rig {
   std::string CheckValues(const FreeParameters& p) const override;
   OutputRun Simulate(const TraceData& trace, const FreeParameters& p,
                      const std::vector<double>& times, bool sensitivities) const override;
+  std::vector<double> InitialState(const TraceData& trace) const override;  // on its orbit
+  std::vector<std::pair<double, double>> StateRanges(const TraceData& trace) const override;
   std::string FormatModel(const FreeParameters& p,
                           const std::vector<std::string>& header) const override;
   std::string ExtraRemedy(size_t traces) const override;

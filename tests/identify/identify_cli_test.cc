@@ -123,6 +123,11 @@ TEST(IdentifyCli, BadInputExitsWith2AndNamesTheCause) {
       {"--free R1 --bounds R1=12:20", "lies outside its bounds"},
       {"--free R1 --noise x=0.1", "no channel 'x'"},
       {"--free R1 --bounds R1=12", "expected name=lower:upper"},
+      {"--free R1 --initial-state fit:q", "has no state 'q' (its states: i1, i2, z, zdot)"},
+      {"--free R1 --initial-state fit:z,z", "'z' is given twice"},
+      {"--free R1 --initial-state somewhere", "expected rest, fit or fit:<state>"},
+      {"--free R1 --initial-state fit:z --bounds x0.i1[1]=0:1", "'x0.i1[1]' is not a fitted initial state"},
+      {"--free R1 --initial-state fit:z --bounds x0.z[1]=0.5:0.2", "need lower < upper"},
   };
   for (const Case& c : cases) {
     const auto r = RunMaglev("identify --model " + kModel + " --trace " + trace + " " + c.args);

@@ -181,6 +181,54 @@ TEST(LcIdentification, RecoversRCAndMassWithinFourSigma) {
   EXPECT_TRUE(rep.Parameter("k1").fixed);
 }
 
+TEST(LcIdentification, ALogThatStartsMidRunIsFittedWithItsInitialState) {
+  // The trace of RecoversRCAndMassWithinFourSigma kept from 0.1 s on, when the gap has grown
+  // from its 2 µm start: with --initial-state fit (every state from the rig's orbit start, x
+  // from its first samples) R, C and m are within 4σ̂ of the truth, and so is the initial gap
+  // (the noise-free simulation's x at the first kept row).
+  TempDir dir;
+  const TunedLcModel start = LoadTunedLcModel(kLcModel);
+  TunedLcModel truth = start;
+  truth.nominal.R = 17.1;
+  truth.nominal.C = 9.70e-6;
+  truth.nominal.m = 1.12;
+  const double sigma_i = 0.01, sigma_x = 2e-8;  // A, m
+  const std::string full = WriteLcTrace(truth, sigma_i, sigma_x, dir.File("lc.csv"));
+  const CsvTable table = ReadCsv(full);
+  const double cut = 0.1;
+  std::vector<std::vector<double>> kept(4);
+  for (size_t r = 0; r < table.columns[0].size(); ++r)
+    if (table.columns[0][r] >= cut)
+      for (size_t c = 0; c < 4; ++c) kept[c].push_back(table.columns[c][r]);
+  WriteCsv(dir.File("mid.csv"), {"t", "e", "i", "x"}, kept);
+  TunedLcSimOptions so;
+  so.duration = 0.25;
+  so.samples_per_period = 40;
+  so.initial_gap_offset = 2e-6;
+  const TunedLcTrace noise_free = SimulateTunedLc(truth.nominal, truth.gains, so);
+  size_t first = 0;
+  while (noise_free.t[first] < cut) ++first;
+  TraceIdentifyOptions o = LcOptions();
+  o.free = {"R", "C", "m"};
+  o.noise = {{"i", sigma_i}, {"x", sigma_x}};
+  o.initial_state = {"q", "lambda", "x", "xdot"};
+  const FitReport rep = IdentifyTunedLc(start, {LoadLcTrace(dir.File("mid.csv"))}, o, 2e-6).report;
+  const std::pair<const char*, double> expected[] = {
+      {"R", 17.1}, {"C", 9.70e-6}, {"m", 1.12}, {"x0.x[1]", noise_free.x[first]}};
+  for (const auto& [name, value] : expected) {
+    const FitParameter& p = rep.Parameter(name);
+    ASSERT_TRUE(p.std_error) << name << "\n" << rep.Summary();
+    EXPECT_LT(std::fabs(p.value - value), 4.0 * *p.std_error) << name << "\n" << rep.Summary();
+  }
+  // Started on the orbit at the model's gap instead, the same data are not explained.
+  TraceIdentifyOptions from_orbit = o;
+  from_orbit.initial_state.clear();
+  const FitReport orbit = IdentifyTunedLc(start, {LoadLcTrace(dir.File("mid.csv"))}, from_orbit, 2e-6).report;
+  EXPECT_TRUE(std::any_of(orbit.identifiability.begin(), orbit.identifiability.end(),
+                          [](const IdentifiabilityWarning& w) { return w.kind == "misfit"; }))
+      << orbit.Summary();
+}
+
 TEST(LcIdentification, CauchyLossRejectsOutliersThatBiasPlainLeastSquares) {
   // 5 % of the current samples 30 % too large (gain glitches: up to 70 sigma). Plain least
   // squares fits a larger current, i.e. a smaller impedance, and moves R by many standard

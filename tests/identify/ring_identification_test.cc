@@ -80,6 +80,48 @@ TEST_F(RingIdentification, SingleTraceRecoversTheTruthWithin4Sigma) {
   EXPECT_NEAR(RingRig(PerturbedTruth()).With(r.fitted).parameters[kR1], r.report.Parameter("R1").value, 0.0);
 }
 
+TEST_F(RingIdentification, ALogThatStartsMidFlightIsFittedWithItsInitialState) {
+  // 170 V, the log kept from 0.4 s on only (the ring flying, the currents on). With every
+  // initial state fitted, R1, l1, beta and the initial height and coil current are within
+  // 4σ̂ of the truth (the noise-free simulation's state at the first kept row).
+  TraceSpec spec;
+  spec.V_rms = 170.0;
+  const std::string full = Trace("full.csv", spec);
+  const double cut = 0.4;
+  std::ifstream in(full);
+  std::ofstream out(dir_.File("midflight.csv"));
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#' && std::stod(line) >= cut) out << line << "\n";
+  out.close();
+  TraceIdentifyOptions o = testing::RingOptions();
+  o.free = {"R1", "l1", "beta"};
+  o.initial_state = {"i1", "i2", "z", "zdot"};
+  const TraceIdentifyResult r =
+      IdentifyRing(StartModel({kR1, kL1, kBeta}), {LoadRingTrace(dir_.File("midflight.csv"))}, o);
+  const RingModel truth = PerturbedTruth();
+  ExpectWithin4Sigma(r.report, "R1", truth.parameters[kR1]);
+  ExpectWithin4Sigma(r.report, "l1", truth.parameters[kL1]);
+  ExpectWithin4Sigma(r.report, "beta", truth.parameters[kBeta]);
+  RingModel m = truth;
+  m.supply.V_rms = spec.V_rms;
+  RingSimulationOptions so;
+  so.duration = spec.duration;
+  so.rate = spec.rate;
+  so.ode.rtol = 1e-10;
+  so.ode.atol = {1e-12};
+  const RingTrace sim = SimulateRing(m, so).trace;
+  size_t first = 0;
+  while (sim.t[first] < cut - 1e-9) ++first;
+  ASSERT_GT(sim.z[first], 0.01);  // flying at the cut
+  ExpectWithin4Sigma(r.report, "x0.z[1]", sim.z[first]);
+  ExpectWithin4Sigma(r.report, "x0.i1[1]", sim.i1[first]);
+  EXPECT_EQ(r.report.Parameter("x0.z[1]").unit, "m");
+  EXPECT_FALSE(HasWarning(r.report, "misfit")) << Warnings(r.report);
+}
+
 TEST_F(RingIdentification, JointFitOfTwoTracesRecoversTheTruthWithin4Sigma) {
   TraceSpec a, b;
   a.V_rms = 120.0;

@@ -97,11 +97,70 @@ TEST(Render, ChromiumShowsSectionsAndPlots) {
 
   // The DOM Chromium parsed: every section, and every figure as an SVG element with content.
   const std::string dom = Chromium(dir, "--dump-dom", o.out);
-  for (const char* id : {"contents", "rig", "parameters", "traces", "goodness", "mz", "heights", "poles", "verification"})
+  for (const char* id : {"contents", "summary", "rig", "parameters", "traces", "goodness", "mz", "heights", "poles",
+                         "verification"})
     EXPECT_NE(dom.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
   size_t svgs = 0;
   for (size_t at = dom.find("<svg"); at != std::string::npos; at = dom.find("<svg", at + 1)) ++svgs;
   EXPECT_EQ(svgs, outcome.figures);
+
+  // No plot is empty: each SVG draws a data curve (a path of at least 10 segments) or at least
+  // 3 point markers; gnuplot's frame and ticks are short paths of a few segments.
+  const std::regex path_d("<path[^>]* d=['\"]([^'\"]*)['\"]");
+  size_t svg_index = 0;
+  for (size_t at = dom.find("<svg"); at != std::string::npos; at = dom.find("<svg", at + 1), ++svg_index) {
+    const std::string svg = dom.substr(at, dom.find("</svg>", at) - at);
+    size_t longest = 0, markers = 0;
+    for (std::sregex_iterator it(svg.begin(), svg.end(), path_d), end; it != end; ++it) {
+      const std::string d = (*it)[1];
+      longest = std::max(longest, static_cast<size_t>(std::count(d.begin(), d.end(), 'L')));
+    }
+    for (size_t u = svg.find("<use"); u != std::string::npos; u = svg.find("<use", u + 1)) ++markers;
+    EXPECT_TRUE(longest >= 10 || markers >= 3) << "figure " << svg_index << ": longest path " << longest
+                                                << " segments, " << markers << " markers";
+  }
+}
+
+TEST(Render, TheFirstScreenHoldsTheSummary) {
+  // In a 1200 x 900 px window (a laptop screen) the summary's heading, its first table (the
+  // fitted values) and its first sentence lie above the fold: Chromium lays the page out and a
+  // script added to a copy of the report writes their positions into the DOM it dumps.
+  ASSERT_EQ(std::system("command -v chromium > /dev/null"), 0) << "chromium is not installed: run scripts/setup.sh";
+  TempDir dir;
+  ReportOptions o;
+  o.results = testing::ReportFixtureResults(dir);
+  o.out = dir.path() + "/report.html";
+  o.progress = false;
+  WriteReport(o);
+  std::string html = ReadFile(o.out);
+  const std::string probe =
+      "<script>window.addEventListener('load', () => { const s = document.getElementById('summary');"
+      "const top = e => e ? Math.round(e.getBoundingClientRect().top) : -1;"
+      "document.body.setAttribute('data-probe', [top(s.querySelector('h2')), top(s.querySelector('table')),"
+      "top(s.querySelector('p')), window.innerHeight].join(',')); });</script>";
+  html.insert(html.rfind("</body>"), probe);
+  std::ofstream(dir.path() + "/probe.html") << html;
+  const std::string cmd =
+      "chromium --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
+      "--user-data-dir=" + dir.path() + "/profile --window-size=1200,900 --dump-dom file://" + dir.path() +
+      "/probe.html 2>/dev/null";
+  std::string dom;
+  if (FILE* pipe = popen(cmd.c_str(), "r")) {
+    char buf[4096];
+    for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) dom.append(buf, n);
+    pclose(pipe);
+  }
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-probe=\"(-?\\d+),(-?\\d+),(-?\\d+),(\\d+)\"")))
+      << dom.substr(0, 2000);
+  const int heading = std::stoi(m[1]), table = std::stoi(m[2]), sentence = std::stoi(m[3]), screen = std::stoi(m[4]);
+  EXPECT_GT(screen, 0);
+  EXPECT_GE(heading, 0);
+  EXPECT_LT(heading, screen / 2) << "the summary heading is not near the top";
+  EXPECT_GE(table, 0) << "the summary has no table of fitted values";
+  EXPECT_LT(table, screen) << "the fitted values are below the first screen";
+  EXPECT_GE(sentence, 0);
+  EXPECT_LT(sentence, screen);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 #include <tuple>
 
@@ -289,21 +290,24 @@ TEST(RigEngine, OutputRatesMatchCentralDifferencesInTime) {
 }
 
 // The truth with its position sensor `delay` s late and reading `offset` m high, seeded noise
-// on i and y: y_measured(t) = y(t − delay) + offset (y(0) before the start).
+// on i and y: y_measured(t) = y(t − delay) + offset (y(0) before the start); logged from `cut`
+// s on (a log that starts mid-run), with the true state (i, x, ẋ) at its first row in `state`.
 std::string WriteDelayedTrace(const std::string& model, double delay, double offset, const std::string& path,
-                              uint64_t seed) {
+                              uint64_t seed, double cut = 0.0, std::vector<double>* state = nullptr) {
   std::unique_ptr<Rig> truth = LoadRig(model);
   std::vector<TraceData> input = {InputOnly()};
   std::vector<std::string> notes;
   truth->Prepare(input, 1e-10, &notes);
   std::vector<double> shifted;
   for (double t : input[0].t) shifted.push_back(std::max(t - delay, 0.0));
-  const OutputRun now = truth->Simulate(input[0], {}, input[0].t, false);
+  const OutputRun now = truth->Simulate(input[0], {}, input[0].t, true);
   const OutputRun late = truth->Simulate(input[0], {}, shifted, false);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> ni(0.0, 2e-3), ny(0.0, 2e-6);
   std::vector<std::vector<double>> columns(4);
   for (size_t k = 0; k < input[0].t.size(); ++k) {
+    if (input[0].t[k] < cut) continue;
+    if (columns[0].empty() && state) *state = {now.Value(k, 1), now.Value(k, 2) - 1e-3, now.Rate(k, 2)};  // x = y − y_offset
     columns[0].push_back(input[0].t[k]);
     columns[1].push_back(now.Value(k, 0));
     columns[2].push_back(now.Value(k, 1) + ni(rng));
@@ -347,6 +351,91 @@ TEST(RigEngine, AChannelDelayAndOffsetAreRecoveredWithinTheirStandardErrors) {
   }
   EXPECT_GE(within2_delay, 8);
   EXPECT_GE(within2_offset, 8);
+}
+
+TEST(RigEngine, InitialStateSensitivitiesMatchCentralDifferences) {
+  // The columns of a free initial state (after the parameters') against central differences
+  // in x0 with h = 1e-6 of each state's range: truncation O(h²), integration noise
+  // rtol |y| / h; tolerance 1e-5 of each column's peak on top of the integration term.
+  TempDir dir;
+  std::unique_ptr<Rig> rig = LoadRig(dir.File("truth.toml", kTruth));
+  std::vector<TraceData> input = {InputOnly()};
+  std::vector<std::string> notes;
+  const double rtol = 1e-11;
+  rig->Prepare(input, rtol, &notes);
+  FreeParameters p;
+  p.slots = {rig->Parameters()[0]};  // R, so that the initial states' columns come second
+  p.values = {rig->Value(p.slots[0].slot)};
+  p.initial = {{0, 0.3}, {1, 5e-4}, {2, 0.02}};  // i [A], x [m], ẋ [m/s]
+  std::vector<double> times;
+  for (int k = 0; k <= 100; ++k) times.push_back(0.5 * k / 100.0);
+  const OutputRun exact = rig->Simulate(input[0], p, times, true);
+  ASSERT_EQ(exact.num_free, 4u);
+  EXPECT_NEAR(exact.Value(0, 1), 0.3, 1e-15);        // the run starts at the given state
+  EXPECT_NEAR(exact.Value(0, 2), 5e-4 + 1e-3, 1e-15);  // y = x + y_offset
+  const double scales[] = {1.0, 1e-3, 1e-2};
+  for (size_t q = 0; q < 3; ++q) {
+    const double h = 1e-6 * scales[q];
+    FreeParameters plus = p, minus = p;
+    plus.initial[q].second += h;
+    minus.initial[q].second -= h;
+    const OutputRun a = rig->Simulate(input[0], plus, times, false);
+    const OutputRun b = rig->Simulate(input[0], minus, times, false);
+    for (size_t c = 1; c < 3; ++c) {
+      double peak = 0.0, worst = 0.0, scale = 0.0;
+      for (size_t k = 0; k < times.size(); ++k) {
+        const double fd = (a.Value(k, c) - b.Value(k, c)) / (2.0 * h);
+        peak = std::max(peak, std::fabs(fd));
+        scale = std::max(scale, std::fabs(exact.Value(k, c)));
+        worst = std::max(worst, std::fabs(exact.Sensitivity(k, c)[1 + q] - fd));
+      }
+      EXPECT_LE(worst, 1e-5 * peak + 20.0 * rtol * scale / h)
+          << "state " << q << " output " << c << ": worst " << worst << ", peak " << peak;
+    }
+  }
+}
+
+TEST(RigEngine, ALogThatStartsMidRunIsFittedWithItsInitialState) {
+  // The truth's experiment logged from 0.3 s on, when i, x and ẋ are far from rest. With
+  // --initial-state fit the parameters and the three initial states are within 4σ̂ of their
+  // truth in each of 8 seeded experiments and within 2σ̂ in at least 6 of 8 for each (P = 0.97 per
+  // quantity if σ̂ is right). Started from rest instead, the same data raise misfit.
+  TempDir dir;
+  const std::string truth = dir.File("truth.toml", kTruth);
+  std::string start = kStart;
+  start.replace(start.find("y_offset = 0.0"), 14, "y_offset = 1e-3");
+  std::unique_ptr<Rig> rig = LoadRig(dir.File("start.toml", start));
+  TraceIdentifyOptions o = DefaultIdentifyOptions(rig->Description());
+  o.free = {"R", "L0", "x0", "k", "c"};
+  o.noise = {{"i", 2e-3}, {"y", 2e-6}};
+  o.initial_state = {"i", "x", "xdot"};
+  const std::vector<std::pair<std::string, double>> parameters = {
+      {"R", 2.0}, {"L0", 0.01}, {"x0", 0.02}, {"k", 500.0}, {"c", 0.5}};
+  std::map<std::string, int> within2;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    std::vector<double> x0;
+    const std::string csv = WriteDelayedTrace(truth, 0.0, 0.0, dir.File("midrun" + std::to_string(seed) + ".csv"), seed, 0.3, &x0);
+    const TraceIdentifyResult fit = IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, o);
+    const FitReport& r = fit.report;
+    std::vector<std::pair<std::string, double>> truths = parameters;
+    truths.insert(truths.end(), {{"x0.i[1]", x0[0]}, {"x0.x[1]", x0[1]}, {"x0.xdot[1]", x0[2]}});
+    for (const auto& [name, value] : truths) {
+      const FitParameter& f = r.Parameter(name);
+      ASSERT_TRUE(f.std_error) << name << "\n" << r.Summary();
+      const double sigma = *f.std_error;  // in the parameter's unit
+      EXPECT_LT(std::fabs(f.value - value), 4.0 * sigma) << name << "\n" << r.Summary();
+      within2[name] += std::fabs(f.value - value) < 2.0 * sigma;
+    }
+    ASSERT_EQ(fit.initial.size(), 1u);
+    EXPECT_EQ(fit.initial[0].initial.size(), 3u);
+    if (seed == 1) {
+      EXPECT_FALSE(HasWarning(r, "misfit")) << r.Summary();
+      TraceIdentifyOptions from_rest = o;
+      from_rest.initial_state.clear();
+      EXPECT_TRUE(HasWarning(IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, from_rest).report, "misfit"));
+    }
+  }
+  for (const auto& [name, count] : within2) EXPECT_GE(count, 6) << name;
 }
 
 TEST(RigEngine, BadInputNamesTheCause) {

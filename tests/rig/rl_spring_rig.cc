@@ -4,7 +4,7 @@
 //   L(x) = L0 / (1 + x/x0),  flux λ = L(x) i:  dλ/dt = u − R i
 //     ⇒ di/dt = (u − R i − L'(x) ẋ i) / L(x),   L'(x) = −L0 / (x0 (1 + x/x0)²)
 //   m ẍ = −k x − c ẋ + ½ i² L'(x)   (the force from the co-energy ½ L(x) i²; attractive)
-// From rest (i = x = ẋ = 0). Outputs: u [V] (the input), i [A], y = x + y_offset [m] (a
+// From rest (i = x = ẋ = 0), or from a fitted initial state. Outputs: u [V] (the input), i [A], y = x + y_offset [m] (a
 // position sensor with an offset, fitted in the linear coordinate).
 #include <array>
 #include <cstdio>
@@ -56,6 +56,7 @@ const RigDescription& Describe() {
     r.input_unit = "V";
     r.input_required = true;
     r.outputs = {{"u", "V", false}, {"i", "A", true}, {"y", "m", true}};
+    r.states = {{"i", "A", 1, -1}, {"x", "m", 2, -1}, {"xdot", "m/s", -1, 2}};
     r.parameters_help = "R,L0,x0,m,k,c,y_offset";
     r.rtol = 1e-8;
     return r;
@@ -109,7 +110,12 @@ class RlSpringRig final : public Rig {
     request.ode.rtol = rtol_;
     request.ode.atol = {rtol_ * 1e-1, rtol_ * 1e-4, rtol_ * 1e-3};  // A, m, m/s
     request.sensitivities = sensitivities;
-    return IntegrateWithSensitivities<kNumSlots>(RlSpringSystem{}, request, times);
+    request.initial = p.initial;
+    return IntegrateWithSensitivities<kNumSlots + RlSpringSystem::kStates>(RlSpringSystem{}, request, times);
+  }
+  std::vector<double> InitialState(const TraceData&) const override { return {0.0, 0.0, 0.0}; }
+  std::vector<std::pair<double, double>> StateRanges(const TraceData&) const override {
+    return {{-10.0, 10.0}, {-0.05, 0.05}, {-1.0, 1.0}};  // A, m, m/s
   }
   std::string FormatModel(const FreeParameters& p, const std::vector<std::string>& header) const override {
     std::string text;

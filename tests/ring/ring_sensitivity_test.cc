@@ -86,6 +86,58 @@ TEST(RingSensitivity, MatchesCentralDifferencesThroughLandingAndSecondLiftOff) {
   CheckAgainstFiniteDifferences(model, 1.0, 100);
 }
 
+TEST(RingSensitivity, InitialStateColumnsMatchCentralDifferences) {
+  // A log that starts mid-flight (120 V, the ring 3 cm up and rising, currents on): the columns
+  // of the four free initial states (after R1's) against central differences in x0 with
+  // h = 1e-6 of each state's scale; truncation O(h²), integration noise rtol |x| / h as in
+  // CheckAgainstFiniteDifferences; tolerance 1e-4 of each column's peak on top.
+  RingModel model = testing::Table1Model();
+  model.supply.V_rms = 120.0;
+  const std::vector<double> times = Times(0.2, 80);
+  RingSensitivityOptions o = Tight(true);
+  o.initial = {{kI1, 3.0}, {kI2, -50.0}, {kZ, 0.03}, {kZdot, 0.1}};
+  const RingSensitivityResult s = SimulateRingSensitivities(model, {kR1}, times, o);
+  ASSERT_EQ(s.outputs.num_free, 5u);
+  EXPECT_EQ(s.outputs.Value(0, kOutZ), 0.03);  // it starts where it was told, flying
+  EXPECT_EQ(s.liftoffs, 0);
+  const double scales[kRingStates] = {10.0, 100.0, 0.1, 1.0};  // A, A, m, m/s
+  for (size_t q = 0; q < kRingStates; ++q) {
+    const double h = 1e-6 * scales[q];
+    RingSensitivityOptions plus = Tight(false), minus = Tight(false);
+    plus.initial = minus.initial = o.initial;
+    plus.initial[q].second += h;
+    minus.initial[q].second -= h;
+    const RingSensitivityResult a = SimulateRingSensitivities(model, {kR1}, times, plus);
+    const RingSensitivityResult b = SimulateRingSensitivities(model, {kR1}, times, minus);
+    for (size_t i = 0; i < kRingStates; ++i) {
+      const size_t out = RingOutputOfState(i);
+      double scale = 0.0, peak = 0.0, worst = 0.0;
+      for (size_t k = 0; k < times.size(); ++k) {
+        scale = std::max(scale, std::fabs(s.outputs.Value(k, out)));
+        const double fd = (a.outputs.Value(k, out) - b.outputs.Value(k, out)) / (2.0 * h);
+        peak = std::max(peak, std::fabs(fd));
+        worst = std::max(worst, std::fabs(s.outputs.Sensitivity(k, out)[1 + q] - fd));
+      }
+      EXPECT_LE(worst, 1e-4 * peak + 20.0 * 1e-11 * scale / h)
+          << "d x" << i << " / d x0_" << q << ": worst " << worst << ", peak " << peak;
+    }
+  }
+}
+
+TEST(RingSensitivity, AnInitialStateAtRestIsTheSwitchOnFromRest) {
+  // Given z = 0 (and currents 0) the ring rests on the coil as at switch-on: the same run as
+  // without initial states, to the last bit, whatever ż was given.
+  RingModel model = testing::Table1Model();
+  model.supply.V_rms = 120.0;
+  const std::vector<double> times = Times(0.1, 40);
+  RingSensitivityOptions o = Tight(false);
+  const RingSensitivityResult from_rest = SimulateRingSensitivities(model, {}, times, o);
+  o.initial = {{kZ, 0.0}, {kZdot, 0.5}};
+  const RingSensitivityResult given = SimulateRingSensitivities(model, {}, times, o);
+  EXPECT_EQ(given.outputs.values, from_rest.outputs.values);
+  EXPECT_EQ(given.liftoffs, from_rest.liftoffs);
+}
+
 TEST(RingSensitivity, StatesMatchSimulateRing) {
   // The forward model is SimulateRing's: same events, same trajectory (1e-7 m, 1e-5 A).
   RingModel model = testing::Table1Model();
