@@ -11,6 +11,7 @@ constexpr const char* kStyle = R"(
 body{font-family:sans-serif;max-width:1100px;margin:1.5em auto;padding:0 1em;color:#222;line-height:1.4}
 h1{border-bottom:2px solid #345;padding-bottom:.2em}
 h2{border-bottom:1px solid #bbb;margin-top:2em}
+svg image{image-rendering:pixelated}
 table{border-collapse:collapse;margin:.6em 0;font-size:.9em}
 th,td{border:1px solid #ccc;padding:.2em .5em;text-align:left;vertical-align:top}
 th{background:#eef1f5}

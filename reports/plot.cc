@@ -1,6 +1,7 @@
 #include "reports/plot.h"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -36,16 +37,48 @@ bool Finite(double x, double y) { return std::isfinite(x) && std::isfinite(y); }
 }  // namespace
 
 bool Plot::HasData() const {
+  if (heatmap && !heatmap->names.empty()) return true;
   for (const Series& s : series)
     for (size_t k = 0; k < s.x.size() && k < s.y.size(); ++k)
       if (Finite(s.x[k], s.y[k])) return true;
   return false;
 }
 
+namespace {
+
+std::string HeatMapScript(const Plot& plot) {
+  const HeatMap& h = *plot.heatmap;
+  const size_t n = h.names.size();
+  std::ostringstream os;
+  os.precision(6);
+  os << "$m << EOD\n";
+  for (size_t r = 0; r < n; ++r) {
+    for (size_t c = 0; c < n; ++c) os << (c ? " " : "") << (std::isfinite(h.values[r][c]) ? h.values[r][c] : NAN);
+    os << "\n";
+  }
+  os << "EOD\nset title " << Quoted(plot.title) << "\n";
+  std::string tics;
+  for (size_t k = 0; k < n; ++k) tics += (k ? ", " : "") + Quoted(h.names[k]) + " " + std::to_string(k);
+  os << "set xtics (" << tics << ") rotate by 45 right\nset ytics (" << tics << ")\n"
+     << "set xrange [-0.5:" << n - 0.5 << "]\nset yrange [" << n - 0.5 << ":-0.5]\n"
+     << "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\nset cbrange [-1:1]\n"
+     << "set cblabel " << Quoted(plot.ylabel) << "\nset size square\nunset key\n"
+     << "plot $m matrix with image, $m matrix using 1:2:(sprintf('%.2f', $3)) with labels font ',8'\n";
+  return os.str();
+}
+
+}  // namespace
+
 std::string GnuplotScript(const Plot& plot) {
+  if (plot.heatmap) return HeatMapScript(plot);
   std::ostringstream os;
   os.precision(17);
+  // One legend entry per curve: a series with the data and style of one already drawn is not
+  // drawn again, its label joins the first one's ("A = B"); a repeated label on other data is
+  // numbered.
   std::vector<size_t> drawn;
+  std::vector<std::string> blocks, titles;
+  std::map<std::string, int> label_uses;
   for (size_t i = 0; i < plot.series.size(); ++i) {
     const Series& s = plot.series[i];
     std::ostringstream block;
@@ -57,8 +90,18 @@ std::string GnuplotScript(const Plot& plot) {
       ++points;
     }
     if (points == 0) continue;  // gnuplot refuses an empty datablock
+    bool same = false;
+    for (size_t n = 0; n < drawn.size() && !same; ++n) {
+      if (blocks[n] != block.str() || plot.series[drawn[n]].style != s.style) continue;
+      same = true;
+      if (titles[n] != s.label && titles[n].find(" = " + s.label) == std::string::npos) titles[n] += " = " + s.label;
+    }
+    if (same) continue;
+    const int uses = ++label_uses[s.label];
     os << "$d" << i << " << EOD\n" << block.str() << "EOD\n";
     drawn.push_back(i);
+    blocks.push_back(block.str());
+    titles.push_back(uses > 1 ? s.label + " (" + std::to_string(uses) + ")" : s.label);
   }
   os << "set title " << Quoted(plot.title) << "\n"
      << "set xlabel " << Quoted(plot.xlabel) << "\n"
@@ -73,7 +116,7 @@ std::string GnuplotScript(const Plot& plot) {
   for (size_t n = 0; n < drawn.size(); ++n) {
     const Series& s = plot.series[drawn[n]];
     os << (n ? ", \\\n     " : "") << "$d" << drawn[n] << " using 1:2 " << StyleSpec(s.style)
-       << " lc " << (s.color ? static_cast<size_t>(s.color) : drawn[n] + 1) << " title " << Quoted(s.label);
+       << " lc " << (s.color ? static_cast<size_t>(s.color) : drawn[n] + 1) << " title " << Quoted(titles[n]);
   }
   os << "\n";
   return os.str();

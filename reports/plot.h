@@ -18,9 +18,17 @@ struct Series {
   int color = 0;  // gnuplot line colour index; 0: by position in the plot
 };
 
+// A square matrix drawn as a heat map on [-1, 1] (blue, white, red), each cell labelled with
+// its value (a correlation matrix); rows and columns named.
+struct HeatMap {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> values;  // values[row][column]; non-finite: grey
+};
+
 struct Plot {
   std::string title, xlabel, ylabel;
   std::vector<Series> series;
+  std::optional<HeatMap> heatmap;  // drawn instead of the series
   int width = 760, height = 420;  // px
   std::optional<std::pair<double, double>> xrange, yrange;
   bool axes_through_origin = false;  // draw x = 0 and y = 0 (pole maps)

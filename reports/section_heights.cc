@@ -16,6 +16,58 @@ namespace {
 namespace fs = std::filesystem;
 constexpr int kSweepPoints = 41;
 
+// Where two ring models of the report predict the equilibrium differently: each model's
+// periodic height at the measured voltages against the measured heights (rms), and how far
+// apart the models are there, against the measured heights' scatter about their own fit.
+void CompareModelsOnHeights(ReportContext& ctx, const std::vector<double>& v, const std::vector<double>& z,
+                            std::optional<double> scatter) {
+  if (v.empty() || ctx.rigs.rings.size() < 2) return;
+  struct Prediction {
+    std::string label;
+    std::vector<double> z;
+    double rms = NAN;
+  };
+  std::vector<Prediction> predictions;
+  for (const RingVariant& rig : ctx.rigs.rings) {
+    Prediction p{rig.label, {}, NAN};
+    double sse = 0.0;
+    for (size_t k = 0; k < v.size(); ++k) {
+      double zk = NAN;
+      try {
+        zk = SolveRingEquilibrium(rig.model, v[k]).z0_periodic.value_or(NAN);
+      } catch (const SolverError&) {
+      }
+      p.z.push_back(zk);
+      sse += (zk - z[k]) * (zk - z[k]);
+    }
+    p.rms = std::sqrt(sse / static_cast<double>(v.size()));
+    predictions.push_back(p);
+  }
+  std::vector<Row> rows;
+  size_t best = 0;
+  for (size_t a = 0; a < predictions.size(); ++a) {
+    if (!(predictions[a].rms >= predictions[best].rms) && std::isfinite(predictions[a].rms)) best = a;
+    if (!std::isfinite(predictions[best].rms)) best = a;
+  }
+  for (size_t a = 0; a < predictions.size(); ++a) {
+    double widest = 0.0;  // the largest gap to the best model at a measured voltage
+    for (size_t k = 0; k < v.size(); ++k) widest = std::max(widest, std::fabs(predictions[a].z[k] - predictions[best].z[k]));
+    std::string in_scatter = "—";
+    if (scatter && *scatter > 0.0 && a != best) in_scatter = FormatNumber(widest / *scatter, 3);
+    rows.push_back({{predictions[a].label}, {FormatNumber(1e3 * predictions[a].rms, 4) + " mm", "num"},
+                    {a == best ? "—" : FormatNumber(1e3 * widest, 4) + " mm", "num"}, {in_scatter, "num"},
+                    a == best ? Cell{"closest to the measured heights", "pass"} : Cell{""}});
+  }
+  ctx.html.Paragraph("The ring models predict the equilibrium heights at the " + std::to_string(v.size()) +
+                     " measured voltages (exact periodic state, computed now) as follows. Trust the model "
+                     "closest to the measured heights for equilibrium heights; a model whose heights differ "
+                     "from it by many times the heights' scatter (the semi-empirical fit's rms residual in V over γ" +
+                     (scatter ? ", " + FormatNumber(1e3 * *scatter, 3) + " mm" : "") +
+                     ") disagrees with these data, however well it fits its own.");
+  ctx.html.Table({"model", "rms (predicted − measured)", "largest gap to the closest model", "gap / scatter", ""},
+                 rows);
+}
+
 }  // namespace
 
 void WriteHeightsSection(ReportContext& ctx) {
@@ -30,6 +82,8 @@ void WriteHeightsSection(ReportContext& ctx) {
     v_hi = std::max(v_hi, v);
   };
   std::vector<std::string> sources;
+  std::vector<double> measured_v, measured_z;
+  std::optional<double> scatter;  // the heights fit's rms residual [m]
   for (const ResultFile* r : ctx.OfKind(ResultKind::kFitSemiEmpirical)) {
     const std::vector<const RecordedInput*> csv = r->InputsWithExtension(".csv");
     if (csv.empty() || csv.front()->resolved.empty()) continue;
@@ -38,6 +92,13 @@ void WriteHeightsSection(ReportContext& ctx) {
     for (double v : s.x) cover(v);
     p.series.push_back(s);
     sources.push_back(csv.front()->recorded);
+    if (measured_v.empty()) {
+      measured_v = s.x, measured_z = s.y;
+      // The fit is V = γ z + δ (eq 50) in V: its rms residual over γ is the heights' scatter in z.
+      for (const ChannelStatistics& c : r->doc.fit.channels)
+        for (const FitParameter& g : r->doc.fit.parameters)
+          if (c.unit == "V" && g.name == "gamma" && g.value > 0.0) scatter = c.rms_residual / g.value;
+    }
   }
   for (const ResultFile* r : ctx.OfKind(ResultKind::kRingEquilibrium)) {
     Series pert{"eq 44 (" + r->label + ")", {}, {}, SeriesStyle::kOpenPoints};
@@ -94,7 +155,9 @@ void WriteHeightsSection(ReportContext& ctx) {
     std::string caption = "Lines: computed by maglev (SolveRingEquilibrium, eq 44 and exact periodic state) "
                           "for each ring model; markers: from the results. Sources: ";
     for (size_t k = 0; k < sources.size(); ++k) caption += (k ? "; " : "") + sources[k];
-    ctx.AddFigure(p, caption + ".");
+    ctx.AddFigure(p, caption + ". Look at the markers against the lines: the model whose solid line runs "
+                           "through the measured crosses is the one these heights support.");
+    CompareModelsOnHeights(ctx, measured_v, measured_z, scatter);
   }
   ctx.html.EndSection();
 }

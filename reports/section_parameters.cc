@@ -65,6 +65,21 @@ void FitTables(ReportContext& ctx, const ResultFile& r) {
       rows.push_back(row);
     }
     ctx.html.Table(head, rows);
+    if (f.correlation_names.size() >= 2) {
+      Plot map;
+      map.title = "parameter correlations";
+      map.ylabel = "correlation";
+      map.width = map.height = std::min(760, 300 + 40 * static_cast<int>(f.correlation_names.size()));
+      HeatMap& h = map.heatmap.emplace();
+      h.names = f.correlation_names;
+      for (Eigen::Index a = 0; a < f.correlation.rows(); ++a) {
+        std::vector<double>& row = h.values.emplace_back();
+        for (Eigen::Index b = 0; b < f.correlation.cols(); ++b) row.push_back(f.correlation(a, b));
+      }
+      ctx.AddFigure(map, "Correlations of the free parameters' estimates (the table above as colours): look for "
+                         "dark red or blue cells off the diagonal — two parameters the data move together "
+                         "(|rho| near 1) are pinned down only as a combination (see the directions below).");
+    }
   }
 
   if (f.directions && !f.directions->directions.empty()) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <optional>
 
 #include "reports/report_context.h"
 #include "tuned_lc/characteristic.h"
@@ -20,13 +21,23 @@ Series RootSeries(const std::string& label, const std::vector<std::complex<doubl
   return s;
 }
 
-void PoleMaps(ReportContext& ctx, std::vector<Series> series, const std::string& caption) {
+// `margin`: the chosen design's spectral abscissa, drawn as a dashed vertical line.
+void PoleMaps(ReportContext& ctx, std::vector<Series> series, std::optional<double> margin,
+              const std::string& caption) {
+  const auto margin_line = [&](double half_height) {
+    return Series{"design margin: Re s = " + FormatNumber(*margin, 4) + " 1/s", {*margin, *margin},
+                  {-half_height, half_height}, SeriesStyle::kDashed};
+  };
+  double tallest = 0.0;
+  for (const Series& s : series)
+    for (double y : s.y) tallest = std::max(tallest, std::fabs(y));
   Plot full;
   full.title = "closed-loop roots";
   full.xlabel = "Re s [1/s]";
   full.ylabel = "Im s [rad/s]";
   full.axes_through_origin = true;
   full.series = series;
+  if (margin && std::isfinite(*margin) && tallest > 0.0) full.series.push_back(margin_line(tallest));
   ctx.AddFigure(full, caption);
   // Zoom: the slow modes, those within 3x the magnitude of the slowest complex pair of each set.
   double reach = 0.0;
@@ -38,6 +49,7 @@ void PoleMaps(ReportContext& ctx, std::vector<Series> series, const std::string&
   }
   if (reach <= 0.0) return;
   Plot zoom = full;
+  if (margin && std::isfinite(*margin) && tallest > 0.0) zoom.series.back() = margin_line(reach);
   zoom.title = "slow modes (|s| < " + FormatNumber(reach, 3) + " 1/s)";
   zoom.xrange = std::make_pair(-reach, 0.25 * reach);
   zoom.yrange = std::make_pair(-reach, reach);
@@ -66,13 +78,16 @@ void WritePolesSection(ReportContext& ctx) {
       series.push_back(RootSeries(std::string("designed, sign ") + (s.sign > 0 ? "+1" : "-1") +
                                       (s.feasible ? "" : " (not stabilising)"),
                                   s.modes.true_roots, SeriesStyle::kPoints));
+    const SignDesign& best = d.search.by_sign[d.search.best];
     ctx.html.Subheading(r->path);
-    PoleMaps(ctx, series, caption + " (the spurious root -1/T of the derivation is left out).");
+    PoleMaps(ctx, series, best.feasible ? std::optional(best.modes.spectral_abscissa) : std::nullopt, caption + " (the spurious root -1/T of the derivation is left out). Look at the "
+                                    "dashed line: every root of the chosen design lies on or left of it, "
+                                    "and its distance from the imaginary axis is the design's decay rate.");
   }
   for (const ResultFile* r : ctx.OfKind(ResultKind::kRoots)) {
     any = true;
     ctx.html.Subheading(r->path);
-    PoleMaps(ctx, {RootSeries("roots", r->doc.roots.modes.true_roots, SeriesStyle::kPoints)},
+    PoleMaps(ctx, {RootSeries("roots", r->doc.roots.modes.true_roots, SeriesStyle::kPoints)}, std::nullopt,
              "True roots recorded in " + r->path + ".");
   }
   if (!any) ctx.html.Note("No design or roots results were given.");

@@ -104,8 +104,8 @@ TEST(Render, ChromiumShowsSectionsAndPlots) {
   for (size_t at = dom.find("<svg"); at != std::string::npos; at = dom.find("<svg", at + 1)) ++svgs;
   EXPECT_EQ(svgs, outcome.figures);
 
-  // No plot is empty: each SVG draws a data curve (a path of at least 10 segments) or at least
-  // 3 point markers; gnuplot's frame and ticks are short paths of a few segments.
+  // No plot is empty: each SVG draws a data curve (a path of at least 10 segments), at least
+  // 3 point markers or an image (a heat map); gnuplot's frame and ticks are short paths.
   const std::regex path_d("<path[^>]* d=['\"]([^'\"]*)['\"]");
   size_t svg_index = 0;
   for (size_t at = dom.find("<svg"); at != std::string::npos; at = dom.find("<svg", at + 1), ++svg_index) {
@@ -116,8 +116,9 @@ TEST(Render, ChromiumShowsSectionsAndPlots) {
       longest = std::max(longest, static_cast<size_t>(std::count(d.begin(), d.end(), 'L')));
     }
     for (size_t u = svg.find("<use"); u != std::string::npos; u = svg.find("<use", u + 1)) ++markers;
-    EXPECT_TRUE(longest >= 10 || markers >= 3) << "figure " << svg_index << ": longest path " << longest
-                                                << " segments, " << markers << " markers";
+    const bool image = svg.find("<image") != std::string::npos;  // a heat map: gnuplot embeds its pixels
+    EXPECT_TRUE(longest >= 10 || markers >= 3 || image)
+        << "figure " << svg_index << ": longest path " << longest << " segments, " << markers << " markers";
   }
 }
 

@@ -106,11 +106,14 @@ TEST(Report, SectionsFiguresAndSelfContainment) {
   const ReportOutcome outcome = WriteReport(o);
   const std::string html = ReadFile(o.out);
   // The outline of report_context.h: one section per part of the report.
-  for (const char* id : {"rig", "parameters", "profiles", "traces", "goodness", "mz", "heights", "poles", "verification"})
+  for (const char* id : {"summary", "rig", "parameters", "profiles", "traces", "goodness", "mz", "heights", "poles",
+                         "verification"})
     EXPECT_NE(html.find(std::string("<section id=\"") + id + "\">"), std::string::npos) << id;
   EXPECT_EQ(html.find("<section id=\"regression\">"), std::string::npos);  // no baseline given
-  // Figures: curve fit + residual, M(z), heights, two pole maps, one verification run.
-  EXPECT_EQ(outcome.figures, 7u);
+  EXPECT_LT(html.find("<section id=\"summary\">"), html.find("<section id=\"rig\">"));  // the first screen
+  // Figures: curve fit + residual, the fit's correlation heat map, M(z), heights, two pole maps,
+  // one verification run.
+  EXPECT_EQ(outcome.figures, 8u);
   size_t svgs = 0;
   for (size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
   EXPECT_EQ(svgs, outcome.figures);
@@ -171,8 +174,9 @@ TEST(Report, ProfilesAreDrawnBesideTheirIntervals) {
   o.results = {json};
   o.out = dir.path() + "/r.html";
   o.progress = false;
-  // No fitted traces written: the two profiles and the goodness section's autocorrelation.
-  EXPECT_EQ(WriteReport(o).figures, 3u);
+  // No fitted traces written: the correlation heat map of R and C, the two profiles and the
+  // goodness section's autocorrelation.
+  EXPECT_EQ(WriteReport(o).figures, 4u);
   const std::string html = ReadFile(o.out);
   EXPECT_NE(html.find("<section id=\"profiles\">"), std::string::npos);
   for (const char* text : {"profile of R", "profile of C", "likelihood-ratio interval", "threshold 3.84",
