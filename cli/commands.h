@@ -17,5 +17,6 @@ void RegisterFit(CLI::App& app);
 void RegisterIdentify(CLI::App& app);
 void RegisterValidate(CLI::App& app);
 void RegisterReport(CLI::App& app);
+void RegisterBatch(CLI::App& app);
 
 }  // namespace maglev::cli

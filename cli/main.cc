@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   maglev::cli::RegisterIdentify(app);
   maglev::cli::RegisterValidate(app);
   maglev::cli::RegisterReport(app);
+  maglev::cli::RegisterBatch(app);
 
   try {
     app.parse(argc, argv);

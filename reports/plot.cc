@@ -94,10 +94,11 @@ std::string GnuplotScript(const Plot& plot) {
     for (size_t n = 0; n < drawn.size() && !same; ++n) {
       if (blocks[n] != block.str() || plot.series[drawn[n]].style != s.style) continue;
       same = true;
-      if (titles[n] != s.label && titles[n].find(" = " + s.label) == std::string::npos) titles[n] += " = " + s.label;
+      if (!s.label.empty() && titles[n] != s.label && titles[n].find(" = " + s.label) == std::string::npos)
+        titles[n] += titles[n].empty() ? s.label : " = " + s.label;
     }
     if (same) continue;
-    const int uses = ++label_uses[s.label];
+    const int uses = s.label.empty() ? 1 : ++label_uses[s.label];  // "": no legend entry
     os << "$d" << i << " << EOD\n" << block.str() << "EOD\n";
     drawn.push_back(i);
     blocks.push_back(block.str());
@@ -116,7 +117,8 @@ std::string GnuplotScript(const Plot& plot) {
   for (size_t n = 0; n < drawn.size(); ++n) {
     const Series& s = plot.series[drawn[n]];
     os << (n ? ", \\\n     " : "") << "$d" << drawn[n] << " using 1:2 " << StyleSpec(s.style)
-       << " lc " << (s.color ? static_cast<size_t>(s.color) : drawn[n] + 1) << " title " << Quoted(titles[n]);
+       << " lc " << (s.color ? static_cast<size_t>(s.color) : drawn[n] + 1)
+       << (titles[n].empty() ? std::string(" notitle") : " title " + Quoted(titles[n]));
   }
   os << "\n";
   return os.str();

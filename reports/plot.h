@@ -12,7 +12,7 @@ namespace maglev::reports {
 enum class SeriesStyle { kLine, kDashed, kPoints, kOpenPoints, kCrosses };
 
 struct Series {
-  std::string label;
+  std::string label;  // its legend entry; "": none (e.g. a band drawn beside its curve)
   std::vector<double> x, y;  // same length; non-finite pairs are skipped
   SeriesStyle style = SeriesStyle::kLine;
   int color = 0;  // gnuplot line colour index; 0: by position in the plot

@@ -10,6 +10,7 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libgtest-dev
   python3 python3-numpy python3-scipy   # peer baselines in bench/
   gnuplot-nox                           # maglev report draws its plots with gnuplot
+  parallel                              # GNU parallel runs the jobs of `maglev batch plan`
   zlib1g-dev                            # PNG decoding in the report render test
 )
 if [ "${1:-}" = "--tests" ]; then

@@ -123,6 +123,36 @@ TomlSection TomlSection::Section(std::string_view key) {
   return std::move(*section);
 }
 
+std::vector<TomlSection> TomlSection::Tables(std::string_view key) {
+  std::vector<TomlSection> out;
+  const toml::node* node = table_->get(key);
+  if (node == nullptr) return out;
+  read_.emplace(key);
+  const toml::array* array = node->as_array();
+  if (array == nullptr) Fail(key, "expected an array of tables [[" + Dotted(key) + "]]");
+  for (size_t k = 0; k < array->size(); ++k) {
+    const toml::table* table = (*array)[k].as_table();
+    if (table == nullptr) Fail(key, "expected an array of tables [[" + Dotted(key) + "]]");
+    out.push_back(TomlSection(document_, table, file_, Dotted(key) + "[" + std::to_string(k + 1) + "]."));
+  }
+  return out;
+}
+
+std::vector<std::string> TomlSection::Strings(std::string_view key) {
+  const toml::node* node = table_->get(key);
+  if (node == nullptr) return {};
+  read_.emplace(key);
+  if (node->is_string()) return {std::string(*node->value<std::string>())};
+  const toml::array* array = node->as_array();
+  std::vector<std::string> out;
+  if (array == nullptr) Fail(key, "expected a string or an array of strings");
+  for (const toml::node& item : *array) {
+    if (!item.is_string()) Fail(key, "expected an array of strings");
+    out.push_back(*item.value<std::string>());
+  }
+  return out;
+}
+
 void TomlSection::Finish() const {
   for (auto&& [key, node] : *table_) {
     if (read_.count(key.str()) == 0) Fail(key.str(), "unknown key");

@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace toml {
 inline namespace v3 {
@@ -37,6 +38,11 @@ class TomlSection {
   // A required sub-table, or an optional one.
   TomlSection Section(std::string_view key);
   std::optional<TomlSection> OptionalSection(std::string_view key);
+
+  // An array of tables ([[key]]), each a section "key[1].", ...; absent: empty.
+  std::vector<TomlSection> Tables(std::string_view key);
+  // An array of strings (a single string is an array of one); absent: empty.
+  std::vector<std::string> Strings(std::string_view key);
 
   // Throws an InputError for the first key that was never read (an unknown key).
   // Call after reading everything a section may hold.
