@@ -15,6 +15,8 @@
 #include <sstream>
 #include <thread>
 
+#include <Eigen/Dense>
+
 #include "common/errors.h"
 #include "identify/goodness_of_fit.h"
 #include "identify/missing_channels.h"
@@ -821,6 +823,78 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return result;
+}
+
+PredictedPrecision PredictPrecision(Rig& rig, std::vector<TraceData> traces, const TraceIdentifyOptions& options) {
+  if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
+  if (traces.empty()) throw InputError("give at least one experiment trace");
+  if (!options.initial_state.empty()) throw InputError("--initial-state: a planned experiment starts at the rig's start");
+  FreeSet free = ResolveFree(rig, options, traces);
+  std::vector<std::string> notes;
+  AssignNoise(rig, traces, options.noise, &notes);
+  for (const TraceData& trace : traces)
+    for (const MeasuredChannel& ch : trace.channels)
+      if (ch.sigma_estimated) throw InputError("give the noise of channel " + ch.name + " (it cannot be estimated from a plan)");
+  rig.Prepare(traces, options.rtol, &notes);
+  const size_t P = free.size();
+  std::vector<double> theta;
+  for (const FitBox& box : free.boxes) theta.push_back(box.ToTheta(box.start));
+  const RobustResidual plain("none", 1.0);
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(P), static_cast<Eigen::Index>(P));
+  for (size_t k = 0; k < traces.size(); ++k) {
+    TraceCost cost(rig, traces[k], k, free, plain);
+    const size_t n = static_cast<size_t>(cost.num_residuals());
+    std::vector<double> r(n), jac(n * P);
+    const double* params[] = {theta.data()};
+    double* jacobians[] = {jac.data()};
+    if (!cost.Evaluate(params, r.data(), jacobians))
+      throw SolverError("the model (" + rig.ModelFile() + ") cannot be simulated for the planned " + traces[k].file);
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
+        jac.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(P));
+    F += J.transpose() * J;
+  }
+  // In the directions' units: φ = θ for a log coordinate, θ / (half the box) for a linear one.
+  Eigen::VectorXd d(static_cast<Eigen::Index>(P));
+  for (size_t j = 0; j < P; ++j) {
+    const FitBox& box = free.boxes[j];
+    d[static_cast<Eigen::Index>(j)] = box.coordinate == FitCoordinate::kLog ? 1.0 : 0.5 * (box.upper - box.lower);
+  }
+  const Eigen::MatrixXd Fphi = d.asDiagonal() * F * d.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Fphi);
+  const Eigen::VectorXd lambda = eig.eigenvalues();  // ascending; λ = s² of J_φ
+  const double largest = lambda.size() ? lambda.maxCoeff() : 0.0, tolerance = 1e-7;
+  PredictedPrecision out;
+  out.names = FreeNames(free);
+  std::vector<bool> null(P, false);
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(P), static_cast<Eigen::Index>(P));
+  out.e_score = lambda.size() ? std::max(lambda[0], 0.0) : 0.0;
+  for (Eigen::Index i = 0; i < lambda.size(); ++i) {
+    const Eigen::VectorXd v = eig.eigenvectors().col(i);
+    if (!(lambda[i] > tolerance * tolerance * largest)) {  // σ_v < rank_tolerance σ_max
+      for (Eigen::Index j = 0; j < v.size(); ++j) null[static_cast<size_t>(j)] = null[static_cast<size_t>(j)] || std::fabs(v[j]) > 0.1 * v.cwiseAbs().maxCoeff();
+      out.d_score = -HUGE_VAL;
+      out.a_score = HUGE_VAL;
+      continue;
+    }
+    cov += v * v.transpose() / lambda[i];
+    if (std::isfinite(out.d_score)) out.d_score += std::log(lambda[i]);
+    if (std::isfinite(out.a_score)) out.a_score += 1.0 / lambda[i];
+  }
+  const std::vector<double> start = [&] {
+    std::vector<double> v;
+    for (const FitBox& box : free.boxes) v.push_back(box.start);
+    return v;
+  }();
+  for (size_t j = 0; j < P; ++j) {
+    const size_t s = free.slots.size(), n = s + free.sensors.size();
+    out.units.push_back(j < s ? free.slots[j].unit : j < n ? free.sensors[j - s].unit : free.initial[j - n].unit);
+    out.values.push_back(start[j]);
+    const double sd_phi = std::sqrt(cov(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j)));
+    const double sd_theta = sd_phi * d[static_cast<Eigen::Index>(j)];
+    out.std_error.push_back(null[j] ? std::nullopt
+                                    : std::optional(free.boxes[j].coordinate == FitCoordinate::kLog ? start[j] * sd_theta : sd_theta));
+  }
+  return out;
 }
 
 TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces, const TraceModelOptions& options,

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,22 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
 // IdentifyTraces; SolverError naming the trace if the model cannot be simulated.
 TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces, const TraceModelOptions& options,
                                    const FreeParameters& p = {});
+
+// The precision an experiment would give (maglev plan, docs/experiment_planning.md): the
+// expected Fisher information F = Jᵀ W J of `traces` (their rows, channels and noise; the
+// values are not read) at the model's values, and from F⁻¹ the predicted standard error of
+// every free parameter; a parameter in a null direction of F (σ_v < rank_tolerance σ_max of the
+// column-scaled J) has none. Scores: D = log det F_φ, A = trace F_φ⁻¹, E = the smallest
+// eigenvalue of F_φ, with F_φ in relative (log) or half-box (linear) units, as the directions.
+struct PredictedPrecision {
+  std::vector<std::string> names, units;
+  std::vector<double> values;
+  std::vector<std::optional<double>> std_error;  // absent: not determined by the experiment
+  double d_score = 0.0, a_score = 0.0, e_score = 0.0;
+};
+// InputError as IdentifyTraces, and for a channel without a --noise value (the plan must say
+// how noisy each channel is) or an initial state asked to be free.
+PredictedPrecision PredictPrecision(Rig& rig, std::vector<TraceData> traces, const TraceIdentifyOptions& options);
 
 // The rig's outputs at every row of `trace` with `p` (a trace prepared by Rig::Prepare).
 FittedTrace SimulateTrace(const Rig& rig, const TraceData& trace, const FreeParameters& p);
