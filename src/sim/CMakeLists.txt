@@ -1,1 +1,1 @@
-target_sources(maglev_core PRIVATE ode_integrator.cc waveform.cc)
+target_sources(maglev_core PRIVATE dop853.cc ode_integrator.cc waveform.cc)
