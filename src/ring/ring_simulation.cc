@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "common/errors.h"
 #include "common/progress.h"
 #include "ring/ring_dynamics.h"
 #include "ring/ring_events.h"
+#include "sim/dop853.h"
 
 namespace maglev {
 namespace {
@@ -66,29 +68,62 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
   RingContact contact = options.z0 > 0.0 ? RingContact::kFlying : RingContact::kResting;
   const double z_max = mz.z_max();
 
-  OdeIntegrator::Problem problem;
-  problem.num_states = kRingStates;
-  problem.rhs = [&](double t, const double* x, double* xdot) {
-    RingRhs<double>(mz, p, omega, contact, model.supply.Voltage(t), x, xdot);
-  };
-  problem.jacobian = [&](double t, const double* x, double* jac) {
-    RingStateJacobian(mz, p, omega, contact, model.supply.Voltage(t), x, jac);
-  };
-  problem.num_roots = kNumRingEvents;
-  problem.root_directions = {-1, -1, -1};
-  problem.roots = [&](double, const double* x, double* g) {
-    RingEventFunctions<double>(mz, p, omega, contact, x, g);
-  };
-  problem.num_quadratures = kNumQuadratures;
-  problem.quadrature = [&](double t, const double* x, double* q) {
+  // q' = (z, V i1, R1 i1², R2 i2², β ż²): the quadratures of the mean height and the energies.
+  auto quadrature = [&](double voltage, const double* x, double* q) {
     const bool flying = contact == RingContact::kFlying;
     q[kQz] = x[kZ];
-    q[kQSupply] = model.supply.Voltage(t) * x[kI1];
+    q[kQSupply] = voltage * x[kI1];
     q[kQCoil] = p[kR1] * x[kI1] * x[kI1];
     q[kQRing] = p[kR2] * x[kI2] * x[kI2];
     q[kQFriction] = flying ? p[kBeta] * x[kZdot] * x[kZdot] : 0.0;
   };
-  OdeIntegrator integrator(std::move(problem), options.ode);
+  auto roots = [&](double, const double* x, double* g) {
+    RingEventFunctions<double>(mz, p, omega, contact, x, g);
+  };
+  const std::vector<int> directions = {-1, -1, -1};
+  std::unique_ptr<Dop853Integrator> dop853;
+  std::unique_ptr<OdeIntegrator> cvodes;
+  if (options.integrator == RingIntegrator::kDop853) {
+    Dop853Integrator::Problem problem;
+    problem.num_states = kRingStates;
+    problem.num_quadratures = kNumQuadratures;
+    problem.rhs = [&](double t, const double* y, double* ydot) {
+      const double voltage = model.supply.Voltage(t);
+      RingRhs<double>(mz, p, omega, contact, voltage, y, ydot);
+      quadrature(voltage, y, ydot + kRingStates);
+    };
+    problem.num_roots = kNumRingEvents;
+    problem.root_directions = directions;
+    problem.roots = roots;
+    // Steps stop at the duration: a measured supply waveform ends there.
+    dop853 = std::make_unique<Dop853Integrator>(std::move(problem), options.ode, duration);
+  } else {
+    OdeIntegrator::Problem problem;
+    problem.num_states = kRingStates;
+    problem.rhs = [&](double t, const double* x, double* xdot) {
+      RingRhs<double>(mz, p, omega, contact, model.supply.Voltage(t), x, xdot);
+    };
+    problem.jacobian = [&](double t, const double* x, double* jac) {
+      RingStateJacobian(mz, p, omega, contact, model.supply.Voltage(t), x, jac);
+    };
+    problem.num_roots = kNumRingEvents;
+    problem.root_directions = directions;
+    problem.roots = roots;
+    problem.num_quadratures = kNumQuadratures;
+    problem.quadrature = [&](double t, const double* x, double* q) {
+      quadrature(model.supply.Voltage(t), x, q);
+    };
+    cvodes = std::make_unique<OdeIntegrator>(std::move(problem), options.ode);
+  }
+  // The two integrators share Reset / AdvanceTo / Statistics.
+  auto reset = [&](double t0, const double* x0, const double* q0) {
+    dop853 ? dop853->Reset(t0, x0, q0) : cvodes->Reset(t0, x0, q0);
+  };
+  auto advance = [&](double tout, double* t_reached, double* x, double* q,
+                     std::vector<int>* fired) {
+    return dop853 ? dop853->AdvanceTo(tout, t_reached, x, q, fired)
+                  : cvodes->AdvanceTo(tout, t_reached, x, q, fired);
+  };
 
   RingSimulationResult result;
   double x[kRingStates] = {0.0, 0.0, options.z0, 0.0};
@@ -96,7 +131,7 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
   double t = 0.0;
   const double w0 = RingMagneticEnergy(mz, p, omega, x);
   const double pe0 = p[kMass] * p[kGravity] * x[kZ];
-  integrator.Reset(0.0, x, q);
+  reset(0.0, x, q);
 
   // Events: lift-off, landing, apex, leaving the modelled range.
   auto handle_event = [&](const std::vector<int>& fired_now, double t_event) {
@@ -113,13 +148,13 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
         result.energy.impact += 0.5 * p[kMass] * x[kZdot] * x[kZdot];
         contact = RingLand(mz, p, omega, x);
         ++result.landings;
-        integrator.Reset(t_event, x, q);
+        reset(t_event, x, q);
       }
     } else if (fired_now[kTouchdown] != 0) {
       contact = RingLiftOff(x);
       ++result.liftoffs;
       if (!result.liftoff_time) result.liftoff_time = t_event;
-      integrator.Reset(t_event, x, q);
+      reset(t_event, x, q);
     }
   };
 
@@ -133,7 +168,8 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
   };
   std::vector<Stop> stops;
   const long last_sample = static_cast<long>(std::floor(duration * options.rate + 1e-9));
-  for (long k = 1; k <= last_sample; ++k) stops.push_back({static_cast<double>(k) / options.rate, true});
+  for (long k = 1; k <= last_sample; ++k)  // never past the duration, where DOP853 stops
+    stops.push_back({std::min(static_cast<double>(k) / options.rate, duration), true});
   if (stops.empty() || stops.back().time < duration * (1.0 - 1e-12))
     stops.push_back({duration, false});
   stops.push_back({t_window, false});
@@ -142,6 +178,8 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
   double q_window = 0.0;
 
   RingTrace& trace = result.trace;
+  for (auto* column : {&trace.t, &trace.v, &trace.i1, &trace.i2, &trace.z, &trace.zdot})
+    column->reserve(static_cast<size_t>(last_sample) + 1);
   auto record = [&](double time) {
     trace.t.push_back(time);
     trace.v.push_back(model.supply.Voltage(time));
@@ -155,7 +193,7 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
 
   std::vector<int> fired;
   for (const Stop& stop : stops) {
-    while (stop.time > t && !integrator.AdvanceTo(stop.time, &t, x, q, &fired))
+    while (stop.time > t && !advance(stop.time, &t, x, q, &fired))
       handle_event(fired, t);
     if (stop.time == t_window) q_window = q[kQz];
     if (stop.sample) record(stop.time);
@@ -176,7 +214,7 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
   e.kinetic = contact == RingContact::kFlying ? 0.5 * p[kMass] * x[kZdot] * x[kZdot] : 0.0;
   e.potential = p[kMass] * p[kGravity] * x[kZ] - pe0;
   e.magnetic_change = RingMagneticEnergy(mz, p, omega, x) - w0;
-  result.statistics = integrator.Statistics();
+  result.statistics = dop853 ? dop853->Statistics() : cvodes->Statistics();
   result.success = true;
   result.message = "reached t = " + std::to_string(t) + " s";
   return result;

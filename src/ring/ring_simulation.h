@@ -1,5 +1,5 @@
-// Time-domain simulation of the jumping ring with SUNDIALS CVODES: switch-on transients,
-// lift-off and landing as events, energy bookkeeping.
+// Time-domain simulation of the jumping ring with DOP853 or SUNDIALS CVODES: switch-on
+// transients, lift-off and landing as events, energy bookkeeping.
 #pragma once
 
 #include <optional>
@@ -13,10 +13,18 @@ namespace maglev {
 
 class Progress;
 
+// The integrator of SimulateRing (docs/ring_simulation.md, "Choice of integrator").
+enum class RingIntegrator {
+  kDop853,  // explicit Runge–Kutta 8(5,3), 7th-order dense output (src/sim/dop853.h)
+  kCvodes,  // SUNDIALS CVODES with ode.method: Adams–Moulton or BDF
+};
+
 struct RingSimulationOptions {
   double duration = 2.5;  // s
   double rate = 5000.0;   // output samples per second
-  // Defaults: Adams (see docs/ring_simulation.md); rtol 1e-8, atol 1e-10 on every state.
+  RingIntegrator integrator = RingIntegrator::kDop853;
+  // Tolerances and limits for either integrator (ode.method selects CVODES' method):
+  // rtol 1e-8, atol 1e-10 on every state.
   OdeOptions ode;
   // Initial height, m; 0 = resting on the coil top. Currents start at 0.
   double z0 = 0.0;
@@ -55,7 +63,7 @@ struct RingSimulationResult {
   std::string Summary() const;         // multi-line human-readable summary
 };
 
-// Simulates from rest. Throws SolverError (with the time reached) when CVODES fails or the
+// Simulates from rest. Throws SolverError (with the time reached) when the integrator fails or the
 // ring leaves the range where M(z) is defined; InputError for unusable options.
 RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOptions& options,
                                   Progress* progress = nullptr);

@@ -49,16 +49,58 @@ TEST(RingSimulation, ConvergesAsTolerancesTighten) {
   EXPECT_LT(std::fabs(SimulateRing(model, Options(2.0, 1e-8)).mean_height - ref), 1e-6);
 }
 
-TEST(RingSimulation, AdamsAndBdfAgree) {
-  // Two independent integration methods (Adams–Moulton with fixed-point iteration; BDF with
-  // the Jet Jacobian and Newton) on the same transient: agreement to 1e-6 m at rtol 1e-9.
-  RingSimulationOptions adams = Options(2.0, 1e-9), bdf = Options(2.0, 1e-9);
+TEST(RingSimulation, Dop853AdamsAndBdfAgree) {
+  // Three independent integration methods (DOP853, explicit with events on its dense output;
+  // CVODES Adams–Moulton with fixed-point iteration; CVODES BDF with the Jet Jacobian and
+  // Newton) on the same transient: agreement to 1e-6 m at rtol 1e-9.
+  RingSimulationOptions dop853 = Options(2.0, 1e-9), adams = dop853, bdf = dop853;
+  adams.integrator = bdf.integrator = RingIntegrator::kCvodes;
   bdf.ode.method = OdeMethod::kBdf;
   const RingModel model = Table1Model();
-  const RingSimulationResult a = SimulateRing(model, adams), b = SimulateRing(model, bdf);
-  EXPECT_NEAR(a.mean_height, b.mean_height, 1e-6);
-  EXPECT_NEAR(a.peak_height, b.peak_height, 1e-6);
-  EXPECT_NEAR(*a.liftoff_time, *b.liftoff_time, 1e-7);
+  const RingSimulationResult d = SimulateRing(model, dop853), a = SimulateRing(model, adams),
+                             b = SimulateRing(model, bdf);
+  for (const RingSimulationResult* r : {&a, &b}) {
+    EXPECT_NEAR(d.mean_height, r->mean_height, 1e-6);
+    EXPECT_NEAR(d.peak_height, r->peak_height, 1e-6);
+    EXPECT_NEAR(*d.liftoff_time, *r->liftoff_time, 1e-7);
+    EXPECT_EQ(d.landings, r->landings);
+  }
+}
+
+TEST(RingSimulation, TraceSamplesOfEveryIntegratorMeetTheTolerance) {
+  // Expectation: the 5 kHz trace at rtol 1e-9 (atol 1e-11) against a CVODES Adams run at
+  // rtol 1e-13 over the 1 s transient with lift-off. Each sample of i1 (amplitude ~20 A) and z
+  // (~0.1 m) must be within 1e-5 of the amplitude, i.e. 1e4 rtol for the global error
+  // accumulated over ~1000 steps and the dense output (Adams' interpolant is of its current
+  // order, DOP853's is 7th order); DOP853's event times within 1e-8 s of the reference's.
+  const RingModel model = Table1Model();
+  RingSimulationOptions ro = Options(1.0, 1e-13, 5000.0);
+  ro.integrator = RingIntegrator::kCvodes;
+  ro.ode.atol = {1e-15};
+  const RingSimulationResult ref = SimulateRing(model, ro);
+  for (RingIntegrator integrator : {RingIntegrator::kDop853, RingIntegrator::kCvodes}) {
+    for (OdeMethod method : {OdeMethod::kAdams, OdeMethod::kBdf}) {
+      if (integrator == RingIntegrator::kDop853 && method == OdeMethod::kBdf) continue;
+      RingSimulationOptions o = Options(1.0, 1e-9, 5000.0);
+      o.integrator = integrator;
+      o.ode.method = method;
+      const RingSimulationResult r = SimulateRing(model, o);
+      ASSERT_EQ(r.trace.t.size(), ref.trace.t.size());
+      double e_i1 = 0.0, e_z = 0.0;
+      for (size_t k = 0; k < r.trace.t.size(); ++k) {
+        e_i1 = std::max(e_i1, std::fabs(r.trace.i1[k] - ref.trace.i1[k]));
+        e_z = std::max(e_z, std::fabs(r.trace.z[k] - ref.trace.z[k]));
+      }
+      const std::string name = integrator == RingIntegrator::kDop853 ? "dop853"
+                               : method == OdeMethod::kAdams        ? "adams"
+                                                                    : "bdf";
+      EXPECT_LT(e_i1, 20.0 * 1e-5) << name;
+      EXPECT_LT(e_z, 0.1 * 1e-5) << name;
+      if (integrator == RingIntegrator::kDop853) {
+        EXPECT_NEAR(*r.liftoff_time, *ref.liftoff_time, 1e-8);
+      }
+    }
+  }
 }
 
 TEST(RingSimulation, LongTimeMeanHeightMatchesPeriodicSteadyState) {
@@ -146,14 +188,21 @@ TEST(RingSimulation, MeasuredWaveformReproducesTheSinusoid) {
 }
 
 TEST(RingSimulation, SolverFailureReportsTheTimeReached) {
-  RingSimulationOptions o = Options(1.0, 1e-9);
-  o.ode.max_steps_between_outputs = 5;
-  try {
-    SimulateRing(Table1Model(), o);
-    ADD_FAILURE() << "no SolverError";
-  } catch (const SolverError& e) {
-    EXPECT_NE(std::string(e.what()).find("at t = "), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("CV_TOO_MUCH_WORK"), std::string::npos) << e.what();
+  // Outputs at 10 Hz need ~100 steps of either integrator between them; a limit of 5 must stop
+  // the run with the integrator's reason and the time reached.
+  for (RingIntegrator integrator : {RingIntegrator::kDop853, RingIntegrator::kCvodes}) {
+    RingSimulationOptions o = Options(1.0, 1e-9, 10.0);
+    o.integrator = integrator;
+    o.ode.max_steps_between_outputs = 5;
+    const std::string reason =
+        integrator == RingIntegrator::kCvodes ? "CV_TOO_MUCH_WORK" : "more than 5 steps";
+    try {
+      SimulateRing(Table1Model(), o);
+      ADD_FAILURE() << "no SolverError";
+    } catch (const SolverError& e) {
+      EXPECT_NE(std::string(e.what()).find("at t = "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+    }
   }
 }
 
