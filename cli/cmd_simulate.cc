@@ -31,7 +31,7 @@ struct SimulateOptions {
   std::optional<double> rate;      // default 5000 Hz (ring), 40 f (tuned_lc)
   double rtol = 1e-8;
   double atol = 1e-10;
-  std::string method = "adams";
+  std::string method = "dop853";
   std::string out;
   std::string supply_trace;
   // Synthetic measurement (identify/measurement_noise.h): noise sd per channel, its seed,
@@ -144,6 +144,7 @@ void RunSimulate(const SimulateOptions& o) {
   sim.rate = o.rate.value_or(5000.0);
   sim.ode.rtol = o.rtol;
   sim.ode.atol = {o.atol};
+  sim.integrator = o.method == "dop853" ? RingIntegrator::kDop853 : RingIntegrator::kCvodes;
   sim.ode.method = o.method == "bdf" ? OdeMethod::kBdf : OdeMethod::kAdams;
   const identify::MeasurementOptions measurement = MeasurementFromCli(o);  // bad input before the run
   Progress progress("simulate");
@@ -194,9 +195,10 @@ void RegisterSimulate(CLI::App& app) {
   cmd->add_option("--atol", o->atol, "CVODES absolute tolerance (A, m, m/s alike)")
       ->check(CLI::Range(1e-20, 1.0))->capture_default_str();
   cmd->add_option("--method", o->method,
-                  "Integrator: adams (Adams-Moulton, non-stiff, no Jacobian) or bdf (BDF with the\n"
-                  "exact Jacobian of the templated model)")
-      ->check(CLI::IsMember({"adams", "bdf"}))->capture_default_str();
+                  "Integrator: dop853 (explicit Runge-Kutta 8(5,3) with 7th-order dense output,\n"
+                  "non-stiff), adams (CVODES Adams-Moulton, non-stiff, no Jacobian) or bdf (CVODES\n"
+                  "BDF with the exact Jacobian of the templated model, for stiff rigs)")
+      ->check(CLI::IsMember({"dop853", "adams", "bdf"}))->capture_default_str();
   cmd->add_option("--supply-trace", o->supply_trace,
                   "Drive the coil with the measured voltage of a trace CSV (columns t, v; linear\n"
                   "interpolation) instead of the model's sinusoid; --duration must not exceed it")
