@@ -168,13 +168,15 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
   };
   std::vector<Stop> stops;
   const long last_sample = static_cast<long>(std::floor(duration * options.rate + 1e-9));
+  stops.reserve(static_cast<size_t>(last_sample) + 2);
   for (long k = 1; k <= last_sample; ++k)  // never past the duration, where DOP853 stops
     stops.push_back({std::min(static_cast<double>(k) / options.rate, duration), true});
   if (stops.empty() || stops.back().time < duration * (1.0 - 1e-12))
     stops.push_back({duration, false});
-  stops.push_back({t_window, false});
-  std::stable_sort(stops.begin(), stops.end(),
-                   [](const Stop& a, const Stop& b) { return a.time < b.time; });
+  // The window's start after the samples at the same time (as a stable sort would put it).
+  const auto after = std::upper_bound(stops.begin(), stops.end(), t_window,
+                                      [](double time, const Stop& s) { return time < s.time; });
+  stops.insert(after, {t_window, false});
   double q_window = 0.0;
 
   RingTrace& trace = result.trace;
@@ -192,12 +194,17 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
   result.peak_height = x[kZ];
 
   std::vector<int> fired;
+  double next_progress = 0.0;
   for (const Stop& stop : stops) {
     while (stop.time > t && !advance(stop.time, &t, x, q, &fired))
       handle_event(fired, t);
     if (stop.time == t_window) q_window = q[kQz];
     if (stop.sample) record(stop.time);
-    if (progress) progress->Update(t / duration, "t = " + std::to_string(t) + " s");
+    // Progress in steps of 1 % of the duration (the message costs more than a sample).
+    if (progress && t >= next_progress) {
+      progress->Update(t / duration, "t = " + std::to_string(t) + " s");
+      next_progress = t + 0.01 * duration;
+    }
   }
   if (progress) progress->Finish();
 

@@ -266,16 +266,19 @@ struct Dop853Integrator::Impl {
     dense_ready = true;
   }
 
-  // The solution at `time` in [t_old, t] into `state` (all m components).
-  void Interpolate(double time, double* state) {
+  // The solution at `time` in [t_old, t]: the states into x, the quadratures into q (if not
+  // null; contiguous after the states when q == x + n).
+  void Interpolate(double time, double* x, double* q) {
     if (time == t) {
-      std::copy(y.begin(), y.end(), state);
+      std::copy(y.begin(), y.begin() + n, x);
+      if (q) std::copy(y.begin() + n, y.end(), q);
       return;
     }
     Dense();
     const double s = (time - t_old) / (t - t_old), s1 = 1.0 - s;
     const double* Fp = F.data();
-    for (size_t i = 0; i < m; ++i) {
+    const size_t count = q ? m : n;
+    for (size_t i = 0; i < count; ++i) {
       // y_old + s (F0 + s1 (F1 + s (F2 + s1 (F3 + s (F4 + s1 (F5 + s F6))))))
       double v = Fp[5 * m + i] + s * Fp[6 * m + i];
       v = Fp[4 * m + i] + s1 * v;
@@ -283,7 +286,7 @@ struct Dop853Integrator::Impl {
       v = Fp[2 * m + i] + s1 * v;
       v = Fp[m + i] + s * v;
       v = Fp[i] + s1 * v;
-      state[i] = y_old[i] + s * v;
+      (i < n ? x[i] : q[i - n]) = y_old[i] + s * v;
     }
   }
 
@@ -312,7 +315,7 @@ struct Dop853Integrator::Impl {
       for (int it = 0; it < 200 && b - a > kRootTolerance; ++it) {
         double c = b - gb * (b - a) / (gb - ga);
         if (!(c > a && c < b)) c = 0.5 * (a + b);
-        Interpolate(c, out.data());
+        Interpolate(c, out.data(), nullptr);
         Roots(out.data(), c, g_trial.data());
         const double gc = g_trial[k];
         if (Crossed(k, g_lo[k], gc)) {
@@ -334,7 +337,7 @@ struct Dop853Integrator::Impl {
     }
     if (first == nr) return false;
     *t_event = best;
-    Interpolate(best, out.data());
+    Interpolate(best, out.data(), nullptr);
     Roots(out.data(), best, g_trial.data());
     fired->assign(nr, 0);
     for (size_t k = 0; k < nr; ++k)
@@ -395,9 +398,7 @@ bool Dop853Integrator::AdvanceTo(double tout, double* t, double* x, double* q,
   std::vector<int>* events = fired ? fired : &fired_local;
   auto deliver = [&](double time) {
     *t = time;
-    d.Interpolate(time, d.out.data());
-    std::copy(d.out.begin(), d.out.begin() + d.n, x);
-    if (q) std::copy(d.out.begin() + d.n, d.out.end(), q);
+    d.Interpolate(time, x, q);
   };
   long steps = 0;
   for (;;) {
