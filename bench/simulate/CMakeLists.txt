@@ -5,3 +5,16 @@ target_link_libraries(simulate_bench PRIVATE maglev::core maglev_warnings)
 add_executable(sundials_methods sundials_methods.cc)
 target_link_libraries(sundials_methods PRIVATE maglev::core maglev_warnings SUNDIALS::arkode
                       SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint)
+
+# The well-kept explicit integrators measured before DOP853 (bench/README.md): Boost.Odeint
+# (header-only, libboost-dev) and, when libgsl-dev is installed, GSL's rk8pd. Bench-only: the
+# project does not depend on GSL.
+add_executable(explicit_candidates explicit_candidates.cc)
+target_link_libraries(explicit_candidates PRIVATE maglev::core maglev_warnings)
+find_package(GSL QUIET)
+if(GSL_FOUND)
+  target_link_libraries(explicit_candidates PRIVATE GSL::gsl)
+  target_compile_definitions(explicit_candidates PRIVATE MAGLEV_BENCH_GSL)
+endif()
+# odeint's steppers copy work arrays before first use (boost/numeric/odeint, not ours).
+target_compile_options(explicit_candidates PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)

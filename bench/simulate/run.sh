@@ -1,32 +1,50 @@
 #!/usr/bin/env bash
-# Simulation benchmark: maglev vs SciPy solve_ivp(DOP853) on 10 s of the Table 1 ring at 120 V,
-# rtol 1e-9, atol 1e-10. Checks agreement of the final mean height to 1e-6 m, prints the ratio,
-# then surveys the other SUNDIALS integrators on the same problem (sundials_methods.cc).
+# Simulation benchmark: maglev (DOP853, the default, and CVODES Adams) vs SciPy
+# solve_ivp(DOP853) on 10 s of the Table 1 ring at 120 V, rtol 1e-9, atol 1e-10, in one run.
+# Two configurations: the 5 kHz trace and the mean height only. Checks that the mean heights
+# agree to 1e-6 m and that maglev's 5 kHz samples are no less accurate than SciPy's (both
+# against CVODES Adams at rtol 1e-13), prints the ratios, then the well-kept explicit
+# integrators (explicit_candidates.cc) and the SUNDIALS survey (sundials_methods.cc).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${MAGLEV_BUILD_DIR:-$root/build}"
-bash "$root/scripts/build.sh" --target simulate_bench --target sundials_methods
+bash "$root/scripts/build.sh" --target simulate_bench --target sundials_methods --target explicit_candidates
 cd "$root"
-m=$("$build/bench/simulate/simulate_bench" datasets/thomson_ring/maximov2020.toml)
-s=$(/usr/bin/python3 bench/simulate/simulate_scipy.py 3)  # best of 3
+reference="$(mktemp)"
+table="$(mktemp)"
+trap 'rm -f "$reference" "$table"' EXIT
+m=$("$build/bench/simulate/simulate_bench" datasets/thomson_ring/maximov2020.toml "$reference")
+s=$(/usr/bin/python3 bench/simulate/simulate_scipy.py 3 "$reference")  # best of 3
 echo "$m"
 echo "$s"
 /usr/bin/python3 - "$m" "$s" <<'PY'
 import sys
-vals = {}
+v = {}
 for line in (sys.argv[1] + "\n" + sys.argv[2]).splitlines():
-    k, v = line.split()
-    vals[k] = float(v)
-diff = abs(vals["maglev_mean_height"] - vals["scipy_mean_height"])
-print(f"mean-height difference {diff:.3e} m ({'agree' if diff <= 1e-6 else 'DISAGREE'} to 1e-6 m)")
-print(f"speed ratio scipy/maglev {vals['scipy_seconds'] / vals['maglev_seconds']:.1f}x")
-sys.exit(0 if diff <= 1e-6 else 1)
+    k, x = line.split()
+    v[k] = float(x)
+ok = True
+for config in ("trace", "mean"):
+    diff = abs(v[f"maglev_dop853_{config}_mean_height"] - v[f"scipy_{config}_mean_height"])
+    ok &= diff <= 1e-6
+    print(f"{config}: mean-height difference {diff:.3e} m "
+          f"({'agree' if diff <= 1e-6 else 'DISAGREE'} to 1e-6 m); speed ratio scipy/maglev: "
+          f"dop853 {v[f'scipy_{config}_seconds'] / v[f'maglev_dop853_{config}_seconds']:.0f}x, "
+          f"adams {v[f'scipy_{config}_seconds'] / v[f'maglev_adams_{config}_seconds']:.1f}x")
+for name in ("i1", "z"):
+    a, b = v[f"maglev_dop853_trace_{name}_max_error"], v[f"scipy_trace_{name}_max_error"]
+    good = a <= b * 1.5  # the same method and rtol: equal up to the scatter of round-off
+    ok &= good
+    print(f"5 kHz {name} max error vs rtol 1e-13: maglev dop853 {a:.2e}, scipy {b:.2e} "
+          f"({'no less accurate' if good else 'LESS ACCURATE'})")
+sys.exit(0 if ok else 1)
 PY
+
+# The well-kept explicit integrators (Boost.Odeint; GSL rk8pd when libgsl-dev is installed).
+"$build/bench/simulate/explicit_candidates" datasets/thomson_ring/maximov2020.toml
 
 # How close any SUNDIALS integrator comes: CVODES Adams, ARKODE ERK Fehlberg 13-7-8, and ARKODE
 # ERK with DOP853's own tableau (written here from Debian's SciPy, the peer's coefficients).
-table="$(mktemp)"
-trap 'rm -f "$table"' EXIT
 /usr/bin/python3 - > "$table" <<'PY'
 import scipy.integrate._ivp.dop853_coefficients as c
 for v in list(c.C[:12]) + list(c.A[:12, :12].ravel()) + list(c.B) + list(c.E5[:13]):
@@ -36,7 +54,8 @@ survey=$("$build/bench/simulate/sundials_methods" datasets/thomson_ring/maximov2
 echo "$survey"
 /usr/bin/python3 - "$s" "$survey" <<'PY'
 import sys
-scipy = float(sys.argv[1].split()[1])
+# the survey keeps no 5 kHz trace: compared with SciPy's mean-height-only configuration
+scipy = float(dict(l.split() for l in sys.argv[1].splitlines())["scipy_mean_seconds"])
 lines = sys.argv[2].splitlines()
 rhs_ns = float(lines[0].split()[1])
 print(f"dense output: i1 every 0.2 ms over the first 1 s vs CVODES Adams rtol 1e-13 "
