@@ -31,7 +31,7 @@ struct SimulateOptions {
   std::optional<double> rate;      // default 5000 Hz (ring), 40 f (tuned_lc)
   double rtol = 1e-8;
   double atol = 1e-10;
-  std::string method = "dop853";
+  std::string method;  // "": dop853, or adams with --supply-trace (see --method)
   std::string out;
   std::string supply_trace;
   // Synthetic measurement (identify/measurement_noise.h): noise sd per channel, its seed,
@@ -144,8 +144,11 @@ void RunSimulate(const SimulateOptions& o) {
   sim.rate = o.rate.value_or(5000.0);
   sim.ode.rtol = o.rtol;
   sim.ode.atol = {o.atol};
-  sim.integrator = o.method == "dop853" ? RingIntegrator::kDop853 : RingIntegrator::kCvodes;
-  sim.ode.method = o.method == "bdf" ? OdeMethod::kBdf : OdeMethod::kAdams;
+  // A measured supply is interpolated linearly: its kinks at every sample escape DOP853's
+  // 8th-order error estimate (9x Adams' error at the same rtol, docs/ring_simulation.md).
+  const std::string method = !o.method.empty() ? o.method : o.supply_trace.empty() ? "dop853" : "adams";
+  sim.integrator = method == "dop853" ? RingIntegrator::kDop853 : RingIntegrator::kCvodes;
+  sim.ode.method = method == "bdf" ? OdeMethod::kBdf : OdeMethod::kAdams;
   const identify::MeasurementOptions measurement = MeasurementFromCli(o);  // bad input before the run
   Progress progress("simulate");
   const RingSimulationResult r = SimulateRing(model, sim, &progress);
@@ -154,7 +157,7 @@ void RunSimulate(const SimulateOptions& o) {
   std::string run = o.supply_trace.empty() ? " --V-rms " + Exact(model.supply.V_rms)
                                            : " --supply-trace " + o.supply_trace;
   run += " --duration " + Exact(sim.duration) + " --rate " + Exact(sim.rate) + " --rtol " + Exact(o.rtol) +
-         " --atol " + Exact(o.atol) + " --method " + o.method;
+         " --atol " + Exact(o.atol) + " --method " + method;
   const std::vector<std::string> comments = {what, CommandLine(o, run)};
   if (!o.out.empty() && !Measured(o)) {
     const RingTrace& t = r.trace;
@@ -197,8 +200,10 @@ void RegisterSimulate(CLI::App& app) {
   cmd->add_option("--method", o->method,
                   "Integrator: dop853 (explicit Runge-Kutta 8(5,3) with 7th-order dense output,\n"
                   "non-stiff), adams (CVODES Adams-Moulton, non-stiff, no Jacobian) or bdf (CVODES\n"
-                  "BDF with the exact Jacobian of the templated model, for stiff rigs)")
-      ->check(CLI::IsMember({"dop853", "adams", "bdf"}))->capture_default_str();
+                  "BDF with the exact Jacobian of the templated model, for stiff rigs). Default:\n"
+                  "dop853, or adams with --supply-trace (a linearly interpolated waveform's kinks\n"
+                  "escape dop853's error estimate)")
+      ->check(CLI::IsMember({"dop853", "adams", "bdf"}));
   cmd->add_option("--supply-trace", o->supply_trace,
                   "Drive the coil with the measured voltage of a trace CSV (columns t, v; linear\n"
                   "interpolation) instead of the model's sinusoid; --duration must not exceed it")
