@@ -177,8 +177,8 @@ void RegisterSimulate(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "simulate",
       "Simulate a switch-on transient of a jumping-ring model (eqs 5-7 of Maximov et al. 2020)\n"
-      "with SUNDIALS CVODES. The ring starts at rest on the coil (z = 0); lift-off and landing\n"
-      "are events. Prints lift-off time, peak height, the mean height over the last 6 supply\n"
+      "with DOP853 (or CVODES: --method adams|bdf). The ring starts at rest on the coil (z = 0);\n"
+      "lift-off and landing are events. Prints lift-off time, peak height, the mean height over the last 6 supply\n"
       "cycles, the energy balance and solver statistics. For a tuned_lc model (Jin & Higuchi\n"
       "1996): the nonlinear circuit and body from the equilibrium orbit, with the model file's\n"
       "controller unless --uncontrolled. Exit 1 if the solver fails.");
@@ -193,9 +193,9 @@ void RegisterSimulate(CLI::App& app) {
                   "an integer multiple of f, at least 10 f; identify interpolates e by a cubic\n"
                   "spline, whose error (5/384)(2 pi f / rate)^4 of the carrier wants >= 40 f)")
       ->check(CLI::Range(1.0, 1e7));
-  cmd->add_option("--rtol", o->rtol, "CVODES relative tolerance")->check(CLI::Range(1e-14, 1e-2))
+  cmd->add_option("--rtol", o->rtol, "relative tolerance of the integrator")->check(CLI::Range(1e-14, 1e-2))
       ->capture_default_str();
-  cmd->add_option("--atol", o->atol, "CVODES absolute tolerance (A, m, m/s alike)")
+  cmd->add_option("--atol", o->atol, "absolute tolerance of the integrator (A, m, m/s alike)")
       ->check(CLI::Range(1e-20, 1.0))->capture_default_str();
   cmd->add_option("--method", o->method,
                   "Integrator: dop853 (explicit Runge-Kutta 8(5,3) with 7th-order dense output,\n"
