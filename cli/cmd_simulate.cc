@@ -179,9 +179,9 @@ void RegisterSimulate(CLI::App& app) {
       "Simulate a switch-on transient of a jumping-ring model (eqs 5-7 of Maximov et al. 2020)\n"
       "with DOP853 (or CVODES: --method adams|bdf). The ring starts at rest on the coil (z = 0);\n"
       "lift-off and landing are events. Prints lift-off time, peak height, the mean height over\n"
-      "the last 6 supply cycles, the energy balance and solver statistics. For a tuned_lc model (Jin & Higuchi\n"
-      "1996): the nonlinear circuit and body from the equilibrium orbit, with the model file's\n"
-      "controller unless --uncontrolled. Exit 1 if the solver fails.");
+      "the last 6 supply cycles, the energy balance and solver statistics. For a tuned_lc\n"
+      "model (Jin & Higuchi 1996): the nonlinear circuit and body from the equilibrium orbit,\n"
+      "with the model file's controller unless --uncontrolled. Exit 1 if the solver fails.");
   cmd->add_option("--model", o->model, "Model file (TOML, system = \"thomson_ring\" or \"tuned_lc\")")
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("--V-rms", o->V_rms, "Supply RMS voltage, V (default: the model file's)")
