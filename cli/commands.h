@@ -18,5 +18,6 @@ void RegisterIdentify(CLI::App& app);
 void RegisterValidate(CLI::App& app);
 void RegisterReport(CLI::App& app);
 void RegisterBatch(CLI::App& app);
+void RegisterPlan(CLI::App& app);
 
 }  // namespace maglev::cli

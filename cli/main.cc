@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   maglev::cli::RegisterValidate(app);
   maglev::cli::RegisterReport(app);
   maglev::cli::RegisterBatch(app);
+  maglev::cli::RegisterPlan(app);
 
   try {
     app.parse(argc, argv);

@@ -7,5 +7,5 @@ target_include_directories(maglev_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
 target_link_libraries(maglev_identify PUBLIC maglev::core PRIVATE maglev_warnings Ceres::ceres)
 target_sources(maglev_identify PRIVATE
   uncertainty.cc curve_fits.cc measurement_noise.cc
-  trace_identification.cc goodness_of_fit.cc parameter_bounds.cc trace_least_squares.cc missing_channels.cc
+  trace_identification.cc experiment_plan.cc goodness_of_fit.cc parameter_bounds.cc trace_least_squares.cc missing_channels.cc
   profile_likelihood.cc)

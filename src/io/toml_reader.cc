@@ -153,6 +153,22 @@ std::vector<std::string> TomlSection::Strings(std::string_view key) {
   return out;
 }
 
+std::vector<double> TomlSection::Numbers(std::string_view key) {
+  const toml::node* node = table_->get(key);
+  if (node == nullptr) return {};
+  read_.emplace(key);
+  auto number = [&](const toml::node& n) {
+    if (!n.is_number()) Fail(key, "expected a number or an array of numbers");
+    const double v = *n.value<double>();
+    if (!std::isfinite(v)) Fail(key, "must be finite");
+    return v;
+  };
+  if (!node->is_array()) return {number(*node)};
+  std::vector<double> out;
+  for (const toml::node& item : *node->as_array()) out.push_back(number(item));
+  return out;
+}
+
 void TomlSection::Finish() const {
   for (auto&& [key, node] : *table_) {
     if (read_.count(key.str()) == 0) Fail(key.str(), "unknown key");

@@ -43,6 +43,8 @@ class TomlSection {
   std::vector<TomlSection> Tables(std::string_view key);
   // An array of strings (a single string is an array of one); absent: empty.
   std::vector<std::string> Strings(std::string_view key);
+  // An array of numbers (a single number is an array of one); absent: empty.
+  std::vector<double> Numbers(std::string_view key);
 
   // Throws an InputError for the first key that was never read (an unknown key).
   // Call after reading everything a section may hold.
