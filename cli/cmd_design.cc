@@ -7,6 +7,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "cli/output_paths.h"
 #include "common/errors.h"
 #include "common/progress.h"
@@ -119,22 +120,24 @@ void RunDesign(const DesignCliOptions& o) {
   const SignDesign& best = result.by_sign[result.best];
   if (o.verify && result.feasible())
     r.verify = design::VerifyGains(model.nominal, best.gains, TunedLcSimOptions{});
-  WriteFileAtomically(o.json, ToJsonText(r));
-
-  std::cout << Summary(r) << std::setprecision(6) << "design time " << result.seconds << " s; results in "
-            << o.json << "\n";
   if (!result.feasible()) {
     const std::string what = best.spectral_abscissa < 0.0
                                  ? "no gains within the bounds meet the minimum damping ratio " +
                                        std::to_string(opt.bounds.min_damping) + " (worst slow-pair damping " +
                                        std::to_string(best.min_slow_damping) + ")"
                                  : "no gains within the bounds stabilise the model";
-    throw SolverError(what + "; best spectral abscissa " +
-                      std::to_string(best.spectral_abscissa) + " 1/s (sign " +
-                      std::to_string(best.sign) + ")");
+    r.failure = what + "; best spectral abscissa " + std::to_string(best.spectral_abscissa) +
+                " 1/s (sign " + std::to_string(best.sign) + ")";
+  } else if (r.verify && !r.verify->decays) {
+    r.failure = "the nonlinear run with the designed gains does not decay";
   }
-  if (r.verify && !r.verify->decays)
-    throw SolverError("the nonlinear run with the designed gains does not decay");
+  // A failed design still writes its JSON (the best gains found and why they fail), with
+  // "status": "failed" and the reason in "failure".
+  WriteFileAtomically(o.json, ToJsonText(r));
+
+  std::cout << Summary(r) << std::setprecision(6) << "design time " << result.seconds << " s; results in "
+            << o.json << (r.failure.empty() ? "" : " (status failed)") << "\n";
+  if (!r.failure.empty()) throw SolverError(r.failure);
 }
 
 }  // namespace
@@ -148,9 +151,9 @@ void RegisterDesign(CLI::App& app) {
   cmd->add_option("--T", o->T, "T bounds LO:HI [s] (default 1e-4:1)");
   cmd->add_option("--n", o->n, "n bounds LO:HI, integers (default 2:20)");
   cmd->add_option("--min-damping", o->min_damping, "minimum damping ratio of every slow pair")
-      ->check(CLI::Range(0.0, 0.999));
+      ->check(Within(0.0, 0.999));
   cmd->add_option("--max-gain", o->max_gain, "ceiling on K_p + n, the high-frequency gain [V/A^2]")
-      ->check(CLI::PositiveNumber);
+      ->check(PositiveUpTo(1e9));
   cmd->add_option("--sign", o->sign, "sign convention E = E_e + sign E_c: -1, 1 or both")
       ->check(CLI::IsMember({"-1", "1", "both"}));
   cmd->add_option("--seed", o->seed, "seed of the search and of the --robust-from draws (reproducible)");

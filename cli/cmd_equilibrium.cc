@@ -1,11 +1,13 @@
 // maglev equilibrium: the dynamic equilibrium of a jumping ring (perturbation and exact).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "cli/output_paths.h"
 #include "common/errors.h"
 #include "io/atomic_file.h"
@@ -38,6 +40,22 @@ std::string CommandLine(const EquilibriumOptions& o) {
   return os.str();
 }
 
+// SolverError if a quantity the equilibrium reports is not finite (nothing is printed or written).
+void RequireFinite(const RingEquilibrium& eq, const std::string& model) {
+  const std::pair<const char*, double> values[] = {
+      {"i1_rms", eq.i1_rms}, {"i2_rms", eq.i2_rms}, {"i1_rms_exact", eq.i1_rms_exact},
+      {"i2_rms_exact", eq.i2_rms_exact}, {"mean_force", eq.mean_force},
+      {"mean_force_exact", eq.mean_force_exact}, {"ripple_amplitude", eq.ripple_amplitude},
+      {"z0_perturbation", eq.z0_perturbation.value_or(0.0)}, {"z0_periodic", eq.z0_periodic.value_or(0.0)}};
+  for (const auto& [name, value] : values) {
+    if (std::isfinite(value)) continue;
+    std::ostringstream os;
+    os << "the equilibrium of " << model << " at V_rms = " << eq.V_rms << " V has a non-finite " << name
+       << " (" << value << "); nothing written";
+    throw SolverError(os.str());
+  }
+}
+
 // Writes `json_text` to stdout ("-") or atomically to the --json file.
 void WriteJson(const EquilibriumOptions& o, const std::string& json_text) {
   if (o.json == "-") std::cout << json_text;
@@ -61,9 +79,12 @@ void RunEquilibrium(const EquilibriumOptions& o) {
   if (!o.waveform.empty() && voltages.size() != 1)
     throw InputError("--waveform needs exactly one --V-rms value");
   RingEquilibriumResult result{CommandLine(o), o.model, {o.model}, {}};
-  for (double v : voltages) {
-    const RingEquilibrium eq = SolveRingEquilibrium(model, v);
-    result.equilibria.push_back(eq);
+  for (double v : voltages) {  // every voltage solved and checked before anything is printed
+    result.equilibria.push_back(SolveRingEquilibrium(model, v));
+    RequireFinite(result.equilibria.back(), o.model);
+  }
+  for (const RingEquilibrium& eq : result.equilibria) {
+    const double v = eq.V_rms;
     if (o.json != "-") std::cout << Summary(eq);
     if (!o.waveform.empty()) {
       const RingWaveforms w = EquilibriumWaveforms(model, eq);
@@ -89,7 +110,7 @@ void RegisterEquilibrium(CLI::App& app) {
       "tuned_lc: the static state of eqs 7-11: A_e, B_e (A), rho (Ohm), F_e (N).");
   cmd->add_option("--model", o->model, "Model file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--V-rms", o->V_rms, "Supply RMS voltage(s), V (default: the model file's)")
-      ->check(CLI::Range(0.0, 1e5))->expected(1, -1);
+      ->check(Within(0.0, 1e5))->expected(1, -1);
   cmd->add_option("--json", o->json,
                   "Write JSON to FILE, or to stdout if FILE is '-': command, version, inputs (hashed)\n"
                   "and, thomson_ring, `equilibria`: one object per V_rms (keys z0_perturbation,\n"

@@ -9,6 +9,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "cli/output_paths.h"
 #include "common/errors.h"
 #include "identify/curve_fits.h"
@@ -82,18 +83,34 @@ void AddCurveOptions(CLI::App* cmd, CurveCliOptions* o, const std::string& y, co
                 "numbers in the CSV are written 3,14 (headers may carry units: 'z [mm]', 'L (mH)')");
 }
 
-// Columns `xname`, `yname` of a CSV; every row must give both.
-CurveData ReadCurve(const std::string& path, const std::string& xname, const std::string& yname,
-                    const CsvDialect& dialect) {
+// The physically meaningful values of one curve column (SI unit `unit`).
+struct ColumnRange {
+  std::string name;
+  double lo, hi;
+  std::string unit;
+};
+
+// Columns `x`, `y` of a CSV; every row must give both, within their ranges; `increasing`: x
+// strictly increasing (a sampled curve, not a scatter of points).
+CurveData ReadCurve(const std::string& path, const ColumnRange& x, const ColumnRange& y,
+                    const CsvDialect& dialect, bool increasing = false) {
   const CsvTable table = ReadCsv(path, dialect);
-  const size_t xc = table.Require(xname), yc = table.Require(yname);
+  const size_t xc = table.Require(x.name), yc = table.Require(y.name);
+  if (increasing) table.RequireStrictlyIncreasing(xc);
   CurveData c;
   c.source = path;
   for (size_t r = 0; r < table.rows(); ++r) {
-    for (size_t col : {xc, yc})
-      if (!table.present[col][r])
-        throw InputError(path + ":" + std::to_string(table.lines[r]) + ": column '" +
-                         table.names[col] + "' is empty");
+    for (auto [col, range] : {std::pair{xc, &x}, {yc, &y}}) {
+      const std::string where = path + ":" + std::to_string(table.lines[r]) + ": column '" + table.names[col] + "'";
+      if (!table.present[col][r]) throw InputError(where + " is empty");
+      const double v = table.columns[col][r];
+      if (!(v >= range->lo && v <= range->hi)) {
+        std::ostringstream os;
+        os << where << ": value " << v << " is outside [" << range->lo << ", " << range->hi << "] "
+           << range->unit;
+        throw InputError(os.str());
+      }
+    }
     c.x.push_back(table.columns[xc][r]);
     c.y.push_back(table.columns[yc][r]);
     c.lines.push_back(table.lines[r]);
@@ -105,6 +122,8 @@ void Finish(FitReport& report, const std::string& command, const std::vector<std
             const std::string& json) {
   report.command = command;
   report.inputs = inputs;
+  if (const std::string bad = report.NonFinite(); !bad.empty())
+    throw SolverError("the fit gave a non-finite " + bad + "; nothing written");
   std::cout << report.Summary();
   if (!json.empty()) {
     WriteFileAtomically(json, ToJsonText(report));
@@ -131,7 +150,7 @@ struct GapOptions {
 
 void RunExponential(const ExponentialOptions& o) {
   CheckOutputPaths({o.curve}, {{"--json", o.json}});
-  FitReport r = identify::FitExponentialMz(ReadCurve(o.curve, "z", "M", o.fit.Dialect()), o.fit.FitOptions());
+  FitReport r = identify::FitExponentialMz(ReadCurve(o.curve, {"z", -10.0, 10.0, "m"}, {"M", 0.0, 10.0, "H"}, o.fit.Dialect(), true), o.fit.FitOptions());
   Finish(r, "maglev fit exponential --curve " + o.curve + o.fit.CommandLine(), {o.curve}, o.json);
 }
 
@@ -153,7 +172,7 @@ void RunSemiEmpirical(const SemiEmpiricalOptions& o) {
                    {{"--json", o.json}, {"--curve-out", o.curve_out}, {"--out-model", o.out_model}});
   RingModel model = LoadRingModel(o.model);
   const std::vector<double> z_grid = ParseGrid(o.z_grid);
-  FitReport r = identify::FitSemiEmpirical(ReadCurve(o.heights, "z", "V_rms", o.fit.Dialect()),
+  FitReport r = identify::FitSemiEmpirical(ReadCurve(o.heights, {"z", 0.0, 10.0, "m"}, {"V_rms", 0.0, 1e5, "V"}, o.fit.Dialect()),
                                            o.fit.FitOptions());
   model.mutual_inductance = MzModel{};
   model.mutual_inductance.kind = MzKind::kSemiEmpirical;
@@ -191,7 +210,7 @@ void RunSemiEmpirical(const SemiEmpiricalOptions& o) {
 
 void RunGap(const GapOptions& o) {
   CheckOutputPaths({o.data}, {{"--json", o.json}});
-  const CurveData data = ReadCurve(o.data, "x", "L", o.fit.Dialect());
+  const CurveData data = ReadCurve(o.data, {"x", 0.0, 1.0, "m"}, {"L", 0.0, 1e3, "H"}, o.fit.Dialect());
   double x_e = 0.0;
   if (o.x_e) {
     x_e = *o.x_e;
@@ -254,7 +273,7 @@ void RegisterFit(CLI::App& app) {
       "and report L_e, K_x = dL/dx and K_2x = d2L/dx2 at x_e with standard errors");
   gap->add_option("--data", g->data, "CSV with columns x [m], L [H]")->required()->check(CLI::ExistingFile);
   gap->add_option("--x-e", g->x_e, "equilibrium gap x_e, m (default: the middle of the data)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(Within(0.0, 1.0));
   gap->add_option("--json", g->json, "write the results JSON here (atomically)");
   AddCurveOptions(gap, &g->fit, "L", "absolute");
   gap->callback([g] { RunGap(*g); });

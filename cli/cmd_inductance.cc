@@ -7,6 +7,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "cli/output_paths.h"
 #include "inductance/geometry.h"
 #include "inductance/geometry_curve.h"
@@ -77,7 +78,7 @@ void RegisterInductance(CLI::App& app) {
   cmd->add_option("--out", o->out, "Output CSV file (written atomically); omit to print only");
   cmd->add_option("--rel-tol", o->rel_tol,
                   "Target relative error of M and dM/dz at each z (default 1e-9)")
-      ->check(CLI::Range(1e-14, 1e-2));
+      ->check(Within(1e-14, 1e-2));
   cmd->callback([o] { RunInductance(*o); });
 }
 

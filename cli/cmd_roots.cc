@@ -1,11 +1,15 @@
 // maglev roots: the closed-loop (or uncontrolled) characteristic roots of a tuned-LC model.
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <complex>
 #include <iostream>
 #include <optional>
 #include <sstream>
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/validators.h"
+#include "common/errors.h"
 #include "results/results_json.h"
 #include "results/results_text.h"
 #include "tuned_lc/characteristic.h"
@@ -33,6 +37,12 @@ void RunRoots(const RootsOptions& o) {
     if (o.sign) r.gains->sign = *o.sign;
   }
   r.modes = AnalyseModes(model.nominal, r.gains);
+  bool finite = !r.modes.roots.empty() && std::isfinite(r.modes.spectral_abscissa);
+  for (const std::complex<double>& root : r.modes.roots)
+    finite = finite && std::isfinite(root.real()) && std::isfinite(root.imag());
+  if (!finite)
+    throw SolverError("the roots of the characteristic polynomial of " + o.model +
+                      " are not finite with these gains (its coefficients overflow)");
   if (!o.json) {
     std::cout << Summary(r);
     return;
@@ -60,8 +70,8 @@ void RegisterRoots(CLI::App& app) {
   cmd->add_option("--model", o->model, "tuned_lc model file (TOML)")->required()->check(CLI::ExistingFile);
   auto* unc = cmd->add_flag("--uncontrolled", o->uncontrolled, "no feedback (E_c = 0)");
   auto* kp = cmd->add_option("--Kp", o->Kp, "proportional gain [V/A^2] (default: the model file's)")
-                 ->check(CLI::Range(0.0, 1e9));
-  auto* t = cmd->add_option("--T", o->T, "lead time constant [s]")->check(CLI::PositiveNumber);
+                 ->check(Within(0.0, 1e6));
+  auto* t = cmd->add_option("--T", o->T, "lead time constant [s]")->check(Within(1e-9, 1e3));
   auto* n = cmd->add_option("--n", o->n, "lead ratio (integer >= 1)")->check(CLI::Range(1, 1000));
   auto* sign = cmd->add_option("--sign", o->sign, "E = E_e + sign E_c: -1 or 1")
                    ->check(CLI::IsMember({-1, 1}));

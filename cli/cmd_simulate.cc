@@ -9,6 +9,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "cli/output_paths.h"
 #include "common/errors.h"
 #include "common/progress.h"
@@ -16,6 +17,7 @@
 #include "io/csv.h"
 #include "io/model_system.h"
 #include "io/trace_reader.h"
+#include "rig/registry.h"
 #include "ring/ring_model.h"
 #include "ring/ring_simulation.h"
 #include "tuned_lc/model.h"
@@ -42,7 +44,30 @@ struct SimulateOptions {
   // tuned_lc only.
   std::optional<double> gap_offset;
   bool uncontrolled = false;
+  bool force = false;  // run a duration or sample count implausible for the rig
 };
+
+// The most samples a run writes without --force (a 2.5 s ring run at 5 kHz writes 12 501).
+constexpr double kMaxPlausibleSamples = 2e6;
+
+// InputError, before the run, for a duration longer than a plausible experiment of `system`
+// (its identify limit on a trace's span, RigDescription::max_span) or more than
+// kMaxPlausibleSamples rows, unless --force: a 2.5 s run typed as 2500 would take hours.
+void CheckWorkload(const SimulateOptions& o, const std::string& system, double duration, double rate) {
+  if (o.force) return;
+  const double max_span = FindRig(system).description.max_span;
+  std::ostringstream os;
+  if (duration > max_span) {
+    os << "--duration " << duration << " s is longer than a plausible " << system << " experiment ("
+       << max_span << " s; was it given in ms?); give --force to run it";
+    throw InputError(os.str());
+  }
+  if (duration * rate > kMaxPlausibleSamples) {
+    os << "--duration " << duration << " s at --rate " << rate << " Hz is " << duration * rate
+       << " samples, more than " << kMaxPlausibleSamples << "; give --force to run it";
+    throw InputError(os.str());
+  }
+}
 
 bool Measured(const SimulateOptions& o) {
   return !o.noise.empty() || !o.channels.empty() || o.z_rate > 0.0;
@@ -106,6 +131,7 @@ void RunSimulateTunedLc(const SimulateOptions& o) {
   }
   TunedLcSimOptions sim;
   sim.duration = o.duration.value_or(0.4);
+  CheckWorkload(o, "tuned_lc", sim.duration, rate);
   if (o.gap_offset) sim.initial_gap_offset = *o.gap_offset;
   sim.samples_per_period = static_cast<int>(spp);
   std::optional<TunedLcGains> gains;
@@ -142,6 +168,7 @@ void RunSimulate(const SimulateOptions& o) {
   RingSimulationOptions sim;
   sim.duration = o.duration.value_or(2.5);
   sim.rate = o.rate.value_or(5000.0);
+  CheckWorkload(o, "thomson_ring", sim.duration, sim.rate);
   sim.ode.rtol = o.rtol;
   sim.ode.atol = {o.atol};
   sim.ode.method = o.method == "bdf" ? OdeMethod::kBdf : OdeMethod::kAdams;
@@ -181,22 +208,26 @@ void RegisterSimulate(CLI::App& app) {
   cmd->add_option("--model", o->model, "Model file (TOML, system = \"thomson_ring\" or \"tuned_lc\")")
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("--V-rms", o->V_rms, "Supply RMS voltage, V (default: the model file's)")
-      ->check(CLI::Range(0.0, 1e5));
+      ->check(Within(0.0, 1e5));
   cmd->add_option("--duration", o->duration, "Simulated time, s (default 2.5; tuned_lc 0.4)")
-      ->check(CLI::Range(1e-6, 1e4));
+      ->check(Within(1e-6, 1e4));
   cmd->add_option("--rate", o->rate,
                   "Output sample rate of the trace, Hz (default 5000; tuned_lc: 40 f, and it must be\n"
                   "an integer multiple of f, at least 10 f; identify interpolates e by a cubic\n"
                   "spline, whose error (5/384)(2 pi f / rate)^4 of the carrier wants >= 40 f)")
-      ->check(CLI::Range(1.0, 1e7));
-  cmd->add_option("--rtol", o->rtol, "CVODES relative tolerance")->check(CLI::Range(1e-14, 1e-2))
+      ->check(Within(1.0, 1e7));
+  cmd->add_option("--rtol", o->rtol, "CVODES relative tolerance")->check(Within(1e-14, 1e-2))
       ->capture_default_str();
   cmd->add_option("--atol", o->atol, "CVODES absolute tolerance (A, m, m/s alike)")
-      ->check(CLI::Range(1e-20, 1.0))->capture_default_str();
+      ->check(Within(1e-20, 1.0))->capture_default_str();
   cmd->add_option("--method", o->method,
                   "Integrator: adams (Adams-Moulton, non-stiff, no Jacobian) or bdf (BDF with the\n"
                   "exact Jacobian of the templated model)")
       ->check(CLI::IsMember({"adams", "bdf"}))->capture_default_str();
+  cmd->add_flag("--force", o->force,
+                "run a --duration longer than a plausible experiment of the rig (the span identify\n"
+                "accepts without --force) or of more "
+                "than 2e6 samples");
   cmd->add_option("--supply-trace", o->supply_trace,
                   "Drive the coil with the measured voltage of a trace CSV (columns t, v; linear\n"
                   "interpolation) instead of the model's sinusoid; --duration must not exceed it")
@@ -208,13 +239,13 @@ void RegisterSimulate(CLI::App& app) {
   cmd->add_option("--z-rate", o->z_rate,
                   "thomson_ring: camera frame rate of z and zdot, Hz (e.g. 120): other rows are left\n"
                   "empty")
-      ->check(CLI::Range(0.0, 1e7));
+      ->check(Within(0.0, 1e7));
   cmd->add_option("--channels", o->channels,
                   "columns to write besides t, e.g. v,i1,z (default: v,i1,i2,z,zdot; tuned_lc: e,i,x)");
   cmd->add_option("--gap-offset", o->gap_offset,
                   "tuned_lc: initial gap x(0) - x_e, m (default 1e-6); the circuit starts on its\n"
                   "equilibrium orbit")
-      ->check(CLI::Range(-1.0, 1.0));
+      ->check(Within(-1.0, 1.0));
   cmd->add_flag("--uncontrolled", o->uncontrolled,
                 "tuned_lc: constant supply amplitude E_e (no current feedback)");
   cmd->add_option("--out", o->out,

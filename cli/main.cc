@@ -1,6 +1,7 @@
 // maglev: identify magnetic-levitation rigs from lab data and design their controllers.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <utility>
 
 #include "cli/commands.h"
 #include "common/errors.h"
@@ -28,6 +29,19 @@ int main(int argc, char** argv) {
   maglev::cli::RegisterValidate(app);
   maglev::cli::RegisterReport(app);
 
+  // CLI11 reports an unknown first word as "A subcommand is required": name it and list the
+  // commands instead.
+  std::string names;
+  bool known = false;
+  for (const CLI::App* sub : std::as_const(app).get_subcommands([](const CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    known = known || (argc >= 2 && sub->get_name() == argv[1]);
+  }
+  if (argc >= 2 && argv[1][0] != '-' && !known) {
+    std::cerr << "maglev: error: unknown command '" << argv[1] << "'; the commands are: " << names
+              << " (maglev --help)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

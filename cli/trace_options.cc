@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli/command_line.h"
+#include "cli/validators.h"
 #include "common/errors.h"
 #include "identify/measurement_noise.h"
 #include "io/trace_reader.h"
@@ -50,13 +51,13 @@ void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model
     rtols += (rtols.empty() ? "" : ", ") + os.str();
   }
   cmd->add_option("--rtol", o->rtol, "CVODES relative tolerance (states and sensitivities); default " + rtols)
-      ->check(CLI::Range(1e-12, 1e-3));
+      ->check(Within(1e-12, 1e-3));
   for (const RigEntry& e : RegisteredRigs()) {
     for (const RigOptionInfo& info : e.description.options) {
       if (o->rig_options.count(info.name)) continue;  // an option two rigs share
       CLI::Option* opt = cmd->add_option("--" + info.name, o->rig_options[info.name],
                                          e.description.system + ": " + info.help)
-                             ->check(CLI::Range(info.lower, info.upper));
+                             ->check(Within(info.lower, info.upper));
       if (info.per_trace) opt->delimiter(',');
       else opt->expected(1);
     }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "common/progress.h"
@@ -20,6 +21,12 @@ std::string GainDesignOptions::Validate() const {
   if (!(b.n_min >= 1 && b.n_max >= b.n_min)) return "need 1 <= n_min <= n_max";
   if (!(b.min_damping >= 0.0 && b.min_damping < 1.0)) return "min damping must be in [0, 1)";
   if (b.max_gain && !(*b.max_gain > 0.0)) return "max gain must be > 0";
+  if (b.max_gain && *b.max_gain - b.n_min < b.Kp_min) {
+    std::ostringstream os;  // the ceiling bounds K_p + n, so no gains in the box satisfy it
+    os << "max gain " << *b.max_gain << " is below Kp_min + n_min = " << b.Kp_min + b.n_min
+       << ": no gains within the bounds satisfy it (--max-gain or [design] max_gain)";
+    return os.str();
+  }
   if (signs.empty()) return "no sign to search";
   for (int s : signs)
     if (s != -1 && s != 1) return "sign must be -1 or 1";

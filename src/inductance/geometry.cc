@@ -13,10 +13,12 @@ namespace {
 Winding ReadWinding(TomlSection section, const char* r, const char* h, const char* w,
                     const char* n, std::optional<double> default_turns) {
   Winding winding;
-  winding.r = section.Positive(r);
-  winding.h = section.Positive(h);
-  winding.w = section.Positive(w);
-  auto turns = section.OptionalPositive(n);
+  // Lengths from a micrometre to 10 m: outside, the Bessel integrals of M(z) overflow or the
+  // rig is not a table-top one.
+  winding.r = section.InRange(r, 1e-6, 10.0, "m");
+  winding.h = section.InRange(h, 1e-6, 10.0, "m");
+  winding.w = section.InRange(w, 1e-6, 10.0, "m");
+  auto turns = section.OptionalInRange(n, 1.0, 1e7, "turns");
   if (!turns && !default_turns) section.Fail(n, "missing (required)");
   winding.N = turns ? *turns : *default_turns;
   section.Finish();
@@ -40,12 +42,10 @@ CoilRingGeometry LoadGeometry(const std::string& path) {
   geometry.ring = ReadWinding(root.Section("ring"), "b", "h_b", "w_b", "N_b", 1.0);
   if (auto section = root.OptionalSection("core")) {
     Core core;
-    core.R = section->Positive("R");
-    core.mu_r = section->Positive("mu_r");
-    core.sigma = section->OptionalNumber("sigma").value_or(0.0);
-    if (core.sigma < 0.0) section->Fail("sigma", "must be >= 0 (got " + Number(core.sigma) + ")");
-    const auto f = section->OptionalNumber("f");
-    if (f && *f < 0.0) section->Fail("f", "must be >= 0 (got " + Number(*f) + ")");
+    core.R = section->InRange("R", 1e-6, 10.0, "m");
+    core.mu_r = section->InRange("mu_r", 1.0, 1e6, "");  // relative permeability (iron < 1e6)
+    core.sigma = section->OptionalInRange("sigma", 0.0, 1e9, "S/m").value_or(0.0);
+    const auto f = section->OptionalInRange("f", 0.0, 1e7, "Hz");
     if (core.sigma > 0.0 && !f) section->Fail("f", "required when sigma > 0 (eddy currents need the frequency)");
     core.f = f.value_or(0.0);
     if (core.R >= geometry.coil.r) {

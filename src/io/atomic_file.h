@@ -1,5 +1,7 @@
 // Atomic output: write to a temporary file beside the target, rename on Commit(). A run that
-// fails before Commit() leaves no half-written file (and removes the temporary).
+// fails before Commit() leaves no half-written file (and removes the temporary); so does one
+// stopped by SIGINT, SIGTERM or SIGHUP (a handler removes the temporaries, then the signal
+// takes its default action).
 #pragma once
 
 #include <fstream>
@@ -24,6 +26,7 @@ class AtomicFile {
   std::string temp_path_;
   std::ofstream out_;
   bool finished_ = false, committed_ = false;
+  int slot_ = -1;  // the temporary's slot for the signal handler
 };
 
 // Convenience: the whole content at once.

@@ -1,6 +1,8 @@
 #include "io/toml_reader.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <filesystem>
 #include <sstream>
 #include <toml++/toml.h>
@@ -50,6 +52,7 @@ void TomlSection::Fail(std::string_view key, std::string_view what) const {
 bool TomlSection::Has(std::string_view key) const { return table_->contains(key); }
 
 std::optional<double> TomlSection::OptionalNumber(std::string_view key) {
+  asked_.emplace(key);
   const toml::node* node = table_->get(key);
   if (node == nullptr) return std::nullopt;
   read_.emplace(key);
@@ -61,7 +64,7 @@ std::optional<double> TomlSection::OptionalNumber(std::string_view key) {
 
 double TomlSection::Number(std::string_view key) {
   auto value = OptionalNumber(key);
-  if (!value) Fail(key, "missing (required)");
+  if (!value) FailMissing(key);
   return *value;
 }
 
@@ -77,11 +80,12 @@ std::optional<double> TomlSection::OptionalPositive(std::string_view key) {
 
 double TomlSection::Positive(std::string_view key) {
   auto value = OptionalPositive(key);
-  if (!value) Fail(key, "missing (required)");
+  if (!value) FailMissing(key);
   return *value;
 }
 
 std::optional<int64_t> TomlSection::OptionalInteger(std::string_view key) {
+  asked_.emplace(key);
   const toml::node* node = table_->get(key);
   if (node == nullptr) return std::nullopt;
   read_.emplace(key);
@@ -91,11 +95,12 @@ std::optional<int64_t> TomlSection::OptionalInteger(std::string_view key) {
 
 int64_t TomlSection::Integer(std::string_view key) {
   auto value = OptionalInteger(key);
-  if (!value) Fail(key, "missing (required)");
+  if (!value) FailMissing(key);
   return *value;
 }
 
 std::optional<std::string> TomlSection::OptionalString(std::string_view key) {
+  asked_.emplace(key);
   const toml::node* node = table_->get(key);
   if (node == nullptr) return std::nullopt;
   read_.emplace(key);
@@ -105,11 +110,12 @@ std::optional<std::string> TomlSection::OptionalString(std::string_view key) {
 
 std::string TomlSection::String(std::string_view key) {
   auto value = OptionalString(key);
-  if (!value) Fail(key, "missing (required)");
+  if (!value) FailMissing(key);
   return *value;
 }
 
 std::optional<TomlSection> TomlSection::OptionalSection(std::string_view key) {
+  asked_.emplace(key);
   const toml::node* node = table_->get(key);
   if (node == nullptr) return std::nullopt;
   read_.emplace(key);
@@ -123,9 +129,77 @@ TomlSection TomlSection::Section(std::string_view key) {
   return std::move(*section);
 }
 
+double TomlSection::InRange(std::string_view key, double lo, double hi, std::string_view unit) {
+  auto value = OptionalInRange(key, lo, hi, unit);
+  if (!value) FailMissing(key);
+  return *value;
+}
+
+std::optional<double> TomlSection::OptionalInRange(std::string_view key, double lo, double hi,
+                                                   std::string_view unit) {
+  auto value = OptionalNumber(key);
+  if (value && !(*value >= lo && *value <= hi)) {
+    std::ostringstream os;
+    os << "must be in [" << lo << ", " << hi << "]" << (unit.empty() ? "" : " ") << unit
+       << " (got " << *value << ")";
+    Fail(key, os.str());
+  }
+  return value;
+}
+
+namespace {
+
+// Levenshtein distance of two short keys.
+size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::optional<std::string> TomlSection::Closest(std::string_view key,
+                                                const std::set<std::string, std::less<>>& candidates) {
+  // A misspelling: at most 2 edits, and fewer than half the longer key's letters.
+  std::optional<std::string> best;
+  size_t best_distance = 3;
+  for (const std::string& c : candidates) {
+    const size_t d = EditDistance(key, c);
+    if (d < best_distance && 2 * d < std::max(key.size(), c.size())) {
+      best = c;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+void TomlSection::FailMissing(std::string_view key) const {
+  std::set<std::string, std::less<>> unread;
+  for (auto&& [k, node] : *table_)
+    if (read_.count(k.str()) == 0) unread.emplace(k.str());
+  for (const std::string& u : unread)
+    if (Closest(u, {std::string(key)}))
+      Fail(u, "unknown key (did you mean '" + Dotted(key) + "'?)");
+  Fail(key, "missing (required)");
+}
+
 void TomlSection::Finish() const {
   for (auto&& [key, node] : *table_) {
-    if (read_.count(key.str()) == 0) Fail(key.str(), "unknown key");
+    if (read_.count(key.str()) != 0) continue;
+    std::set<std::string, std::less<>> absent;  // keys asked for that the table lacks
+    for (const std::string& a : asked_)
+      if (!table_->contains(a)) absent.insert(a);
+    const auto closest = Closest(key.str(), absent);
+    Fail(key.str(), closest ? "unknown key (did you mean '" + Dotted(*closest) + "'?)" : "unknown key");
   }
 }
 

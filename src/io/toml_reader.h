@@ -28,6 +28,11 @@ class TomlSection {
   int64_t Integer(std::string_view key);
   std::string String(std::string_view key);
 
+  // A required number in [lo, hi] (`unit` in the message): missing, non-finite or outside is
+  // an InputError naming the range. For physically meaningful bounds of a model file.
+  double InRange(std::string_view key, double lo, double hi, std::string_view unit);
+  std::optional<double> OptionalInRange(std::string_view key, double lo, double hi, std::string_view unit);
+
   std::optional<double> OptionalNumber(std::string_view key);
   std::optional<double> OptionalPositive(std::string_view key);
   std::optional<int64_t> OptionalInteger(std::string_view key);
@@ -38,8 +43,8 @@ class TomlSection {
   TomlSection Section(std::string_view key);
   std::optional<TomlSection> OptionalSection(std::string_view key);
 
-  // Throws an InputError for the first key that was never read (an unknown key).
-  // Call after reading everything a section may hold.
+  // Throws an InputError for the first key that was never read (an unknown key), suggesting
+  // the closest key the reader asked for. Call after reading everything a section may hold.
   void Finish() const;
 
   // "file:line: key 'circuit.R1': <what>" for a key of this section.
@@ -54,12 +59,18 @@ class TomlSection {
   TomlSection(std::shared_ptr<const void> document, const toml::table* table,
               std::shared_ptr<const std::string> file, std::string prefix);
   std::string Dotted(std::string_view key) const;
+  // A required key that is absent: if the table holds an unread key a few edits away (a
+  // misspelling), the error names that key; else "missing (required)".
+  [[noreturn]] void FailMissing(std::string_view key) const;
+  // The key of `candidates` closest to `key` by edit distance, if it is plausibly a misspelling.
+  static std::optional<std::string> Closest(std::string_view key, const std::set<std::string, std::less<>>& candidates);
 
   std::shared_ptr<const void> document_;  // keeps the parsed document alive
   const toml::table* table_;
   std::shared_ptr<const std::string> file_;
   std::string prefix_;  // "" for the root, "circuit." for [circuit]
   mutable std::set<std::string, std::less<>> read_;
+  std::set<std::string, std::less<>> asked_;  // every key the reader asked for, present or not
 };
 
 }  // namespace maglev

@@ -109,6 +109,22 @@ void CheckTimeBase(const CsvTable& table, size_t tc, const RigDescription& rig, 
   notes->push_back(os.str());
 }
 
+// No lab channel of these rigs reaches 1e9 in SI units (V, A, m, m/s): a larger value is a
+// corrupt cell or a wrong unit, and its squares overflow the fit's cost.
+constexpr double kMaxPlausibleMagnitude = 1e9;
+
+// InputError naming the line of the first value of column `c` beyond kMaxPlausibleMagnitude.
+void RequirePlausible(const CsvTable& table, size_t c) {
+  for (size_t r = 0; r < table.rows(); ++r) {
+    if (!table.present[c][r] || std::fabs(table.columns[c][r]) <= kMaxPlausibleMagnitude) continue;
+    std::ostringstream os;
+    os << table.file << ":" << table.lines[r] << ": column '" << table.names[c] << "': value "
+       << table.columns[c][r] << " is implausible for a measured channel (|value| <= "
+       << kMaxPlausibleMagnitude << " in SI units)";
+    throw InputError(os.str());
+  }
+}
+
 std::vector<MeasuredChannel> ReadChannels(const CsvTable& table, const RigDescription& rig) {
   std::vector<MeasuredChannel> channels;
   for (size_t c = 0; c < rig.outputs.size(); ++c) {
@@ -116,6 +132,7 @@ std::vector<MeasuredChannel> ReadChannels(const CsvTable& table, const RigDescri
     const auto column = table.Find(info.name);
     if (!info.measurable || !column) continue;
     RequireUnit(table, *column, info.unit, "channel " + info.name);
+    RequirePlausible(table, *column);
     MeasuredChannel ch;
     ch.name = info.name;
     ch.unit = info.unit;
@@ -139,6 +156,7 @@ std::vector<MeasuredChannel> ReadChannels(const CsvTable& table, const RigDescri
 
 // The rows of column `c` where it is given, against column `tc`.
 std::shared_ptr<Waveform> InputSamples(const CsvTable& table, size_t tc, size_t c) {
+  RequirePlausible(table, c);
   auto w = std::make_shared<Waveform>();
   w->source = table.file;
   for (size_t r = 0; r < table.rows(); ++r) {

@@ -113,6 +113,7 @@ struct DesignResult {
   TunedLcModes nominal_modes;  // roots with those gains
   std::optional<RobustDraws> robust_from;
   std::optional<Verification> verify;  // --verify of a feasible design
+  std::string failure;  // why the design failed (exit 1), "" on success: JSON "status", "failure"
 };
 
 }  // namespace maglev

@@ -13,6 +13,23 @@ const FitParameter& FitReport::Parameter(const std::string& name) const {
   throw std::out_of_range("no fitted parameter '" + name + "'");
 }
 
+std::string FitReport::NonFinite() const {
+  auto name = [](const std::string& what, double v) {
+    std::ostringstream os;
+    os << what << " (" << v << ")";
+    return os.str();
+  };
+  if (!std::isfinite(final_cost)) return name("final cost", final_cost);
+  for (const FitParameter& p : parameters)
+    if (!std::isfinite(p.value)) return name("parameter " + p.name, p.value);
+  for (const DerivedQuantity& d : derived)
+    if (!std::isfinite(d.value)) return name("derived quantity " + d.name, d.value);
+  for (const ChannelStatistics& c : channels)
+    if (!std::isfinite(c.rms_residual))
+      return name("rms residual of " + c.source + " " + c.channel, c.rms_residual);
+  return "";
+}
+
 const DerivedQuantity& FitReport::Derived(const std::string& name) const {
   for (const DerivedQuantity& d : derived)
     if (d.name == name) return d;

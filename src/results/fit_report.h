@@ -211,6 +211,10 @@ struct FitReport {
 
   const FitParameter& Parameter(const std::string& name) const;  // std::out_of_range if absent
   const DerivedQuantity& Derived(const std::string& name) const;  // std::out_of_range if absent
+  // "" if every result a success reports is finite (cost, parameter values, derived
+  // quantities, channel residuals), else the name of the first that is not, e.g.
+  // "derived quantity relative_l2_error_percent (nan)".
+  std::string NonFinite() const;
   // A multi-line human-readable summary (parameters ± std errors, statistics, warnings).
   std::string Summary() const;
 };

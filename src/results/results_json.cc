@@ -572,6 +572,7 @@ DesignResult ReadDesign(const Node& root, const std::vector<RecordedFile>& input
   DesignResult r;
   ReadRun(root, inputs, &r);
   r.seed = root.At("seed").Unsigned();
+  if (root.StrOr("status", "ok") == "failed") r.failure = root.At("failure").Str();
   for (const Node& d : root.At("by_sign").Elements()) r.search.by_sign.push_back(ReadSign(d));
   if (r.search.by_sign.empty()) root.At("by_sign").Fail("no sign designed");
   const long best = root.At("sign").Int();  // the top level repeats the best sign's design
@@ -628,6 +629,16 @@ ResultKind Classify(const std::string& path, const json& j) {
     throw UnknownResultKind(path + ": unknown result kind: expected a JSON object or the array of "
                             "`maglev equilibrium --json`");
   const std::string command = j.contains("command") && j["command"].is_string() ? j["command"].get<std::string>() : "";
+  if (j.contains("command")) {  // written by every command: "maglev <command> ..."
+    bool known = false;
+    for (const char* name : {"simulate", "equilibrium", "roots", "design", "inductance", "fit", "identify",
+                             "validate", "report"})
+      known = known || StartsWith(command, std::string("maglev ") + name + " ") ||
+              command == std::string("maglev ") + name;
+    if (!known)
+      throw InputError(path + ": key 'command': " + j["command"].dump() +
+                       " is not the command line of a maglev command (\"maglev <command> ...\")");
+  }
   if (StartsWith(command, "maglev design") && j.contains("by_sign")) return ResultKind::kDesign;
   if (j.contains("parameters")) {
     if (StartsWith(command, "maglev fit exponential")) return ResultKind::kFitExponential;
@@ -814,6 +825,8 @@ std::string ToJsonText(const DesignResult& r) {
   j["nominal_gains"] = ModesJson(r.nominal_modes, r.nominal_gains);
   j["nominal_gains"].update(GainsJson(r.nominal_gains));
   if (r.verify) j["verify"] = VerificationJson(*r.verify);
+  j["status"] = r.failure.empty() ? "ok" : "failed";
+  if (!r.failure.empty()) j["failure"] = r.failure;
   return Text(j);
 }
 

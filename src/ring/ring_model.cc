@@ -48,15 +48,14 @@ MzModel ReadMutualInductance(TomlSection& s, RingParameters<double>& p) {
   const std::string kind = s.String("model");
   if (kind == "exponential") {
     mz.kind = MzKind::kExponential;
-    p[kMz0] = s.Positive("alpha1");
-    p[kMz1] = s.Number("alpha2");
-    if (p[kMz1] < 0.0) s.Fail("alpha2", "must be >= 0");
-    p[kMz2] = s.Positive("beta1");
-    p[kMz3] = s.Positive("beta2");
+    p[kMz0] = s.InRange("alpha1", 1e-12, 10.0, "H");
+    p[kMz1] = s.InRange("alpha2", 0.0, 10.0, "H");
+    p[kMz2] = s.InRange("beta1", 1e-3, 1e5, "1/m");
+    p[kMz3] = s.InRange("beta2", 1e-3, 1e5, "1/m");
   } else if (kind == "semi_empirical") {
     mz.kind = MzKind::kSemiEmpirical;
-    p[kMz0] = s.Positive("gamma");
-    p[kMz1] = s.Positive("delta");
+    p[kMz0] = s.InRange("gamma", 1e-3, 1e9, "V/m");
+    p[kMz1] = s.InRange("delta", 1e-6, 1e7, "V");
   } else if (kind == "table") {
     mz.kind = MzKind::kTable;
     const std::string file = s.ResolvePath(s.String("curve"));
@@ -90,26 +89,24 @@ RingModel LoadRingModel(const std::string& path) {
   RingParameters<double>& p = model.parameters;
   {
     TomlSection c = root.Section("circuit");
-    p[kR1] = c.Positive("R1");
-    p[kL1] = c.Positive("l1");
-    p[kR2] = c.Positive("R2");
-    p[kL2] = c.Positive("l2");
+    p[kR1] = c.InRange("R1", 1e-6, 1e6, "Ohm");
+    p[kL1] = c.InRange("l1", 1e-12, 1e3, "H");
+    p[kR2] = c.InRange("R2", 1e-12, 1e3, "Ohm");
+    p[kL2] = c.InRange("l2", 1e-12, 1e3, "H");
     c.Finish();
   }
   {
     TomlSection m = root.Section("mechanics");
-    p[kMass] = m.Positive("m");
-    p[kBeta] = m.Number("beta");
-    if (p[kBeta] < 0.0) m.Fail("beta", "must be >= 0");
-    p[kGravity] = m.OptionalPositive("g").value_or(9.81);
+    p[kMass] = m.InRange("m", 1e-6, 1e3, "kg");
+    p[kBeta] = m.InRange("beta", 0.0, 1e6, "N s/m");
+    p[kGravity] = m.OptionalInRange("g", 1e-3, 1e3, "m/s^2").value_or(9.81);
     m.Finish();
   }
   {
     TomlSection s = root.Section("supply");
-    model.supply.V_rms = s.Number("V_rms");
-    if (model.supply.V_rms < 0.0) s.Fail("V_rms", "must be >= 0");
-    model.supply.f = s.Positive("f");
-    model.supply.phase = s.OptionalNumber("phase").value_or(0.0);
+    model.supply.V_rms = s.InRange("V_rms", 0.0, 1e5, "V");
+    model.supply.f = s.InRange("f", 1e-3, 1e6, "Hz");
+    model.supply.phase = s.OptionalInRange("phase", -1e3, 1e3, "rad").value_or(0.0);
     s.Finish();
   }
   {

@@ -46,21 +46,21 @@ void FailCheck(const TomlSection& section, const std::string& problem) {
 
 // [inductance]: either L_inf, k1, k2 (with x_e) or L_e, K_x, K_2x at x_e.
 void ReadInductance(TomlSection& s, TunedLcParameters& p) {
-  p.x_e = s.Positive("x_e");
+  p.x_e = s.InRange("x_e", 1e-7, 1.0, "m");
   const bool global = s.Has("L_inf") || s.Has("k1") || s.Has("k2");
   const bool local = s.Has("L_e") || s.Has("K_x") || s.Has("K_2x");
   if (global && local) s.Fail(s.Has("L_e") ? "L_e" : "K_x",
                               "give either L_inf, k1, k2 or L_e, K_x, K_2x, not both");
   if (global) {
-    p.inductance.L_inf = s.Number("L_inf");
-    p.inductance.k1 = s.Positive("k1");
-    p.inductance.k2 = s.Positive("k2");
+    p.inductance.L_inf = s.InRange("L_inf", 0.0, 1e3, "H");
+    p.inductance.k1 = s.InRange("k1", 1e-15, 1e3, "H m");
+    p.inductance.k2 = s.InRange("k2", 1e-9, 1.0, "m");
     if (p.inductance.L_inf < 0.0) s.Fail("L_inf", "must be >= 0");
     return;
   }
-  const double L_e = s.Positive("L_e");
-  const double K_x = s.Number("K_x");
-  const double K_2x = s.Number("K_2x");
+  const double L_e = s.InRange("L_e", 1e-9, 1e3, "H");
+  const double K_x = s.InRange("K_x", -1e9, 1e9, "H/m");
+  const double K_2x = s.InRange("K_2x", -1e15, 1e15, "H/m^2");
   if (!(K_x < 0.0)) s.Fail("K_x", "must be < 0 (inductance falls as the gap opens)");
   if (!(K_2x > 0.0)) s.Fail("K_2x", "must be > 0 for L(x) = L_inf + k1/(x + k2)");
   p.inductance = TunedLcInductance::FromLocal(L_e, K_x, K_2x, p.x_e);
@@ -86,17 +86,17 @@ double GravitySupply(const TunedLcParameters& p) {
 // Overrides of a robust set: any of the scalar parameter keys.
 TunedLcParameters ReadOverrides(TomlSection& s, const TunedLcParameters& nominal) {
   TunedLcParameters p = nominal;
-  if (auto v = s.OptionalPositive("C")) p.C = *v;
-  if (auto v = s.OptionalPositive("R")) p.R = *v;
-  if (auto v = s.OptionalPositive("E")) p.E = *v;
-  if (auto v = s.OptionalPositive("f")) p.f = *v;
-  if (auto v = s.OptionalPositive("m")) p.m = *v;
-  if (auto v = s.OptionalPositive("K_s")) p.K_s = *v;
-  if (auto v = s.OptionalPositive("x_e")) p.x_e = *v;
+  if (auto v = s.OptionalInRange("C", 1e-15, 1.0, "F")) p.C = *v;
+  if (auto v = s.OptionalInRange("R", 1e-6, 1e6, "Ohm")) p.R = *v;
+  if (auto v = s.OptionalInRange("E", 1e-6, 1e6, "V")) p.E = *v;
+  if (auto v = s.OptionalInRange("f", 1e-3, 1e7, "Hz")) p.f = *v;
+  if (auto v = s.OptionalInRange("m", 1e-6, 1e4, "kg")) p.m = *v;
+  if (auto v = s.OptionalInRange("K_s", 1e-6, 1e12, "N/m")) p.K_s = *v;
+  if (auto v = s.OptionalInRange("x_e", 1e-7, 1.0, "m")) p.x_e = *v;
   // The inductance curve: scale factors keep the shape family (L_e, K_x, K_2x at the new x_e
   // would need all three); multiply L(x) - L_inf by `k1_scale` and L_inf by `L_inf_scale`.
-  if (auto v = s.OptionalPositive("k1_scale")) p.inductance.k1 *= *v;
-  if (auto v = s.OptionalPositive("L_inf_scale")) p.inductance.L_inf *= *v;
+  if (auto v = s.OptionalInRange("k1_scale", 1e-6, 1e6, "")) p.inductance.k1 *= *v;
+  if (auto v = s.OptionalInRange("L_inf_scale", 1e-6, 1e6, "")) p.inductance.L_inf *= *v;
   if (p.restoring == TunedLcRestoring::kGravity) {
     if (s.Has("E")) s.Fail("E", "is set by F_e = m g under gravity (eqs 10-11); remove it");
     p.E = GravitySupply(p);
@@ -115,14 +115,14 @@ TunedLcModel LoadTunedLcModel(const std::string& path) {
   TunedLcParameters& p = model.nominal;
 
   TomlSection mech = root.Section("mechanics");
-  p.m = mech.Positive("m");
+  p.m = mech.InRange("m", 1e-6, 1e4, "kg");
   const std::string restoring = mech.String("restoring");
   if (restoring == "spring") {
     p.restoring = TunedLcRestoring::kSpring;
-    p.K_s = mech.Positive("K_s");
+    p.K_s = mech.InRange("K_s", 1e-6, 1e12, "N/m");
   } else if (restoring == "gravity") {
     p.restoring = TunedLcRestoring::kGravity;
-    if (auto g = mech.OptionalPositive("g")) p.g = *g;
+    if (auto g = mech.OptionalInRange("g", 1e-3, 1e3, "m/s^2")) p.g = *g;
   } else {
     mech.Fail("restoring", "must be \"spring\" or \"gravity\" (got \"" + restoring + "\")");
   }
@@ -133,11 +133,11 @@ TunedLcModel LoadTunedLcModel(const std::string& path) {
   ind.Finish();
 
   TomlSection circuit = root.Section("circuit");
-  p.C = circuit.Positive("C");
-  p.R = circuit.Positive("R");
-  p.f = circuit.Positive("f");
+  p.C = circuit.InRange("C", 1e-15, 1.0, "F");
+  p.R = circuit.InRange("R", 1e-6, 1e6, "Ohm");
+  p.f = circuit.InRange("f", 1e-3, 1e7, "Hz");
   if (p.restoring == TunedLcRestoring::kSpring) {
-    p.E = circuit.Positive("E");
+    p.E = circuit.InRange("E", 1e-6, 1e6, "V");
   } else {
     if (circuit.Has("E"))
       circuit.Fail("E", "is set by F_e = m g under gravity (eqs 10-11); remove it");
@@ -147,9 +147,8 @@ TunedLcModel LoadTunedLcModel(const std::string& path) {
   if (const std::string problem = p.Check(); !problem.empty()) FailCheck(circuit, problem);
 
   TomlSection ctrl = root.Section("controller");
-  model.gains.Kp = ctrl.Number("Kp");
-  if (model.gains.Kp < 0.0) ctrl.Fail("Kp", "must be >= 0 (eq 14: K_p is a positive constant)");
-  model.gains.T = ctrl.Positive("T");
+  model.gains.Kp = ctrl.InRange("Kp", 0.0, 1e6, "V/A^2");  // eq 14: K_p >= 0
+  model.gains.T = ctrl.InRange("T", 1e-9, 1e3, "s");
   const int64_t n = ctrl.Integer("n");
   if (n < 1 || n > 1000) ctrl.Fail("n", "must be an integer in [1, 1000] (the paper: n >= 2)");
   model.gains.n = static_cast<int>(n);
