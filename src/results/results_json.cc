@@ -647,7 +647,9 @@ ResultKind Classify(const std::string& path, const json& j) {
     if (StartsWith(command, "maglev identify")) return ResultKind::kIdentify;
     return ResultKind::kFit;
   }
-  if (j.contains("roots") && j.contains("spectral_abscissa") && j.contains("gains")) return ResultKind::kRoots;
+  if (StartsWith(command, "maglev roots ") ||
+      (j.contains("roots") && j.contains("spectral_abscissa") && j.contains("gains")))
+    return ResultKind::kRoots;  // by its command, so that a missing key is named when read
   if (j.contains("A_e") && j.contains("B_e") && j.contains("rho") && j.contains("units"))
     return ResultKind::kLcStatic;
   throw UnknownResultKind(path + ": unknown result kind: not the JSON of maglev equilibrium, roots, "
