@@ -135,7 +135,8 @@ void CsvTable::RequireStrictlyIncreasing(size_t column) const {
        << "' must be strictly increasing: " << columns[column][r]
        << (repeated ? " repeats the value of line " : " follows ");
     if (!repeated) os << columns[column][r - 1] << " of line ";
-    os << lines[r - 1] << (repeated ? " (a duplicated timestamp)" : " (time runs backwards)");
+    os << lines[r - 1];
+    if (names[column] == "t") os << (repeated ? " (a duplicated timestamp)" : " (time runs backwards)");
     throw InputError(os.str());
   }
 }

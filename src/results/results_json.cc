@@ -629,7 +629,9 @@ ResultKind Classify(const std::string& path, const json& j) {
     throw UnknownResultKind(path + ": unknown result kind: expected a JSON object or the array of "
                             "`maglev equilibrium --json`");
   const std::string command = j.contains("command") && j["command"].is_string() ? j["command"].get<std::string>() : "";
-  if (j.contains("command")) {  // written by every command: "maglev <command> ..."
+  // Every maglev command writes "maglev <command> ..."; a fit of another tool (with a
+  // `parameters` table) may name its own command, anything else must be maglev's.
+  if (j.contains("command") && (!j.contains("parameters") || StartsWith(command, "maglev"))) {
     bool known = false;
     for (const char* name : {"simulate", "equilibrium", "roots", "design", "inductance", "fit", "identify",
                              "validate", "report"})

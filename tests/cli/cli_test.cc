@@ -94,7 +94,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"malformed", "[circuit]", "[circuit", "invalid TOML"},
         BadInput{"missing_key", "R1 = 10.2", "", "key 'circuit.R1': missing"},
         BadInput{"unknown_key", "R1 = 10.2", "R1 = 10.2\nR3 = 1.0", "key 'circuit.R3': unknown key"},
-        BadInput{"negative_resistance", "R1 = 10.2", "R1 = -10.2", "key 'circuit.R1': must be > 0"},
+        BadInput{"negative_resistance", "R1 = 10.2", "R1 = -10.2", "key 'circuit.R1': must be in [1e-06, 1e+06] Ohm"},
         BadInput{"wrong_type", "m = 0.053", "m = \"heavy\"", "key 'mechanics.m': expected a number"},
         BadInput{"inductance_matrix", "l2 = 58.2e-6", "l2 = 5e-6", "l1*l2"},
         BadInput{"unknown_model", "model = \"exponential\"", "model = \"magic\"", "mutual_inductance.model"}),

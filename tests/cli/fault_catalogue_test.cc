@@ -311,8 +311,8 @@ std::vector<Fault> Catalogue(const std::string& roots_json) {
                     const std::string& args = "") {
     rows.push_back({"results JSON: " + name, kFitJson, m, "r.json", args.empty() ? rep : args, 2, message});
   };
-  result("command \"bogus\" (the issue's accepted garbage)",
-         Replace("\"command\": \"maglev fit exponential", "\"command\": \"bogus"), "command");
+  result("command \"maglev bogus\"",
+         Replace("\"command\": \"maglev fit exponential", "\"command\": \"maglev bogus"), "command");
   result("parameter value a string", Replace("\"value\": 0.00046", "\"value\": \"x\""), "parameters.alpha1.value");
   result("parameter value null", Replace("\"value\": 0.00046", "\"value\": null"), "parameters.alpha1.value");
   result("not JSON", Constant("{ not json"), "r.json");
@@ -327,10 +327,13 @@ std::vector<Fault> Catalogue(const std::string& roots_json) {
         "roots: expected an array");
   roots("a root that is not [re, im] (the issue's case)", Replace("  \"roots\": [\n    [", "  \"roots\": [\n    [1], ["),
         "roots[0]");
+  roots("command \"bogus\" (the issue's accepted garbage)", Replace("  \"command\": \"maglev roots", "  \"command\": \"bogus"),
+        "key 'command'");
   roots("gains missing", Replace("  \"gains\": {", "  \"gain\": {"), "gains");
   roots("spectral abscissa a string", Replace("  \"spectral_abscissa\": ", "  \"spectral_abscissa\": \"x\", \"was\": "),
         "spectral_abscissa");
-  result("a foreign command as the baseline", Replace("\"command\": \"maglev fit exponential", "\"command\": \"bogus"),
+  result("a foreign maglev command as the baseline",
+         Replace("\"command\": \"maglev fit exponential", "\"command\": \"maglev fitt"),
          "r.json",
          "report --results " + kFitJson + " --baseline {d}/r.json --out {d}/out.html");
   result("design --robust-from a fit of another kind", nullptr, "r.json",

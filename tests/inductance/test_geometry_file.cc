@@ -48,7 +48,7 @@ TEST(GeometryFile, ErrorsNameFileKeyAndReason) {
 
   e = ErrorOf("[coil]\na = 0.021\nh_a = -0.03\nw_a = 0.08\nN_a = 1140\n[ring]\nb = 0.03\nh_b = 0.01\nw_b = 0.01\n");
   EXPECT_NE(e.find("coil.h_a"), std::string::npos) << e;
-  EXPECT_NE(e.find("must be > 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be in [1e-06, 10] m"), std::string::npos) << e;
 
   e = ErrorOf("[coil]\na = 0.021\nh_a = 0.03\nw_a = 0.08\nN_a = 1140\n[ring]\nb = 0.03\nh_b = 0.01\nw_b = 0.01\n"
               "[core]\nR = 0.025\nmu_r = 100\n");
