@@ -1,4 +1,4 @@
-maglev_add_test(test_cli cli_test.cc outputs_test.cc)
+maglev_add_test(test_cli cli_test.cc outputs_test.cc fault_catalogue_test.cc interruption_test.cc)
 add_dependencies(test_cli maglev)
 # A fleet end to end: batch plan, GNU parallel, report --fleet (fleet_test.sh).
 add_test(NAME fleet.BatchPlanParallelAndDriftReport
