@@ -10,6 +10,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "cli/trace_options.h"
 #include "common/errors.h"
 #include "common/progress.h"
@@ -217,7 +218,7 @@ void RegisterIdentify(CLI::App& app) {
   cmd->add_option("--loss", o->loss, "robust loss on the weighted residuals")
       ->check(CLI::IsMember({"none", "huber", "cauchy"}))->capture_default_str();
   cmd->add_option("--loss-scale", o->loss_scale, "where the robust loss departs from quadratic, in sigmas")
-      ->check(CLI::Range(1e-6, 1e6))->capture_default_str();
+      ->check(Within(1e-6, 1e6))->capture_default_str();
   cmd->add_option("--starts", o->starts,
                   "number of starts: the model file, then seeded perturbations of it; the best is\n"
                   "reported, and a start ending in a higher minimum raises `local_minima` (1: the model\n"

@@ -11,6 +11,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "common/errors.h"
 #include "common/progress.h"
 #include "identify/experiment_plan.h"
@@ -129,7 +130,7 @@ void RegisterPlan(CLI::App& app) {
   cmd->add_option("--verify", o->verify, "fit this many simulated replicates of each candidate")
       ->check(CLI::Range(0, 10000))->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the replicates' noise")->capture_default_str();
-  cmd->add_option("--rtol", o->rtol, "integration relative tolerance")->check(CLI::Range(1e-12, 1e-3))->capture_default_str();
+  cmd->add_option("--rtol", o->rtol, "integration relative tolerance")->check(Within(1e-12, 1e-3))->capture_default_str();
   cmd->add_option("--out", o->out, "also write the table to this text file");
   cmd->callback([o] { RunPlan(*o); });
 }

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "cli/output_paths.h"
 #include "common/errors.h"
 #include "reports/fleet_report.h"
@@ -85,7 +86,7 @@ void RegisterReport(CLI::App& app) {
                 "parameter; exit 1 when a rig drifted (docs/fleets.md)");
   cmd->add_option("--drift-sigma", *drift_sigma,
                   "with --fleet: a parameter drifted when |latest - first| > this x sqrt(sigma_first^2 + sigma_latest^2)")
-      ->check(CLI::Range(1e-6, 1e6))->capture_default_str();
+      ->check(Within(1e-6, 1e6))->capture_default_str();
   cmd->callback([o, baseline, tolerances, write_baseline, fleet, drift_sigma] {
     reports::ReportOptions options = *o;
     if (!baseline->empty()) options.baseline = *baseline;
