@@ -12,6 +12,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(MAGLEV_BUILD_TESTS "Build the gtest suites" ${PROJECT_IS_TOP_LEVEL})
 option(MAGLEV_BUILD_BENCH "Build the benchmarks in bench/" ${PROJECT_IS_TOP_LEVEL})
+option(MAGLEV_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Sanitized builds (scripts/test.sh --sanitize, build-sanitize/): every target, so that a report
+# in the libraries' inline code (Eigen, toml++, Ceres templates) is caught too. Any UB report
+# aborts (-fno-sanitize-recover); the frame pointer keeps the stack traces whole.
+if(MAGLEV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+option(MAGLEV_BUILD_FUZZERS "Build the reader fuzz harnesses of tests/fuzz (docs/fuzzing.md)" OFF)
+if(MAGLEV_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link)  # libFuzzer's coverage of the readers
+endif()
 
 # All six named dependencies come from Debian 12 packages with CMake configs.
 find_package(Ceres 2.1 REQUIRED)
