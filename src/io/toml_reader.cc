@@ -54,7 +54,10 @@ std::optional<double> TomlSection::OptionalNumber(std::string_view key) {
   if (node == nullptr) return std::nullopt;
   read_.emplace(key);
   if (!node->is_number()) Fail(key, "expected a number");
-  const double value = node->value<double>().value();
+  // An integer becomes the nearest double (value<double>() refuses one that no double represents
+  // exactly, such as 2^63 - 1).
+  const double value = node->is_integer() ? static_cast<double>(node->as_integer()->get())
+                                          : node->as_floating_point()->get();
   if (!std::isfinite(value)) Fail(key, "must be finite");
   return value;
 }
