@@ -245,7 +245,7 @@ json ParseFile(const std::string& path) {
   text << in.rdbuf();
   try {
     return json::parse(text.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number beyond ±1.8e308
     throw InputError(path + ": not valid JSON: " + e.what());
   }
 }
