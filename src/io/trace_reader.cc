@@ -137,17 +137,26 @@ std::vector<MeasuredChannel> ReadChannels(const CsvTable& table, const RigDescri
   return channels;
 }
 
-// The rows of column `c` where it is given, against column `tc`.
-std::shared_ptr<Waveform> InputSamples(const CsvTable& table, size_t tc, size_t c) {
+// The rows of column `c` where it is given, against column `tc`; a natural cubic spline through
+// them if `spline`. InputError naming the line where samples so large (near ±1.8e308) that the
+// interpolant overflows begin.
+std::shared_ptr<Waveform> InputSamples(const CsvTable& table, size_t tc, size_t c, bool spline) {
   auto w = std::make_shared<Waveform>();
   w->source = table.file;
+  std::vector<int> lines;
   for (size_t r = 0; r < table.rows(); ++r) {
     if (!table.present[c][r]) continue;
     w->t.push_back(table.columns[tc][r]);
     w->v.push_back(table.columns[c][r]);
+    lines.push_back(table.lines[r]);
   }
   if (w->t.size() < 2)
     throw InputError(table.file + ": column '" + table.names[c] + "' has fewer than 2 samples");
+  if (spline) w->FitCubicSpline();
+  for (size_t k = 0; k + 1 < w->v.size(); ++k)
+    if (!std::isfinite(w->v[k + 1] - w->v[k]) || (spline && !std::isfinite(w->curvature[k])))
+      throw InputError(table.file + ":" + std::to_string(lines[k]) + ": column '" + table.names[c] +
+                       "': values too large to interpolate between this row and the next");
   return w;
 }
 
@@ -157,7 +166,7 @@ std::shared_ptr<Waveform> ReadInputWaveform(const std::string& path, const std::
   const CsvTable table = ReadCsv(path);
   const size_t tc = table.Require("t"), c = table.Require(column);
   table.RequireStrictlyIncreasing(tc);
-  return InputSamples(table, tc, c);
+  return InputSamples(table, tc, c, false);
 }
 
 std::map<std::string, ColumnSource> ParseColumnSources(const std::string& spec) {
@@ -191,8 +200,7 @@ std::shared_ptr<Waveform> ReadInputOf(const CsvTable& table, size_t tc, size_t i
                                       const TraceData& trace) {
   const std::string& path = trace.file;
   RequireUnit(table, ic, rig.input_unit, "the input " + rig.input);
-  std::shared_ptr<Waveform> w = InputSamples(table, tc, ic);
-  w->FitCubicSpline();
+  std::shared_ptr<Waveform> w = InputSamples(table, tc, ic, true);
   const double t0 = w->t.front(), t1 = w->t.back();
   for (const MeasuredChannel& ch : trace.channels)
     for (size_t r : ch.rows)
