@@ -23,6 +23,7 @@ add_subdirectory(identify)
 add_subdirectory(rig)
 add_subdirectory(reports)
 add_subdirectory(results)
+add_subdirectory(fuzz)
 
 # The folders' one-way dependency chain (docs/architecture.md).
 add_test(NAME Architecture.IncludesRunOneWay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture_test.sh)
