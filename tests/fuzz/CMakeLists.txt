@@ -1,6 +1,11 @@
 # Seeded mutation tests of every input kind (docs/fuzzing.md): the readers in-process, and the
 # fast commands as a user runs them. The libFuzzer harness is built only with MAGLEV_BUILD_FUZZERS.
-maglev_add_test(test_fuzz mutator.cc reader_checks.cc reader_mutation_test.cc cli_mutation_test.cc LIBS maglev::reports)
+# The mutator and the checked readers, shared by the tests and the harnesses.
+add_library(maglev_fuzz_support STATIC mutator.cc reader_checks.cc)
+target_link_libraries(maglev_fuzz_support PUBLIC maglev::core maglev::reports PRIVATE maglev_warnings)
+target_include_directories(maglev_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+maglev_add_test(test_fuzz reader_mutation_test.cc cli_mutation_test.cc LIBS maglev_fuzz_support)
 add_dependencies(test_fuzz maglev)
 
 # Fuzz harnesses of the TOML, CSV and JSON readers, run by hand (docs/fuzzing.md). With Clang,
@@ -9,9 +14,8 @@ add_dependencies(test_fuzz maglev)
 if(MAGLEV_BUILD_FUZZERS)
   foreach(format toml csv json)
     set(fuzzer maglev_fuzz_${format})
-    add_executable(${fuzzer} reader_fuzzer.cc reader_checks.cc mutator.cc)
-    target_link_libraries(${fuzzer} PRIVATE maglev::core maglev::reports maglev_warnings)
-    target_include_directories(${fuzzer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+    add_executable(${fuzzer} reader_fuzzer.cc)
+    target_link_libraries(${fuzzer} PRIVATE maglev_fuzz_support maglev_warnings)
     target_compile_definitions(${fuzzer} PRIVATE MAGLEV_FUZZ_FORMAT=${format})
     if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
       target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
