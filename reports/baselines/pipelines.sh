@@ -4,6 +4,8 @@
 #   pipelines.sh --list                       the dataset names
 #   pipelines.sh MAGLEV DATASET OUTDIR        runs DATASET's jobs, results into OUTDIR;
 #                                             prints the results files, one a line
+# MAGLEV_PIPELINE_PROFILE: the parameters the ring identification profiles (default all; the
+# sanitized suite profiles fewer, see tests/reports/baseline_test.sh).
 # Commands run from the repository root, so the results record paths like datasets/...
 # and a baseline made on one checkout compares on another.
 set -euo pipefail
@@ -30,7 +32,7 @@ case "$dataset" in
     quiet "$maglev" equilibrium --model $ring/maximov2020.toml --V-rms 120 140 160 180 --json "$out/equilibrium.json"
     quiet "$maglev" identify --model $ring/maximov2020.toml \
       --trace $ring/traces/switch_on_120V.csv --trace $ring/traces/switch_on_170V.csv \
-      --free R1,l1,R2,beta,alpha1,alpha2,beta1,beta2,z.delay,z.offset --profile all --profile-points 3 \
+      --free R1,l1,R2,beta,alpha1,alpha2,beta1,beta2,z.delay,z.offset --profile "${MAGLEV_PIPELINE_PROFILE:-all}" --profile-points 3 \
       --fitted-traces "$out/fitted" \
       --validate-on $ring/traces/held_out_150V.csv --validation-json "$out/validation.json" \
       --out-model "$out/fitted.toml" --json "$out/identify.json"
