@@ -34,6 +34,8 @@ std::string FiniteRig(const std::string& path) {
 
 }  // namespace
 
+std::string ReadAnyModel(const std::string& path) { return FiniteRig(path); }
+
 std::string ReadRingModel(const std::string& path) {
   const std::string formatted = NonFiniteToken(FormatRingModel(LoadRingModel(path)));
   return formatted.empty() ? FiniteRig(path) : "formatted model: " + formatted;
@@ -50,8 +52,6 @@ std::string ReadGeometry(const std::string& path) {
   if (g.core) values.insert(values.end(), {g.core->R, g.core->mu_r, g.core->sigma, g.core->f});
   return FiniteList("geometry value", values);
 }
-
-std::string ReadAnyModel(const std::string& path) { return FiniteRig(path); }
 
 namespace {
 
