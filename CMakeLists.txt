@@ -22,6 +22,12 @@ if(MAGLEV_SANITIZE)
     -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Test time limits [s], scaled for a sanitized build (ASan and UBSan run the suite 3-5x slower).
+if(MAGLEV_SANITIZE)
+  set(MAGLEV_TEST_TIME_SCALE 5)
+else()
+  set(MAGLEV_TEST_TIME_SCALE 1)
+endif()
 option(MAGLEV_BUILD_FUZZERS "Build the reader fuzz harnesses of tests/fuzz (docs/fuzzing.md)" OFF)
 if(MAGLEV_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   add_compile_options(-fsanitize=fuzzer-no-link)  # libFuzzer's coverage of the readers

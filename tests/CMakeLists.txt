@@ -11,7 +11,8 @@ function(maglev_add_test name)
   target_compile_definitions(${name} PRIVATE
     MAGLEV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MAGLEV_CLI="$<TARGET_FILE:maglev>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  math(EXPR MAGLEV_GTEST_TIMEOUT "600 * ${MAGLEV_TEST_TIME_SCALE}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${MAGLEV_GTEST_TIMEOUT})
 endfunction()
 
 add_subdirectory(common)
@@ -32,4 +33,5 @@ add_test(NAME Architecture.IncludesRunOneWay COMMAND bash ${CMAKE_CURRENT_SOURCE
 # what identification makes of them.
 add_test(NAME datasets.LabTraces
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/datasets/lab_traces_test.py $<TARGET_FILE:maglev>)
-set_tests_properties(datasets.LabTraces PROPERTIES TIMEOUT 600)
+math(EXPR MAGLEV_SCALED_TIMEOUT "600 * ${MAGLEV_TEST_TIME_SCALE}")
+set_tests_properties(datasets.LabTraces PROPERTIES TIMEOUT ${MAGLEV_SCALED_TIMEOUT})

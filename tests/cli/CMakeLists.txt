@@ -3,4 +3,5 @@ add_dependencies(test_cli maglev)
 # A fleet end to end: batch plan, GNU parallel, report --fleet (fleet_test.sh).
 add_test(NAME fleet.BatchPlanParallelAndDriftReport
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.sh $<TARGET_FILE:maglev>)
-set_tests_properties(fleet.BatchPlanParallelAndDriftReport PROPERTIES TIMEOUT 300)
+math(EXPR MAGLEV_SCALED_TIMEOUT "300 * ${MAGLEV_TEST_TIME_SCALE}")
+set_tests_properties(fleet.BatchPlanParallelAndDriftReport PROPERTIES TIMEOUT ${MAGLEV_SCALED_TIMEOUT})

@@ -12,5 +12,7 @@ string(REPLACE "\n" ";" maglev_datasets "${maglev_datasets}")
 foreach(dataset ${maglev_datasets})
   add_test(NAME reports.baseline.${dataset}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/baseline_test.sh $<TARGET_FILE:maglev> ${dataset})
-  set_tests_properties(reports.baseline.${dataset} PROPERTIES TIMEOUT 300)
+  # 600 s: the ring's end-to-end jobs take ~2 min on a quiet 2-core machine, 5-8 min under load.
+  math(EXPR MAGLEV_SCALED_TIMEOUT "600 * ${MAGLEV_TEST_TIME_SCALE}")
+set_tests_properties(reports.baseline.${dataset} PROPERTIES TIMEOUT ${MAGLEV_SCALED_TIMEOUT})
 endforeach()
