@@ -137,7 +137,7 @@ struct FreeSet {
   }
   // The rig's free parameters at physical values `p` (all of θ's parameters, in order).
   FreeParameters At(const std::vector<double>& p) const {
-    return {slots, std::vector<double>(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(slots.size()))};
+    return {slots, std::vector<double>(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(slots.size())), {}};
   }
   std::vector<double> Physical(const double* theta) const {
     std::vector<double> p(boxes.size());
@@ -720,9 +720,13 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   for (const FitBox& box : free.boxes) start.push_back(box.start);
   const std::string why_not = rig.CheckValues(free.At(start));
   const int threads = std::min(options.threads, static_cast<int>(traces.size()));
+  std::ostringstream start_values;
+  start_values.precision(6);
+  const std::vector<std::string> start_names = FreeNames(free);
+  for (size_t j = 0; j < P; ++j) start_values << (j ? ", " : "") << start_names[j] << " = " << start[j];
   MultiStartResult search = SolveFromStarts(
       build, free.boxes, options, threads,
-      "the model cannot be simulated at its starting values (" + rig.ModelFile() + ")" +
+      "the model cannot be simulated at its starting values (" + rig.ModelFile() + ": " + start_values.str() + ")" +
           (why_not.empty() ? "" : ": " + why_not),
       &report, progress);
   report.starts = search.starts;
@@ -754,14 +758,28 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   std::vector<RowRun> finals(traces.size());
   {
     std::atomic<size_t> next_trace{0};
+    std::vector<std::string> failures(traces.size());  // a trace's integrator failure, said after the join
     auto simulate = [&] {
-      for (size_t k = next_trace++; k < traces.size(); k = next_trace++)
-        finals[k] = SimulateRows(rig, traces[k], free.ForTrace(fitted, k), sensors, check.Needed() || free.HasDelay());
+      for (size_t k = next_trace++; k < traces.size(); k = next_trace++) {
+        try {
+          finals[k] = SimulateRows(rig, traces[k], free.ForTrace(fitted, k), sensors, check.Needed() || free.HasDelay());
+        } catch (const SolverError& e) {
+          failures[k] = e.what();
+        }
+      }
     };
     std::vector<std::thread> helpers;
     for (int w = 1; w < threads; ++w) helpers.emplace_back(simulate);
     simulate();
     for (std::thread& th : helpers) th.join();
+    for (size_t k = 0; k < traces.size(); ++k) {
+      if (failures[k].empty()) continue;
+      std::ostringstream values;
+      values.precision(6);
+      for (size_t j = 0; j < P; ++j) values << (j ? ", " : "") << free_names[j] << " = " << fitted[j];
+      throw SolverError("the fitted model (" + rig.ModelFile() + ") cannot be simulated over every row of " +
+                        traces[k].file + " at " + values.str() + ": " + failures[k]);
+    }
   }
   std::vector<double> row(P, 0.0);
   for (size_t tk = 0; tk < traces.size(); ++tk) {

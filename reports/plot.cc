@@ -60,7 +60,8 @@ std::string HeatMapScript(const Plot& plot) {
   std::string tics;
   for (size_t k = 0; k < n; ++k) tics += (k ? ", " : "") + Quoted(h.names[k]) + " " + std::to_string(k);
   os << "set xtics (" << tics << ") rotate by 45 right\nset ytics (" << tics << ")\n"
-     << "set xrange [-0.5:" << n - 0.5 << "]\nset yrange [" << n - 0.5 << ":-0.5]\n"
+     << "set xrange [-0.5:" << static_cast<double>(n) - 0.5 << "]\nset yrange [" << static_cast<double>(n) - 0.5
+     << ":-0.5]\n"
      << "set palette defined (-1 '#2166ac', 0 '#f7f7f7', 1 '#b2182b')\nset cbrange [-1:1]\n"
      << "set cblabel " << Quoted(plot.ylabel) << "\nset size square\nunset key\n"
      << "plot $m matrix with image, $m matrix using 1:2:(sprintf('%.2f', $3)) with labels font ',8'\n";

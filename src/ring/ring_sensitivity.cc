@@ -55,22 +55,22 @@ RingSensitivityResult Simulate(const RingModel& model, const std::vector<int>& f
 
   OdeIntegrator::Problem problem;
   problem.num_states = n;
-  problem.rhs = [&](double t, const double* X, double* Xdot) {
+  problem.rhs = [&](double t, const double* state, double* rate) {
     const double v = supply.Voltage(t);
     if (!with_sens) {
-      RingRhs<double>(mz, p, omega, contact, v, X, Xdot);
+      RingRhs<double>(mz, p, omega, contact, v, state, rate);
       return;
     }
     Jet xj[kRingStates], fj[kRingStates];
-    LoadAugmented(X, kRingStates, P, xj);
+    LoadAugmented(state, kRingStates, P, xj);
     RingRhs<Jet>(mz, pj, omega, contact, Jet(v), xj, fj);
-    StoreAugmented(fj, kRingStates, P, Xdot);
+    StoreAugmented(fj, kRingStates, P, rate);
   };
   // For BDF: the state Jacobian in every diagonal block (the sensitivity equations' own
   // Newton matrix; the coupling ∂(J S)/∂x is left out, which only slows Newton's convergence).
-  problem.jacobian = [&](double t, const double* X, double* jac) {
+  problem.jacobian = [&](double t, const double* state, double* jac) {
     double j4[kRingStates * kRingStates];
-    RingStateJacobian(mz, p, omega, contact, supply.Voltage(t), X, j4);
+    RingStateJacobian(mz, p, omega, contact, supply.Voltage(t), state, j4);
     std::fill(jac, jac + n * n, 0.0);
     for (size_t b = 0; b < n / kRingStates; ++b)
       for (size_t r = 0; r < kRingStates; ++r)
@@ -79,8 +79,8 @@ RingSensitivityResult Simulate(const RingModel& model, const std::vector<int>& f
   };
   problem.num_roots = kNumRingEvents;
   problem.root_directions = {-1, -1, -1};
-  problem.roots = [&](double, const double* X, double* g) {
-    RingEventFunctions<double>(mz, p, omega, contact, X, g);
+  problem.roots = [&](double, const double* state, double* g) {
+    RingEventFunctions<double>(mz, p, omega, contact, state, g);
   };
   OdeOptions ode = options.ode;
   if (ode.atol.size() == kRingStates && with_sens)  // S_ij carries the unit of x_i
