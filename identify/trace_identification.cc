@@ -108,6 +108,7 @@ struct RunColumns {
   size_t parameters = 0, initial = 0, first_initial = 0;
   // row[θ index] += gain · s[column] for every column of s (one output at one time).
   void Scatter(const double* s, double gain, double* row) const {
+    if (s == nullptr) return;  // the run has no columns (no rig parameter or state is free)
     for (size_t j = 0; j < parameters; ++j) row[j] = gain * s[j];
     for (size_t q = 0; q < initial; ++q) row[first_initial + q] = gain * s[parameters + q];
   }

@@ -96,8 +96,9 @@ struct OutputRun {
   std::vector<double> rates;
   double Value(size_t k, size_t c) const { return values[num_outputs * k + c]; }
   double Rate(size_t k, size_t c) const { return rates[num_outputs * k + c]; }
+  // nullptr when no column was asked for (num_free == 0).
   const double* Sensitivity(size_t k, size_t c) const {
-    return &sensitivities[(num_outputs * k + c) * num_free];
+    return num_free == 0 ? nullptr : &sensitivities[(num_outputs * k + c) * num_free];
   }
 };
 

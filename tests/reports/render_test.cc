@@ -106,14 +106,18 @@ TEST(Render, ChromiumShowsSectionsAndPlots) {
 
   // No plot is empty: each SVG draws a data curve (a path of at least 10 segments), at least
   // 3 point markers or an image (a heat map); gnuplot's frame and ticks are short paths.
-  const std::regex path_d("<path[^>]* d=['\"]([^'\"]*)['\"]");
+  // (A plain scan, not std::regex: its recursive matcher overflows the stack on long paths.)
   size_t svg_index = 0;
   for (size_t at = dom.find("<svg"); at != std::string::npos; at = dom.find("<svg", at + 1), ++svg_index) {
     const std::string svg = dom.substr(at, dom.find("</svg>", at) - at);
     size_t longest = 0, markers = 0;
-    for (std::sregex_iterator it(svg.begin(), svg.end(), path_d), end; it != end; ++it) {
-      const std::string d = (*it)[1];
-      longest = std::max(longest, static_cast<size_t>(std::count(d.begin(), d.end(), 'L')));
+    for (size_t p = svg.find("<path"); p != std::string::npos; p = svg.find("<path", p + 1)) {
+      const size_t tag_end = svg.find('>', p), d = svg.find(" d=", p);
+      if (d == std::string::npos || d > tag_end || d + 4 >= svg.size()) continue;
+      const size_t close = svg.find(svg[d + 3], d + 4);
+      if (close == std::string::npos) continue;
+      longest = std::max(longest, static_cast<size_t>(std::count(svg.begin() + static_cast<std::ptrdiff_t>(d + 4),
+                                                                  svg.begin() + static_cast<std::ptrdiff_t>(close), 'L')));
     }
     for (size_t u = svg.find("<use"); u != std::string::npos; u = svg.find("<use", u + 1)) ++markers;
     const bool image = svg.find("<image") != std::string::npos;  // a heat map: gnuplot embeds its pixels
