@@ -74,7 +74,14 @@ TEST(Render, ChromiumShowsSectionsAndPlots) {
 
   // The same document without its figures: the control for "the plots render".
   const std::string html = ReadFile(o.out);
-  const std::string bare = std::regex_replace(html, std::regex("<svg[\\s\\S]*?</svg>"), "");
+  std::string bare;  // every <svg>...</svg> cut (a plain scan: std::regex recurses per character)
+  for (size_t at = 0;;) {
+    const size_t open = html.find("<svg", at);
+    bare += html.substr(at, open == std::string::npos ? std::string::npos : open - at);
+    if (open == std::string::npos) break;
+    at = html.find("</svg>", open);
+    at = at == std::string::npos ? html.size() : at + 6;
+  }
   ASSERT_LT(bare.size(), html.size() / 2);
   std::ofstream(dir.path() + "/bare.html") << bare;
 
