@@ -70,17 +70,21 @@ std::vector<CandidateOutcome> PlanExperiments(Rig& rig, const std::vector<Candid
     // from the model's values as an identification would be.
     std::vector<double> sum(r.predicted.names.size(), 0.0), sum2 = sum;
     std::mt19937_64 rng(seed);
-    for (int k = 0; k < verify; ++k) {
-      std::vector<TraceData> noisy = traces;
+    // The noise-free model at the planned rows, the same for every replicate.
+    std::vector<TraceData> prepared = traces;
+    std::vector<FittedTrace> model;
+    if (verify > 0) {
       std::vector<std::string> notes;
-      rig.Prepare(noisy, rtol, &notes);
-      for (TraceData& t : noisy) {
-        const FittedTrace model = SimulateTrace(rig, t, {});
-        for (MeasuredChannel& ch : t.channels) {
+      rig.Prepare(prepared, rtol, &notes);
+      for (const TraceData& t : prepared) model.push_back(SimulateTrace(rig, t, {}));
+    }
+    for (int k = 0; k < verify; ++k) {
+      std::vector<TraceData> noisy = prepared;
+      for (size_t i = 0; i < noisy.size(); ++i)
+        for (MeasuredChannel& ch : noisy[i].channels) {
           std::normal_distribution<double> noise(0.0, ch.sigma);
-          for (size_t s = 0; s < ch.rows.size(); ++s) ch.values[s] = model.columns[1 + ch.output][ch.rows[s]] + noise(rng);
+          for (size_t s = 0; s < ch.rows.size(); ++s) ch.values[s] = model[i].columns[1 + ch.output][ch.rows[s]] + noise(rng);
         }
-      }
       ++r.replicates;
       try {
         const FitReport f = IdentifyTraces(rig, noisy, o).report;
