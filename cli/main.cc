@@ -5,8 +5,10 @@
 
 #include "cli/commands.h"
 #include "common/errors.h"
+#include "identify/solver_log.h"
 
 int main(int argc, char** argv) {
+  maglev::identify::QuietSolverLog();
   CLI::App app{
       "maglev " MAGLEV_VERSION
       " — identify magnetic-levitation rigs from lab data and design their controllers.\n"

@@ -8,4 +8,4 @@ target_link_libraries(maglev_identify PUBLIC maglev::core PRIVATE maglev_warning
 target_sources(maglev_identify PRIVATE
   uncertainty.cc curve_fits.cc measurement_noise.cc
   trace_identification.cc experiment_plan.cc goodness_of_fit.cc parameter_bounds.cc trace_least_squares.cc missing_channels.cc
-  profile_likelihood.cc)
+  profile_likelihood.cc solver_log.cc)

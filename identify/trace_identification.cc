@@ -219,6 +219,42 @@ RowRun SimulateRows(const Rig& rig, const TraceData& trace, const FreeParameters
   return r;
 }
 
+// "R1, l1, z.delay, x0.z[1]": the free parameters' names, in θ order.
+std::vector<std::string> FreeNames(const FreeSet& free);
+
+// The trial points of a search at which the model could not be simulated (an integrator
+// failure): the cost function says so to Ceres, which rejects the step and shrinks it, so the
+// fit goes on. Kept for the report: how many, and the last one's trace, values and reason.
+class IntegratorFailures {
+ public:
+  void Record(const std::string& trace, const std::vector<std::string>& names, const std::vector<double>& values,
+              const std::string& reason) {
+    std::ostringstream os;
+    os.precision(6);
+    os << trace << " at ";
+    for (size_t j = 0; j < values.size(); ++j) os << (j ? ", " : "") << names[j] << " = " << values[j];
+    os << ": " << reason;
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++count_;
+    last_ = os.str();
+  }
+  size_t Count() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return count_;
+  }
+  // "the integrator failed at 3 trial points (rejected as steps); the last: trace.csv at R1 = …: reason".
+  std::string Describe() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return "the integrator failed at " + std::to_string(count_) + " trial point" + (count_ == 1 ? "" : "s") +
+           " of the search (rejected as steps); the last: " + last_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  size_t count_ = 0;
+  std::string last_;
+};
+
 // One trace's residuals (y_c(t_k) − y_k)/σ_c, robustified, and their Jacobian from the
 // sensitivities. Every evaluation integrates the sensitivities and caches the result: Ceres
 // evaluates a trial point without the Jacobian and, once the step is accepted, asks for it
@@ -226,9 +262,10 @@ RowRun SimulateRows(const Rig& rig, const TraceData& trace, const FreeParameters
 // cache saves a whole forward solve per iteration at the price of a costlier rejected step.
 class TraceCost final : public ceres::CostFunction {
  public:
+  // `failures` (may be null) records the trial points the model cannot be simulated at.
   TraceCost(const Rig& rig, const TraceData& trace, size_t trace_index, const FreeSet& free,
-            const RobustResidual& robust)
-      : rig_(rig), trace_(trace), trace_index_(trace_index), free_(free), robust_(robust),
+            const RobustResidual& robust, IntegratorFailures* failures = nullptr)
+      : rig_(rig), trace_(trace), trace_index_(trace_index), free_(free), robust_(robust), failures_(failures),
         schedule_(MeasuredSchedule(trace, free.FixedOnly(rig.Description().outputs.size()))) {
     set_num_residuals(static_cast<int>(schedule_.residuals));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(free.size()));
@@ -262,8 +299,9 @@ class TraceCost final : public ceres::CostFunction {
     OutputRun run;
     try {
       run = rig_.Simulate(trace_, p, schedule.times, true);
-    } catch (const SolverError&) {
-      return false;  // Ceres shrinks the step
+    } catch (const SolverError& e) {
+      if (failures_) failures_->Record(trace_.file, FreeNames(free_), values, e.what());
+      return false;  // Ceres rejects the step and shrinks it
     }
     cache_.residuals.resize(schedule_.residuals);
     cache_.jacobian.assign(schedule_.residuals * P, 0.0);
@@ -293,6 +331,7 @@ class TraceCost final : public ceres::CostFunction {
   const size_t trace_index_;
   const FreeSet& free_;
   const RobustResidual& robust_;
+  IntegratorFailures* const failures_;
   const RunColumns columns_ = free_.Columns(trace_index_);
   TraceSchedule schedule_;
   const bool moving_times_ = free_.HasDelay();
@@ -410,8 +449,6 @@ FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o, const std::ve
   RequireBoundsOnFreeParameters(o.bounds, seen);
   return out;
 }
-
-std::vector<std::string> FreeNames(const FreeSet& free);
 
 // The value and slope at t0 of a straight line fitted to the first samples of `ch` (at most 8,
 // within the first 5 % of the trace), as its sensor reads back: (y − offset) / gain.
@@ -706,10 +743,11 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
                            " as x0.<state>[<trace>]); --out-model and --validate-on use the rig's parameters only");
 
   const RobustResidual robust(options.loss, options.loss_scale);
+  IntegratorFailures failures;
   auto build = [&](double* theta) {
     auto problem = std::make_unique<ceres::Problem>();
     for (size_t k = 0; k < traces.size(); ++k)
-      problem->AddResidualBlock(new TraceCost(rig, traces[k], k, free, robust), nullptr, theta);
+      problem->AddResidualBlock(new TraceCost(rig, traces[k], k, free, robust, &failures), nullptr, theta);
     for (size_t j = 0; j < P; ++j) {
       const FitBox& box = free.boxes[j];
       problem->SetParameterLowerBound(theta, static_cast<int>(j), box.ToTheta(box.lower));
@@ -725,11 +763,20 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   start_values.precision(6);
   const std::vector<std::string> start_names = FreeNames(free);
   for (size_t j = 0; j < P; ++j) start_values << (j ? ", " : "") << start_names[j] << " = " << start[j];
-  MultiStartResult search = SolveFromStarts(
-      build, free.boxes, options, threads,
-      "the model cannot be simulated at its starting values (" + rig.ModelFile() + ": " + start_values.str() + ")" +
-          (why_not.empty() ? "" : ": " + why_not),
-      &report, progress);
+  MultiStartResult search;
+  try {
+    search = SolveFromStarts(
+        build, free.boxes, options, threads,
+        "the model cannot be simulated at its starting values (" + rig.ModelFile() + ": " + start_values.str() + ")" +
+            (why_not.empty() ? "" : ": " + why_not),
+        &report, progress);
+  } catch (const SolverError& e) {
+    if (failures.Count() == 0) throw;
+    throw SolverError(std::string(e.what()) + "\n" + failures.Describe());
+  }
+  if (failures.Count() > 0)
+    report.notes.push_back(failures.Describe() + "; if the fit ended near such points, check the model's "
+                           "validity there or narrow the bounds (--bounds)");
   report.starts = search.starts;
   const std::vector<double>& fitted = report.starts[search.best].final;
   result.fitted = free.At(fitted);
@@ -759,13 +806,13 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   std::vector<RowRun> finals(traces.size());
   {
     std::atomic<size_t> next_trace{0};
-    std::vector<std::string> failures(traces.size());  // a trace's integrator failure, said after the join
+    std::vector<std::string> final_failures(traces.size());  // a trace's integrator failure, said after the join
     auto simulate = [&] {
       for (size_t k = next_trace++; k < traces.size(); k = next_trace++) {
         try {
           finals[k] = SimulateRows(rig, traces[k], free.ForTrace(fitted, k), sensors, check.Needed() || free.HasDelay());
         } catch (const SolverError& e) {
-          failures[k] = e.what();
+          final_failures[k] = e.what();
         }
       }
     };
@@ -774,12 +821,12 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
     simulate();
     for (std::thread& th : helpers) th.join();
     for (size_t k = 0; k < traces.size(); ++k) {
-      if (failures[k].empty()) continue;
+      if (final_failures[k].empty()) continue;
       std::ostringstream values;
       values.precision(6);
       for (size_t j = 0; j < P; ++j) values << (j ? ", " : "") << free_names[j] << " = " << fitted[j];
       throw SolverError("the fitted model (" + rig.ModelFile() + ") cannot be simulated over every row of " +
-                        traces[k].file + " at " + values.str() + ": " + failures[k]);
+                        traces[k].file + " at " + values.str() + ": " + final_failures[k]);
     }
   }
   std::vector<double> row(P, 0.0);

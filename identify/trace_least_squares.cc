@@ -115,6 +115,7 @@ double RobustResidual::Apply(double r, double* slope) const {
 
 MultiStartResult::MultiStartResult() = default;
 MultiStartResult::MultiStartResult(MultiStartResult&&) noexcept = default;
+MultiStartResult& MultiStartResult::operator=(MultiStartResult&&) noexcept = default;
 MultiStartResult::~MultiStartResult() = default;
 
 MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<FitBox>& boxes,

@@ -74,6 +74,7 @@ struct MultiStartResult {
   std::unique_ptr<ceres::Problem> problem;  // its problem: the costs hold the optimum
   MultiStartResult();
   MultiStartResult(MultiStartResult&&) noexcept;
+  MultiStartResult& operator=(MultiStartResult&&) noexcept;
   ~MultiStartResult();
 };
 

@@ -438,6 +438,70 @@ TEST(RigEngine, ALogThatStartsMidRunIsFittedWithItsInitialState) {
   for (const auto& [name, count] : within2) EXPECT_GE(count, 6) << name;
 }
 
+// kStart with the test rig's hook: above `R_max` CVODE gets one step between outputs and fails
+// (CV_TOO_MUCH_WORK), a region of parameters where the model cannot be integrated.
+std::string WithIntegratorFailuresAbove(double R_max) {
+  return "step_budget_above_R = " + std::to_string(R_max) + "\n" + kStart;
+}
+
+TEST(RigEngine, IntegratorFailuresDuringTheSearchAreRejectedStepsAndReported) {
+  // Six seeded starts (log-normal spread 0.3 about kStart's R = 2.1 Ohm); the model cannot be
+  // integrated above R = 2.2 Ohm, away from the truth (2.0). Every start that begins there, and
+  // any trial step that lands there, is rejected by the cost function; the fit still converges
+  // to the truth from the others, and a note counts the failures and names the last one's
+  // trace, parameter values and CVODE's reason.
+  TempDir dir;
+  const std::string csv = WriteNoisyTrace(dir.File("truth.toml", kTruth), 2e-3, 2e-6, dir.File("trace.csv"));
+  std::unique_ptr<Rig> rig = LoadRig(dir.File("model.toml", WithIntegratorFailuresAbove(2.2)));
+  TraceIdentifyOptions o = DefaultIdentifyOptions(rig->Description());
+  o.free = {"R", "L0", "x0", "k", "c", "y_offset"};
+  o.bounds = {{"y_offset", {-0.01, 0.01}}};
+  o.noise = {{"i", 2e-3}, {"y", 2e-6}};
+  o.starts = 6;
+  const FitReport r = IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, o).report;
+  ASSERT_TRUE(r.converged) << r.Summary();
+  // Expectation from the seeded starts themselves: each start whose R lies above 2.2 fails at
+  // its first evaluation, so there are at least that many failures (the test needs one).
+  size_t starting_above = 0;
+  for (const StartOutcome& s : r.starts) starting_above += s.start[0] > 2.2;
+  ASSERT_GE(starting_above, 1u) << "the seed gives no start in the failing region";
+  std::string note;
+  for (const std::string& n : r.notes)
+    if (n.find("the integrator failed at") != std::string::npos) note = n;
+  ASSERT_FALSE(note.empty()) << r.Summary();
+  const size_t count = std::stoul(note.substr(note.find("failed at ") + 10));
+  EXPECT_GE(count, starting_above) << note;
+  EXPECT_NE(note.find("the last: " + csv + " at R = "), std::string::npos) << note;  // the trace, the values
+  EXPECT_NE(note.find(", y_offset = "), std::string::npos) << note;
+  EXPECT_NE(note.find("CV_TOO_MUCH_WORK"), std::string::npos) << note;  // CVODE's reason
+  EXPECT_NE(note.find("failed at t = "), std::string::npos) << note;    // the time reached
+  // The fit is the one without failures: the truth within 4 standard errors (as in
+  // IdentifiesTheTestRigWithinFourSigmaAndWritesItsTraces).
+  const FitParameter& R = r.Parameter("R");
+  ASSERT_TRUE(R.std_error.has_value());
+  EXPECT_LT(std::fabs(R.value - 2.0), 4.0 * *R.std_error) << r.Summary();
+}
+
+TEST(RigEngine, AModelThatCannotBeIntegratedAtItsStartSaysWhereAndWhy) {
+  // kStart's R = 2.1 Ohm lies in the failing region (above 2.0): the job fails (SolverError,
+  // exit 1) naming the model's start values and CVODE's reason.
+  TempDir dir;
+  const std::string csv = WriteNoisyTrace(dir.File("truth.toml", kTruth), 2e-3, 2e-6, dir.File("trace.csv"));
+  std::unique_ptr<Rig> rig = LoadRig(dir.File("model.toml", WithIntegratorFailuresAbove(2.0)));
+  TraceIdentifyOptions o = DefaultIdentifyOptions(rig->Description());
+  o.free = {"R", "k"};
+  o.noise = {{"i", 2e-3}, {"y", 2e-6}};
+  try {
+    IdentifyTraces(*rig, {ReadTrace(csv, rig->Description())}, o);
+    ADD_FAILURE() << "no SolverError";
+  } catch (const SolverError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cannot be simulated at its starting values"), std::string::npos) << what;
+    EXPECT_NE(what.find("R = 2.1, k = 480"), std::string::npos) << what;
+    EXPECT_NE(what.find("CV_TOO_MUCH_WORK"), std::string::npos) << what;
+  }
+}
+
 TEST(RigEngine, BadInputNamesTheCause) {
   TempDir dir;
   std::unique_ptr<Rig> rig = LoadRig(dir.File("start.toml", kStart));

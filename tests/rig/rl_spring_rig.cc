@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -73,6 +74,9 @@ class RlSpringRig final : public Rig {
       values_[static_cast<size_t>(slot.slot)] =
           slot.coordinate == FitCoordinate::kLog ? s.Positive(slot.name) : s.Number(slot.name);
     s.Finish();
+    // Test hook: above this R, CVODE gets one step between outputs and so fails for real
+    // (CV_TOO_MUCH_WORK), a stand-in for a region of parameters where a model cannot be integrated.
+    step_budget_above_R_ = root.OptionalPositive("step_budget_above_R");
     root.Finish();
   }
   const RigDescription& Description() const override { return Describe(); }
@@ -109,6 +113,8 @@ class RlSpringRig final : public Rig {
     request.input_rate = [&u](double t) { return u.Slope(t); };
     request.ode.rtol = rtol_;
     request.ode.atol = {rtol_ * 1e-1, rtol_ * 1e-4, rtol_ * 1e-3};  // A, m, m/s
+    if (step_budget_above_R_ && request.parameters[kR] > *step_budget_above_R_)
+      request.ode.max_steps_between_outputs = 1;
     request.sensitivities = sensitivities;
     request.initial = p.initial;
     return IntegrateWithSensitivities<kNumSlots + RlSpringSystem::kStates>(RlSpringSystem{}, request, times);
@@ -139,6 +145,7 @@ class RlSpringRig final : public Rig {
   std::string file_;
   std::array<double, kNumSlots> values_{};
   double rtol_ = 1e-8;
+  std::optional<double> step_budget_above_R_;
 };
 
 }  // namespace
