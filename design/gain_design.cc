@@ -5,10 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <functional>
+#include <mutex>
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "common/progress.h"
 
@@ -111,8 +114,21 @@ void RunNlopt(nlopt::algorithm algorithm, int max_evaluations, double xtol, Sear
   }
 }
 
+// The n the search of a sign visits: those whose gain ceiling (it bounds the controller's
+// high-frequency gain K_p + n) leaves room for K_p.
+std::vector<int> SearchedN(const TunedLcDesignBounds& b) {
+  std::vector<int> n;
+  for (int k = b.n_min; k <= b.n_max; ++k)
+    if (!b.max_gain || std::min(b.Kp_max, *b.max_gain - k) >= b.Kp_min) n.push_back(k);
+  return n;
+}
+
+// The seeded restart points of one sign's local polish (unit box), in the order used.
+using RestartPoints = std::vector<std::vector<double>>;
+
 SignDesign DesignSign(const std::vector<TunedLcParameters>& sets, const GainDesignOptions& o,
-                      int sign, std::mt19937_64& rng, const std::function<void(const std::string&)>& step) {
+                      int sign, const RestartPoints& restart_points,
+                      const std::function<void(const std::string&)>& step) {
   const TunedLcDesignBounds& b = o.bounds;
   SignDesign out;
   out.sign = sign;
@@ -121,10 +137,8 @@ SignDesign DesignSign(const std::vector<TunedLcParameters>& sets, const GainDesi
     Search search;
   };
   std::vector<Candidate> candidates;
-  for (int n = b.n_min; n <= b.n_max; ++n) {
-    // The gain ceiling bounds the controller's high-frequency gain K_p + n.
+  for (int n : SearchedN(b)) {
     const double Kp_hi = b.max_gain ? std::min(b.Kp_max, *b.max_gain - n) : b.Kp_max;
-    if (Kp_hi < b.Kp_min) continue;
     Search s{&sets, b.min_damping, {b.Kp_min, Kp_hi, std::log10(b.T_min), std::log10(b.T_max)},
              n, sign};
     RunNlopt(nlopt::GN_DIRECT_L, o.global_evaluations, 0.0, s, {0.5, 0.5});
@@ -137,12 +151,12 @@ SignDesign DesignSign(const std::vector<TunedLcParameters>& sets, const GainDesi
   std::sort(candidates.begin(), candidates.end(),
             [](const Candidate& x, const Candidate& y) { return x.search.best_value < y.search.best_value; });
   if (candidates.size() > 3) candidates.resize(3);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  size_t next_restart = 0;
   for (Candidate& c : candidates) {
     const long before = c.search.evaluations;
     RunNlopt(nlopt::LN_SBPLX, o.local_evaluations, o.local_xtol, c.search, c.search.best_u);
     for (int r = 0; r < o.restarts; ++r)
-      RunNlopt(nlopt::LN_SBPLX, o.local_evaluations, o.local_xtol, c.search, {unit(rng), unit(rng)});
+      RunNlopt(nlopt::LN_SBPLX, o.local_evaluations, o.local_xtol, c.search, restart_points.at(next_restart++));
     out.evaluations += c.search.evaluations - before;
     step("sign " + std::to_string(sign) + ": local polish n = " + std::to_string(c.n));
   }
@@ -170,16 +184,43 @@ GainDesignResult DesignGains(const std::vector<TunedLcParameters>& sets,
   const auto start = std::chrono::steady_clock::now();
   GainDesignResult result;
   result.parameter_sets = sets.size();
-  nlopt::srand(options.seed);
+  nlopt::srand(options.seed);  // DIRECT-L and Subplex draw nothing from it; kept for any stochastic stage
+  // The restart points of every sign, drawn in sign order from one seeded generator, so that a
+  // sign's design does not depend on whether the signs run one after the other or side by side.
   std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const size_t polished = std::min<size_t>(3, SearchedN(options.bounds).size());
+  std::vector<RestartPoints> restart_points(options.signs.size());
+  for (RestartPoints& points : restart_points)
+    for (size_t k = 0; k < polished * static_cast<size_t>(options.restarts); ++k) {
+      const double Kp = unit(rng), logT = unit(rng);
+      points.push_back({Kp, logT});
+    }
   // Steps: a global search per n and (at most) three local polishes, per sign.
   const int steps = static_cast<int>(options.signs.size()) *
                     (options.bounds.n_max - options.bounds.n_min + 1 + 3);
   int done = 0;
+  std::mutex progress_mutex;
   auto step = [&](const std::string& what) {
+    std::lock_guard<std::mutex> lock(progress_mutex);
     if (progress) progress->Update(static_cast<double>(++done) / steps, what);
   };
-  for (int sign : options.signs) result.by_sign.push_back(DesignSign(sets, options, sign, rng, step));
+  // The signs are independent searches: one thread each (the objective reads only `sets`).
+  result.by_sign.resize(options.signs.size());
+  std::vector<std::exception_ptr> errors(options.signs.size());
+  auto design = [&](size_t k) {
+    try {
+      result.by_sign[k] = DesignSign(sets, options, options.signs[k], restart_points[k], step);
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (size_t k = 1; k < options.signs.size(); ++k) threads.emplace_back(design, k);
+  design(0);
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
   if (progress) progress->Finish();
   for (size_t k = 1; k < result.by_sign.size(); ++k) {
     const SignDesign& c = result.by_sign[k];

@@ -2,8 +2,6 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <boost/math/tools/polynomial.hpp>
-#include <boost/math/tools/rational.hpp>
 #include <cmath>
 #include <stdexcept>
 
@@ -11,8 +9,30 @@ namespace maglev {
 
 namespace {
 
-std::complex<double> Evaluate(const Polynomial& a, std::complex<double> s) {
-  return a.empty() ? 0.0 : boost::math::tools::evaluate_polynomial(a.data(), s, a.size());
+// b(s) and b'(s) in one pass of Horner's rule (b ascending, degree >= 1).
+void EvaluateWithSlope(const Polynomial& b, std::complex<double> s, std::complex<double>* value,
+                       std::complex<double>* slope) {
+  std::complex<double> v = b.back(), d = 0.0;
+  for (size_t k = b.size() - 1; k-- > 0;) {
+    d = d * s + v;
+    v = v * s + b[k];
+  }
+  *value = v;
+  *slope = d;
+}
+
+// The eigenvalues of the scaled companion matrix of b (degree N): z^N = −Σ c_k z^k with
+// c_k = b_k S^k / (b_N S^N), first row −c_{N−1} … −c_0, ones below the diagonal. `Matrix` is a
+// fixed-capacity type for the small degrees of the rigs (no heap allocation per call), or MatrixXd.
+template <class Matrix>
+std::vector<std::complex<double>> CompanionEigenvalues(const Polynomial& b, double S, int N) {
+  Matrix companion = Matrix::Zero(N, N);
+  for (int k = 0; k < N; ++k) companion(0, N - 1 - k) = -b[static_cast<size_t>(k)] * std::pow(S, k - N) / b[static_cast<size_t>(N)];
+  for (int k = 1; k < N; ++k) companion(k, k - 1) = 1.0;
+  Eigen::EigenSolver<Matrix> solver(companion, /*computeEigenvectors=*/false);
+  std::vector<std::complex<double>> z(static_cast<size_t>(N));
+  for (int k = 0; k < N; ++k) z[static_cast<size_t>(k)] = solver.eigenvalues()[k];
+  return z;
 }
 
 }  // namespace
@@ -30,26 +50,25 @@ std::vector<std::complex<double>> PolynomialRoots(const Polynomial& input) {
   const int N = static_cast<int>(b.size()) - 1;
   if (N >= 1) {
     const double S = std::pow(std::abs(b[0] / b[N]), 1.0 / N);
-    Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(N, N);
+    using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 12, 12>;
+    const std::vector<std::complex<double>> z =
+        N <= 12 ? CompanionEigenvalues<Small>(b, S, N) : CompanionEigenvalues<Eigen::MatrixXd>(b, S, N);
     for (int k = 0; k < N; ++k) {
-      // z^N = -sum c_k z^k with c_k = b_k S^k / (b_N S^N)
-      companion(0, N - 1 - k) = -b[k] * std::pow(S, k - N) / b[N];
-    }
-    for (int k = 1; k < N; ++k) companion(k, k - 1) = 1.0;
-    // First row holds -c_{N-1} ... -c_0 (companion(0, j) = -c_{N-1-j}).
-    Eigen::EigenSolver<Eigen::MatrixXd> solver(companion, /*computeEigenvectors=*/false);
-    const Polynomial db = boost::math::tools::polynomial<double>(b.begin(), b.end()).prime().data();
-    for (int k = 0; k < N; ++k) {
-      std::complex<double> s = solver.eigenvalues()[k] * S;
-      double residual = std::abs(Evaluate(b, s));
+      // Newton's iteration polishes each eigenvalue while it lowers |b(s)| (compared squared).
+      std::complex<double> s = z[static_cast<size_t>(k)] * S, value, slope;
+      EvaluateWithSlope(b, s, &value, &slope);
+      double residual = std::norm(value);
       for (int it = 0; it < 8 && residual > 0.0; ++it) {
-        const std::complex<double> d = Evaluate(db, s);
-        if (d == 0.0) break;
-        const std::complex<double> next = s - Evaluate(b, s) / d;
-        const double r = std::abs(Evaluate(b, next));
+        if (slope == 0.0) break;
+        const std::complex<double> next = s - value / slope;
+        std::complex<double> next_value, next_slope;
+        EvaluateWithSlope(b, next, &next_value, &next_slope);
+        const double r = std::norm(next_value);
         if (!(r < residual)) break;
         s = next;
         residual = r;
+        value = next_value;
+        slope = next_slope;
       }
       // A real polynomial's real roots come out real up to rounding.
       if (std::abs(s.imag()) <= 1e-12 * std::abs(s)) s = s.real();
