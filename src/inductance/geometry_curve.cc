@@ -237,7 +237,9 @@ PointResult Integrate(const Setup& s, NodeCache& cache, double z, const Geometry
     const double dM = std::max(std::abs(total[3] + high[3] + model_slope + total[4] + high[4]), M / max_length);
     return std::pair<double, double>{0.5 * options.rel_tol * M, 0.5 * options.rel_tol * dM};
   };
-  auto [target_M, target_dM] = targets();
+  // Plain variables, not a structured binding: C++17 lets no lambda capture a binding (Clang refuses).
+  double target_M = 0.0, target_dM = 0.0;
+  std::tie(target_M, target_dM) = targets();
   auto priority = [&](const detail::PanelResult<kDim>& r) {
     return std::max((r.error[0] + r.error[1] + r.error[2]) / target_M,
                     (r.error[3] + r.error[4] + r.error[5]) / target_dM);
