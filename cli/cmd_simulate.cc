@@ -101,7 +101,7 @@ std::string CommandLine(const SimulateOptions& o, const std::string& run) {
 void WriteMeasured(const SimulateOptions& o, const identify::MeasuredColumns& m,
                    std::vector<std::string> comments) {
   comments.push_back("synthetic measurement: --noise " + (o.noise.empty() ? std::string("none") : o.noise) +
-                     " --seed " + std::to_string(o.seed) + " --z-rate " + std::to_string(o.z_rate) +
+                     " --seed " + std::to_string(o.seed) + " --z-rate " + Exact(o.z_rate) +
                      " Hz (empty cell = not sampled)");
   WriteCsv(o.out, m.names, m.columns, comments);
 }
@@ -179,8 +179,8 @@ void RunSimulate(const SimulateOptions& o) {
   const identify::MeasurementOptions measurement = MeasurementFromCli(o);  // bad input before the run
   Progress progress("simulate");
   const RingSimulationResult r = SimulateRing(model, sim, &progress);
-  const std::string what = "maglev simulate --model " + o.model + " (V_rms = " +
-                           std::to_string(model.supply.V_rms) + " V, rtol = " + std::to_string(o.rtol) + ")";
+  const std::string what = "maglev simulate --model " + o.model + " (V_rms = " + Exact(model.supply.V_rms) +
+                           " V, rtol = " + Exact(o.rtol) + ")";
   std::string run = o.supply_trace.empty() ? " --V-rms " + Exact(model.supply.V_rms)
                                            : " --supply-trace " + o.supply_trace;
   run += " --duration " + Exact(sim.duration) + " --rate " + Exact(sim.rate) + " --rtol " + Exact(o.rtol) +
