@@ -21,6 +21,7 @@ namespace fs = std::filesystem;
 
 struct BatchPlanOptions {
   std::string manifest, jobs, slurm;
+  std::string out;  // overrides the manifest's out (e.g. results outside a read-only dataset folder)
 };
 
 // A path as one shell word.
@@ -38,7 +39,8 @@ std::string SelfPath() {
 }
 
 void RunBatchPlan(const BatchPlanOptions& o) {
-  const FleetManifest m = ReadFleetManifest(o.manifest);
+  FleetManifest m = ReadFleetManifest(o.manifest);
+  if (!o.out.empty()) m.out = fs::absolute(o.out).lexically_normal().string();
   const std::string jobs = o.jobs.empty() ? m.out + "/jobs.txt" : o.jobs;
   if (o.jobs.empty()) fs::create_directories(m.out);  // the results' folder, where the list goes too
   std::vector<std::string> inputs = {o.manifest};
@@ -74,7 +76,7 @@ void RunBatchPlan(const BatchPlanOptions& o) {
   std::cout << count << " jobs (" << m.rigs.size() << " rigs, " << m.commands.size() << " command(s)) written to "
             << jobs << "\nrun them with:   parallel --jobs $(nproc) --halt never < " << jobs << "\n";
   if (!o.slurm.empty()) std::cout << "or on Slurm:     sbatch " << o.slurm << "\n";
-  std::cout << "then the fleet:  maglev report --fleet " << m.out << "/*/*/identify.json --out fleet.html\n";
+  std::cout << "then the fleet:  maglev report --fleet --results " << m.out << "/*/*/identify.json --out fleet.html\n";
 }
 
 }  // namespace
@@ -93,6 +95,7 @@ void RegisterBatch(CLI::App& app) {
   plan->add_option("manifest", o->manifest, "fleet manifest TOML")->required()->check(CLI::ExistingFile);
   plan->add_option("--jobs", o->jobs, "job list to write (default <out>/jobs.txt)");
   plan->add_option("--slurm", o->slurm, "also write a Slurm job-array script here");
+  plan->add_option("--out", o->out, "results folder, instead of the manifest's out (relative to the working directory)");
   plan->callback([o] { RunBatchPlan(*o); });
 }
 

@@ -35,3 +35,11 @@ add_test(NAME datasets.LabTraces
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/datasets/lab_traces_test.py $<TARGET_FILE:maglev>)
 math(EXPR MAGLEV_SCALED_TIMEOUT "600 * ${MAGLEV_TEST_TIME_SCALE}")
 set_tests_properties(datasets.LabTraces PROPERTIES TIMEOUT ${MAGLEV_SCALED_TIMEOUT})
+
+# The bundled fleet (datasets/fleet): reproduced by its generator, and run end to end on GNU
+# parallel (plan, parallel -j2, fleet report: the drifting rig and only it is flagged).
+add_test(NAME datasets.FleetReproduced
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/datasets/fleet_test.py $<TARGET_FILE:maglev> reproduce)
+add_test(NAME fleet.BundledFleetOnGnuParallel
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/datasets/fleet_test.py $<TARGET_FILE:maglev> run parallel)
+set_tests_properties(datasets.FleetReproduced fleet.BundledFleetOnGnuParallel PROPERTIES TIMEOUT ${MAGLEV_SCALED_TIMEOUT})
