@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages maglev needs, only those that are missing. Idempotent.
 # `setup.sh --tests` adds what only the test suite needs (headless Chromium for the report
-# render test).
+# render test; Slurm and munge for the single-node Slurm test of the fleet path).
 set -euo pipefail
 
 packages=(
@@ -15,6 +15,7 @@ packages=(
 )
 if [ "${1:-}" = "--tests" ]; then
   packages+=(chromium)                  # the report render test (headless Chromium)
+  packages+=(slurm-wlm munge)           # tests/cli/slurm_test.sh starts a single-node Slurm
 fi
 
 missing=()

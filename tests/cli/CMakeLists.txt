@@ -5,3 +5,8 @@ add_test(NAME fleet.BatchPlanParallelAndDriftReport
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.sh $<TARGET_FILE:maglev>)
 math(EXPR MAGLEV_SCALED_TIMEOUT "300 * ${MAGLEV_TEST_TIME_SCALE}")
 set_tests_properties(fleet.BatchPlanParallelAndDriftReport PROPERTIES TIMEOUT ${MAGLEV_SCALED_TIMEOUT})
+# The bundled fleet on a real single-node Slurm started and stopped by the script (slurm_test.sh);
+# skipped (exit 77) with the reason where slurm-wlm or munge is missing or a daemon cannot start.
+add_test(NAME fleet.BundledFleetOnSlurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:maglev>)
+set_tests_properties(fleet.BundledFleetOnSlurm PROPERTIES TIMEOUT ${MAGLEV_SCALED_TIMEOUT} SKIP_RETURN_CODE 77)
