@@ -25,6 +25,11 @@ void ReportContext::AddFigure(const Plot& plot, const std::string& caption) {
   html.Figure(RenderPlot(plot, prefix), caption);
 }
 
+const std::vector<HeightComparison>& ReportContext::HeightComparisons() {
+  if (!height_comparisons_) height_comparisons_ = CompareFittedHeights(results, rigs, ReadMeasuredHeights(results));
+  return *height_comparisons_;
+}
+
 void ReportContext::Step(const std::string& what) {
   if (progress_) progress_->Update(static_cast<double>(step_) / steps_, what);
   ++step_;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/progress.h"
+#include "reports/height_disagreement.h"
 #include "reports/html.h"
 #include "reports/plot.h"
 #include "reports/regression.h"
@@ -34,6 +35,10 @@ class ReportContext {
   void AddFigure(const Plot& plot, const std::string& caption);
   size_t figures() const { return figures_; }
 
+  // The fitted ring models' equilibrium heights compared against their uncertainties
+  // (height_disagreement.h): computed on the first call (the summary's), kept for the heights section.
+  const std::vector<HeightComparison>& HeightComparisons();
+
   // Advances the progress line (one step per section).
   void Step(const std::string& what);
   void SetSteps(int steps) { steps_ = steps; }
@@ -41,6 +46,7 @@ class ReportContext {
  private:
   Progress* progress_;
   size_t figures_ = 0;
+  std::optional<std::vector<HeightComparison>> height_comparisons_;
   int steps_ = 1, step_ = 0;
 };
 

@@ -52,10 +52,20 @@ RingModel WithFittedRingParameters(const RingModel& base, const ResultFile& resu
     m.parameters[kMz2] = m.parameters[kMz3] = 0.0;
     return m;
   }
-  for (const ParameterInfo& info : RingParameterInfo(m.mutual_inductance.kind))
-    for (const FitParameter& p : fit.parameters)
-      if (p.name == info.name) m.parameters[info.slot] = p.value;
+  for (const FitParameter& p : fit.parameters)
+    if (const std::optional<int> slot = FittedRingSlot(m, result, p.name)) m.parameters[*slot] = p.value;
   return m;
+}
+
+std::optional<int> FittedRingSlot(const RingModel& fitted, const ResultFile& result, const std::string& name) {
+  if (result.kind == ResultKind::kFitSemiEmpirical) {
+    if (name == "gamma") return kMz0;
+    if (name == "delta") return kMz1;
+    return std::nullopt;
+  }
+  for (const ParameterInfo& info : RingParameterInfo(fitted.mutual_inductance.kind))
+    if (info.name == name) return info.slot;
+  return std::nullopt;
 }
 
 RigSet CollectRigs(const std::vector<ResultFile>& results, const std::vector<std::string>& extra_models) {

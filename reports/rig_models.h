@@ -3,6 +3,7 @@
 // eq 52 M(z)), built with the core library so curves can be computed from them.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,5 +43,10 @@ RigSet CollectRigs(const std::vector<ResultFile>& results, const std::vector<std
 // The M(z) parameters of a fit result applied to `base` (identify: every fitted ring
 // parameter by name; semi-empirical: gamma, delta with the eq 52 model).
 RingModel WithFittedRingParameters(const RingModel& base, const ResultFile& result);
+
+// The slot in RingModel::parameters of the fit result's parameter `name` in the model
+// WithFittedRingParameters made (a RingParameter), or nullopt when the ring model does not
+// carry it (a sensor parameter such as z.delay).
+std::optional<int> FittedRingSlot(const RingModel& fitted, const ResultFile& result, const std::string& name);
 
 }  // namespace maglev::reports

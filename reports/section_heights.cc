@@ -68,6 +68,32 @@ void CompareModelsOnHeights(ReportContext& ctx, const std::vector<double>& v, co
                  rows);
 }
 
+// Each pair of fitted ring models: its heights ± σ at every measured voltage, the gap in
+// combined σ, and the verdict sentence.
+void CompareAgainstUncertainties(ReportContext& ctx) {
+  for (const HeightComparison& c : ctx.HeightComparisons()) {
+    std::vector<Row> rows;
+    const auto cell = [](const HeightPrediction& p) {
+      return Cell{FormatNumber(1e3 * p.z, 5) + (p.sigma ? " ± " + FormatNumber(1e3 * *p.sigma, 2) : "") + " mm", "num"};
+    };
+    for (size_t k = 0; k < c.V_rms.size(); ++k) {
+      const double s = c.sigmas[k];
+      rows.push_back({{FormatNumber(c.V_rms[k], 4), "num"}, cell(c.za[k]), cell(c.zb[k]),
+                      {FormatNumber(1e3 * (c.za[k].z - c.zb[k].z), 3) + " mm", "num"},
+                      {std::isfinite(s) ? FormatNumber(s, 3) : "—", "num"},
+                      !std::isfinite(s) ? Cell{""}
+                      : s > kDisagreeSigmas ? Cell{"disagree", "fail"} : Cell{"consistent", "pass"}});
+    }
+    ctx.html.Paragraph("Two fitted models of the same quantity, against their uncertainties: each height's standard "
+                       "error is propagated from its fit's parameter covariance (delta method, central differences "
+                       "of the periodic equilibrium height with a step of each parameter's σ̂); the gap is "
+                       "|Δz| / √(σ_a² + σ_b²), and beyond " + FormatNumber(kDisagreeSigmas, 2) + " they disagree.");
+    ctx.html.Table({"V_rms [V]", c.a, c.b, "Δz", "|Δz| / σ", ""}, rows);
+    if (c.disagree) ctx.html.Warning(c.verdict);
+    else ctx.html.Paragraph(c.verdict);
+  }
+}
+
 }  // namespace
 
 void WriteHeightsSection(ReportContext& ctx) {
@@ -82,8 +108,7 @@ void WriteHeightsSection(ReportContext& ctx) {
     v_hi = std::max(v_hi, v);
   };
   std::vector<std::string> sources;
-  std::vector<double> measured_v, measured_z;
-  std::optional<double> scatter;  // the heights fit's rms residual [m]
+  const MeasuredHeights measured = ReadMeasuredHeights(ctx.results);
   for (const ResultFile* r : ctx.OfKind(ResultKind::kFitSemiEmpirical)) {
     const std::vector<const RecordedInput*> csv = r->InputsWithExtension(".csv");
     if (csv.empty() || csv.front()->resolved.empty()) continue;
@@ -92,13 +117,6 @@ void WriteHeightsSection(ReportContext& ctx) {
     for (double v : s.x) cover(v);
     p.series.push_back(s);
     sources.push_back(csv.front()->recorded);
-    if (measured_v.empty()) {
-      measured_v = s.x, measured_z = s.y;
-      // The fit is V = γ z + δ (eq 50) in V: its rms residual over γ is the heights' scatter in z.
-      for (const ChannelStatistics& c : r->doc.fit.channels)
-        for (const FitParameter& g : r->doc.fit.parameters)
-          if (c.unit == "V" && g.name == "gamma" && g.value > 0.0) scatter = c.rms_residual / g.value;
-    }
   }
   for (const ResultFile* r : ctx.OfKind(ResultKind::kRingEquilibrium)) {
     Series pert{"eq 44 (" + r->label + ")", {}, {}, SeriesStyle::kOpenPoints};
@@ -157,7 +175,8 @@ void WriteHeightsSection(ReportContext& ctx) {
     for (size_t k = 0; k < sources.size(); ++k) caption += (k ? "; " : "") + sources[k];
     ctx.AddFigure(p, caption + ". Look at the markers against the lines: the model whose solid line runs "
                            "through the measured crosses is the one these heights support.");
-    CompareModelsOnHeights(ctx, measured_v, measured_z, scatter);
+    CompareModelsOnHeights(ctx, measured.V_rms, measured.z, measured.scatter);
+    CompareAgainstUncertainties(ctx);
   }
   ctx.html.EndSection();
 }

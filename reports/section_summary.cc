@@ -200,6 +200,12 @@ void WriteSummarySection(ReportContext& ctx) {
       any = true;
     }
   }
+  // Two models of the same quantity: the fitted rings' equilibrium heights against their uncertainties.
+  for (const HeightComparison& c : ctx.HeightComparisons()) {
+    const std::string line = "Equilibrium heights: " + c.verdict + " (details: Equilibrium height against V_rms.)";
+    if (c.disagree) ctx.html.Warning(line);
+    else ctx.html.Paragraph(line);
+  }
   if (!any) ctx.html.Note("These results hold no fit and no design; the sections below show them.");
   ctx.html.EndSection();
 }

@@ -1,7 +1,7 @@
 # maglev::reports: regression logic, report content and self-containment, bad input, the
 # rendered report in headless Chromium, and the regression report over the stored baselines.
 find_package(ZLIB REQUIRED)  # the render test decodes Chromium's PNG screenshot
-maglev_add_test(test_reports regression_test.cc report_test.cc render_test.cc png_image.cc
+maglev_add_test(test_reports regression_test.cc report_test.cc render_test.cc png_image.cc height_uncertainty_test.cc
   LIBS maglev::reports ZLIB::ZLIB)
 add_dependencies(test_reports maglev)
 
