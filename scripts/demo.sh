@@ -8,7 +8,9 @@
 #      on the bundled held-out 150 V trace (datasets/thomson_ring/traces/held_out_150V.csv),
 #   2. fits the semi-empirical M(z) (eq 50/52) to the bundled equilibrium heights,
 #   3. designs the tuned-LC rig's feedback gains (both sign conventions, nonlinear check),
-#   4. writes one HTML report of everything and checks it against the stored baselines.
+#   4. runs the bundled fleet (datasets/fleet: 6 rigs x 3 dates, rig-04 drifting) through
+#      scripts/fleet.sh (batch plan, GNU parallel, report --fleet, out/fleet/fleet.html),
+#   5. writes one HTML report of everything and checks it against the stored baselines.
 # The jobs per dataset are those of reports/baselines/pipelines.sh (shared with the tests).
 # Results go to out/ (or $MAGLEV_OUT).
 set -euo pipefail
@@ -54,6 +56,18 @@ echo "== Semi-empirical fit of the equilibrium heights (maglev fit semi-empirica
 excerpt < "$out/thomson_ring_maximov2020/semi_empirical.log"
 echo "== Tuned-LC gain design (maglev design --sign both --verify) =="
 cat "$out/tuned_lc_jin_higuchi1996/design.log"
+echo
+
+echo "== A fleet: 6 rigs x 3 dates, one drifting (scripts/fleet.sh: batch plan, GNU parallel, report --fleet) =="
+set +e
+MAGLEV="$maglev" bash "$root/scripts/fleet.sh" "$out/fleet" > "$out/fleet.log" 2>&1
+fleet_status=$?
+set -e
+if [ $fleet_status -ne 1 ]; then  # 1 = a drift, as the bundled rig-04 has
+  echo "the fleet run failed (exit $fleet_status, expected 1: rig-04 drifts); see $out/fleet.log" >&2
+  exit 1
+fi
+grep -E '^(DRIFT|fleet report written)' "$out/fleet.log"
 echo
 
 echo "[4/5] writing the report"
