@@ -1,7 +1,9 @@
 // maglev plan: which experiment pins down what (identify/experiment_plan.h). For each candidate
 // of a plan file, the standard error every free parameter would get at the fitted model, from
-// the expected Fisher information, with D-, A- and E-optimality scores; with --verify N, the sd
-// that N simulated, refitted replicates achieve beside it (docs/experiment_planning.md).
+// the expected Fisher information, with correlations and D-, A- and E-optimality scores; with
+// --verify N, the sd that N simulated, refitted replicates achieve beside it; with --profiles,
+// the expected profile interval of a poorly determined parameter; with --search, the best
+// experiment within the rig's limits (design/experiment_search.h). docs/experiment_planning.md.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <iomanip>
@@ -11,127 +13,244 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/plan_file.h"
 #include "cli/validators.h"
 #include "common/errors.h"
 #include "common/progress.h"
+#include "design/experiment_search.h"
 #include "identify/experiment_plan.h"
-#include "identify/measurement_noise.h"
 #include "io/output_set.h"
-#include "io/toml_reader.h"
+#include "results/results_json.h"
 #include "rig/registry.h"
 
 namespace maglev::cli {
 namespace {
 
-struct PlanOptions {
-  std::string model, candidates, out;
+struct PlanCliOptions {
+  std::string model, candidates, search, from, out, json;
   int verify = 0;
   uint64_t seed = 1;
   double rtol = 1e-6;
+  std::optional<double> profiles;  // relative σ̂ above which the expected profile is computed
 };
 
-struct PlanFile {
-  std::vector<std::string> free;
-  std::vector<identify::CandidateExperiment> candidates;
-};
-
-// free = [...]; [[candidate]] name, V_rms, duration, rate, noise = "i1=0.05,z=0.001",
-// rates = "z=120", repeats.
-PlanFile ReadPlanFile(const std::string& path) {
-  TomlSection root = TomlSection::ParseFile(path);
-  PlanFile p;
-  p.free = root.Strings("free");
-  if (p.free.empty()) root.Fail("free", "missing: the parameters to plan for, e.g. free = [\"R1\", \"R2\"]");
-  for (TomlSection& c : root.Tables("candidate")) {
-    identify::CandidateExperiment e;
-    e.name = c.String("name");
-    e.V_rms = c.Numbers("V_rms");
-    if (e.V_rms.empty()) c.Fail("V_rms", "missing: the supply V_rms of each trace [V], e.g. V_rms = [120, 170]");
-    for (double v : e.V_rms)
-      if (!(v > 0.0)) c.Fail("V_rms", "every V_rms must be > 0");
-    e.duration = c.Positive("duration");
-    e.rate = c.Positive("rate");
-    e.repeats = static_cast<int>(c.OptionalInteger("repeats").value_or(1));
-    if (e.repeats < 1 || e.repeats > 100) c.Fail("repeats", "must be in 1..100");
-    e.noise = identify::ParseChannelValues(c.String("noise"), c.Where("noise"));
-    if (c.Has("rates")) e.rates = identify::ParseChannelValues(c.String("rates"), c.Where("rates"));
-    c.Finish();
-    p.candidates.push_back(std::move(e));
-  }
-  if (p.candidates.empty()) throw InputError(path + ": no [[candidate]]: give at least one experiment to assess");
-  root.Finish();
-  return p;
-}
-
-std::string Percent(const std::optional<double>& sd, double value) {
-  if (!sd) return "not determined";
+std::string Percent(const std::optional<double>& relative) {
+  if (!relative) return "not determined";
   std::ostringstream os;
-  os << std::setprecision(3) << 100.0 * *sd / std::fabs(value) << " %";
+  os << std::setprecision(3) << 100.0 * *relative << " %";
   return os.str();
 }
 
-void RunPlan(const PlanOptions& o) {
-  OutputSet outputs({o.model, o.candidates});
-  if (!o.out.empty()) outputs.Expect("--out", o.out);
-  const PlanFile plan = ReadPlanFile(o.candidates);
-  std::unique_ptr<Rig> rig = LoadRig(o.model);
-  Progress progress("plan");
-  const std::vector<identify::CandidateOutcome> outcomes =
-      identify::PlanExperiments(*rig, plan.candidates, plan.free, o.rtol, o.verify, o.seed, &progress);
-  progress.Finish();
+std::string Number(double v, int digits = 4) {
+  std::ostringstream os;
+  os << std::setprecision(digits) << v;
+  return os.str();
+}
+
+std::string PlanCommandLine(const PlanCliOptions& o) {
+  std::ostringstream os;
+  os << "maglev plan --model " << o.model;
+  if (!o.from.empty()) os << " --from " << o.from;
+  if (!o.candidates.empty()) os << " --candidates " << o.candidates;
+  if (!o.search.empty()) os << " --search " << o.search;
+  if (o.verify > 0) os << " --verify " << o.verify << " --seed " << o.seed;
+  if (o.profiles) os << " --profiles " << Exact(*o.profiles);
+  os << " --rtol " << Exact(o.rtol);
+  if (!o.json.empty()) os << " --json " << o.json;
+  return os.str();
+}
+
+PlannedCandidate ToPlanned(const identify::CandidateExperiment& e, const identify::CandidateOutcome& c) {
+  const identify::PredictedPrecision& p = c.predicted;
+  PlannedCandidate out;
+  out.name = c.name;
+  out.description = identify::DescribeCandidate(e);
+  out.d_score = p.d_score;
+  out.a_score = p.a_score;
+  out.e_score = p.e_score;
+  out.correlation = p.correlation;
+  out.replicates = c.replicates;
+  out.failed = c.failed;
+  for (size_t j = 0; j < p.names.size(); ++j) {
+    PlannedParameter q{p.names[j], p.units[j], p.values[j], p.std_error[j], std::nullopt, std::nullopt};
+    if (j < c.achieved.size()) q.achieved = c.achieved[j];
+    for (const identify::ExpectedProfile& x : c.profiles)
+      if (x.name == q.name) q.profile = PredictedInterval{x.lower, x.upper, x.lower_termination, x.upper_termination};
+    out.parameters.push_back(std::move(q));
+  }
+  return out;
+}
+
+std::string ProfileText(const PlannedParameter& p) {
+  const PredictedInterval& i = *p.profile;
+  std::ostringstream os;
+  os << "expected 95 % profile interval ";
+  if (i.width()) {
+    os << "[" << Number(*i.lower) << ", " << Number(*i.upper) << "] " << p.unit << ", width " << Number(*i.width())
+       << " (" << Number(100.0 * *i.width() / std::fabs(p.value), 3) << " % of the value)";
+  } else {
+    os << (i.lower ? Number(*i.lower) : "unbounded below") << " .. " << (i.upper ? Number(*i.upper) : "unbounded above")
+       << " " << p.unit;
+  }
+  return os.str();
+}
+
+std::string PlanText(const PlanResult& r) {
   std::ostringstream text;
-  text << "predicted relative standard errors at " << o.model << " (expected Fisher information)";
-  if (o.verify > 0) text << "; [achieved by " << o.verify << " replicated fits]";
+  text << "predicted relative standard errors at " << r.model << " (expected Fisher information)";
+  if (r.verify > 0) text << "; [achieved by " << r.verify << " replicated fits]";
   text << "\n";
-  for (const identify::CandidateOutcome& c : outcomes) {
-    const identify::PredictedPrecision& p = c.predicted;
-    text << "\n" << c.name << ":  D = " << p.d_score << "  A = " << p.a_score << "  E = " << p.e_score << "\n";
-    for (size_t j = 0; j < p.names.size(); ++j) {
-      text << "  " << std::left << std::setw(10) << p.names[j] << std::right << std::setw(16)
-           << Percent(p.std_error[j], p.values[j]);
-      if (p.std_error[j]) text << "  (+- " << std::setprecision(4) << *p.std_error[j] << " " << p.units[j] << ")";
-      if (j < c.achieved.size() && c.achieved[j])
-        text << "  [achieved " << Percent(c.achieved[j], p.values[j]) << ", " << c.replicates - c.failed << " fits]";
+  for (const PlannedCandidate& c : r.candidates) {
+    text << "\n" << c.name << ":  D = " << c.d_score << "  A = " << c.a_score << "  E = " << c.e_score << "\n  "
+         << c.description << "\n";
+    for (const PlannedParameter& p : c.parameters) {
+      text << "  " << std::left << std::setw(10) << p.name << std::right << std::setw(16)
+           << Percent(PlannedParameter::Relative(p.std_error, p.value));
+      if (p.std_error) text << "  (+- " << Number(*p.std_error) << " " << p.unit << ")";
+      if (p.achieved)
+        text << "  [achieved " << Percent(PlannedParameter::Relative(p.achieved, p.value)) << ", "
+             << c.replicates - c.failed << " fits]";
       text << "\n";
+      if (p.profile) text << "  " << std::setw(10) << "" << "  " << ProfileText(p) << "\n";
     }
+    // The strongest predicted correlation, the usual reason for a poor σ̂.
+    double strongest = 0.0;
+    std::string pair;
+    for (size_t i = 0; i < c.correlation.size(); ++i)
+      for (size_t j = i + 1; j < c.correlation[i].size(); ++j)
+        if (c.correlation[i][j] && std::fabs(*c.correlation[i][j]) > std::fabs(strongest)) {
+          strongest = *c.correlation[i][j];
+          pair = c.parameters[i].name + "-" + c.parameters[j].name;
+        }
+    if (!pair.empty()) text << "  strongest correlation: " << pair << " " << Number(strongest, 3) << "\n";
     if (c.failed) text << "  " << c.failed << " of " << c.replicates << " replicate fits did not converge\n";
   }
-  // The best candidate by each score (D: largest; A: smallest).
-  size_t best_d = 0, best_a = 0;
-  for (size_t k = 1; k < outcomes.size(); ++k) {
-    if (outcomes[k].predicted.d_score > outcomes[best_d].predicted.d_score) best_d = k;
-    if (outcomes[k].predicted.a_score < outcomes[best_a].predicted.a_score) best_a = k;
+  text << "\nbest by D (log det of the information, relative units): " << r.candidates[r.Best("D")].name
+       << "\nbest by A (sum of relative variances): " << r.candidates[r.Best("A")].name
+       << "\nbest by E (the worst direction's information): " << r.candidates[r.Best("E")].name << "\n";
+  if (r.search) {
+    const PlanSearch& s = *r.search;
+    text << "\nsearch by " << s.criterion << ": " << s.choices << " integer/categorical combinations, " << s.evaluations
+         << " predictions (" << s.method << ")\nchosen: " << r.candidates[s.chosen].description
+         << "\n  re-simulated peaks: |i1| " << Number(s.peak_current) << " A, z " << Number(s.peak_height)
+         << " m\n  as a candidate block to paste into a plan file:\n\n"
+         << s.candidate_toml;
   }
-  text << "\nbest by D (log det of the information, relative units): " << outcomes[best_d].name
-       << "\nbest by A (sum of relative variances): " << outcomes[best_a].name << "\n";
-  std::cout << text.str();
-  if (!o.out.empty()) {
-    outputs.Add(o.out, text.str());
-    outputs.Commit();
-    std::cout << "plan written to " << o.out << "\n";
+  return text.str();
+}
+
+// InputError "<file>: key '<limit>': <why>" for a limit the starting experiment violates.
+void CheckNominal(const std::string& path, const identify::CandidateExperiment& nominal, Rig& rig,
+                  const design::ExperimentLimits& limits, double rtol) {
+  const std::string why = design::ViolatedLimit(nominal, identify::PeakOutputs(rig, nominal, rtol), limits);
+  if (why.empty()) return;
+  const size_t colon = why.find(": ");
+  throw InputError(path + ": key '" + why.substr(0, colon) + "': the nominal experiment already violates it: " +
+                   why.substr(colon + 2));
+}
+
+void RunPlan(const PlanCliOptions& o) {
+  if (o.candidates.empty() && o.search.empty()) throw InputError("plan: give --candidates plan.toml, --search limits.toml or both");
+  std::vector<std::string> inputs = {o.model};
+  for (const std::string& f : {o.candidates, o.search, o.from})
+    if (!f.empty()) inputs.push_back(f);
+  OutputSet outputs(inputs);
+  if (!o.out.empty()) outputs.Expect("--out", o.out);
+  if (!o.json.empty()) outputs.Expect("--json", o.json);
+  std::unique_ptr<Rig> rig = LoadRig(o.model);
+  std::optional<PlanFrom> from;
+  if (!o.from.empty()) from = ReadPlanFrom(o.from);
+  std::vector<std::string> free;
+  std::vector<identify::CandidateExperiment> candidates;
+  if (!o.candidates.empty()) {
+    CandidatesFile file = ReadCandidatesFile(o.candidates, *rig, from);
+    free = file.free;
+    candidates = std::move(file.candidates);
   }
+  std::optional<SearchFile> search;
+  if (!o.search.empty()) {
+    search = ReadSearchFile(o.search, *rig, from);
+    if (!free.empty() && search->free != free)
+      throw InputError(o.search + ": key 'free': differs from the free parameters of " + o.candidates);
+    free = search->free;
+    if (search->nominal) CheckNominal(o.search, *search->nominal, *rig, search->options.limits, o.rtol);
+  }
+  identify::PlanOptions plan;
+  plan.free = free;
+  plan.rtol = o.rtol;
+  plan.verify = o.verify;
+  plan.seed = o.seed;
+  plan.profile_above = o.profiles;
+
+  PlanResult r;
+  r.command = PlanCommandLine(o);
+  r.model = o.model;
+  r.inputs = inputs;
+  r.from = o.from;
+  r.free = free;
+  r.verify = o.verify;
+  r.seed = o.seed;
+  Progress progress("plan");
+  if (search) {
+    const design::ExperimentSearchResult s = design::SearchExperiment(*rig, search->options, plan, &progress);
+    for (const std::string& note : s.notes) std::cerr << "note: search: " << note << "\n";
+    if (search->nominal) candidates.insert(candidates.begin(), *search->nominal);
+    candidates.push_back(s.chosen);
+    PlanSearch ps;
+    ps.criterion = search->options.criterion;
+    ps.method = s.method;
+    ps.evaluations = s.evaluations;
+    ps.choices = s.choices;
+    ps.chosen = candidates.size() - 1;
+    ps.peak_current = s.peaks.at("i1");
+    ps.peak_height = s.peaks.at("z");
+    ps.candidate_toml = identify::CandidateToml(s.chosen);
+    r.search = ps;
+  }
+  const std::vector<identify::CandidateOutcome> outcomes = identify::PlanExperiments(*rig, candidates, plan, &progress);
+  progress.Finish();
+  for (size_t k = 0; k < outcomes.size(); ++k) r.candidates.push_back(ToPlanned(candidates[k], outcomes[k]));
+
+  const std::string text = PlanText(r);
+  std::cout << text;
+  if (!o.out.empty()) outputs.Add(o.out, text);
+  if (!o.json.empty()) outputs.Add(o.json, ToJsonText(r));
+  outputs.Commit();
+  if (!o.out.empty()) std::cout << "plan written to " << o.out << "\n";
+  if (!o.json.empty()) std::cout << "results written to " << o.json << "\n";
 }
 
 }  // namespace
 
 void RegisterPlan(CLI::App& app) {
-  auto o = std::make_shared<PlanOptions>();
+  auto o = std::make_shared<PlanCliOptions>();
   CLI::App* cmd = app.add_subcommand(
       "plan",
       "Plan the next experiment: for each candidate of a plan file (TOML: free = [names];\n"
       "[[candidate]] name, V_rms = [V, ...], duration [s], rate [Hz], noise = \"i1=0.05,z=0.001\"\n"
-      "(the channels measured and their noise sd), rates = \"z=120\" (a slower channel, Hz),\n"
-      "repeats), the standard error each free parameter would get at the model's values, from the\n"
-      "expected Fisher information, with D-, A- and E-optimality scores; --verify N checks the\n"
-      "prediction by fitting N simulated replicates (docs/experiment_planning.md). Ring models.");
+      "(the channels measured and their noise sd) or channels = [\"i1\", \"z\"] (noise from --from),\n"
+      "rates = \"z=120\" (a slower channel, Hz), repeats), the standard error and correlations each\n"
+      "free parameter would get at the model's values, from the expected Fisher information, with\n"
+      "D-, A- and E-optimality scores; --verify N checks the prediction by fitting N simulated\n"
+      "replicates; --search limits.toml chooses the best experiment within peak-current, height,\n"
+      "duration and run limits (NLopt). docs/experiment_planning.md. Ring models.");
   cmd->add_option("--model", o->model, "the fitted model file (its values are the truth of the plan)")
       ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--candidates", o->candidates, "plan file (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--candidates", o->candidates, "plan file of candidate experiments (TOML)")->check(CLI::ExistingFile);
+  cmd->add_option("--search", o->search, "search file: ranges, limits and the criterion (TOML)")->check(CLI::ExistingFile);
+  cmd->add_option("--from", o->from,
+                  "results JSON of `maglev identify`: its free parameters and its channels' noise sd")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--verify", o->verify, "fit this many simulated replicates of each candidate")
       ->check(CLI::Range(0, 10000))->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the replicates' noise")->capture_default_str();
+  cmd->add_option("--profiles", o->profiles,
+                  "expected profile interval (noise-free data, chi2(1) 95 %) of every parameter whose predicted "
+                  "relative sd exceeds this (e.g. 0.5) or that is not determined")
+      ->check(PositiveUpTo(1e6));
   cmd->add_option("--rtol", o->rtol, "integration relative tolerance")->check(Within(1e-12, 1e-3))->capture_default_str();
   cmd->add_option("--out", o->out, "also write the table to this text file");
+  cmd->add_option("--json", o->json, "write the results JSON here (atomically; maglev report --results renders it)");
   cmd->callback([o] { RunPlan(*o); });
 }
 

@@ -2,5 +2,5 @@
 add_library(maglev_design STATIC)
 add_library(maglev::design ALIAS maglev_design)
 target_include_directories(maglev_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(maglev_design PUBLIC maglev::core PRIVATE maglev_warnings NLopt::nlopt)
-target_sources(maglev_design PRIVATE gain_design.cc verify.cc identified_sets.cc)
+target_link_libraries(maglev_design PUBLIC maglev::core maglev::identify PRIVATE maglev_warnings NLopt::nlopt)
+target_sources(maglev_design PRIVATE gain_design.cc verify.cc identified_sets.cc experiment_search.cc)

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <random>
+#include <sstream>
 
 #include "common/errors.h"
 #include "common/progress.h"
@@ -49,41 +51,134 @@ std::vector<TraceData> CandidateTraces(const Rig& rig, const CandidateExperiment
   return traces;
 }
 
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << std::setprecision(6) << v;
+  return os.str();
+}
+
+// "i1=0.05,z=0.001"
+std::string ChannelList(const std::map<std::string, double>& m) {
+  std::string out;
+  for (const auto& [name, v] : m) out += (out.empty() ? "" : ",") + name + "=" + Num(v);
+  return out;
+}
+
+// The candidate's traces prepared for the rig, with the model's noise-free outputs as values.
+std::vector<TraceData> NoiseFreeTraces(Rig& rig, const CandidateExperiment& c, double rtol,
+                                       std::vector<FittedTrace>* model) {
+  std::vector<TraceData> traces = CandidateTraces(rig, c);
+  std::vector<std::string> notes;
+  rig.Prepare(traces, rtol, &notes);
+  for (TraceData& t : traces) {
+    FittedTrace m = SimulateTrace(rig, t, {});
+    for (MeasuredChannel& ch : t.channels)
+      for (size_t s = 0; s < ch.rows.size(); ++s) ch.values[s] = m.columns[1 + ch.output][ch.rows[s]];
+    if (model) model->push_back(std::move(m));
+  }
+  return traces;
+}
+
+TraceIdentifyOptions PlanIdentifyOptions(const Rig& rig, const CandidateExperiment& c, const PlanOptions& options) {
+  TraceIdentifyOptions o = DefaultIdentifyOptions(rig.Description());
+  o.rtol = options.rtol;
+  o.free = options.free;
+  o.noise = c.noise;
+  o.starts = 1;
+  return o;
+}
+
+}  // namespace
+
+std::string DescribeCandidate(const CandidateExperiment& c) {
+  std::ostringstream os;
+  os << c.V_rms.size() << (c.V_rms.size() == 1 ? " trace" : " traces") << " at ";
+  for (size_t k = 0; k < c.V_rms.size(); ++k) os << (k ? ", " : "") << Num(c.V_rms[k]);
+  os << " V; " << Num(c.duration) << " s at " << Num(c.rate) << " Hz; ";
+  bool first = true;
+  for (const auto& [name, sd] : c.noise) {
+    os << (first ? "" : ", ") << name << " (sd " << Num(sd) << ")";
+    if (const auto r = c.rates.find(name); r != c.rates.end()) os << " at " << Num(r->second) << " Hz";
+    first = false;
+  }
+  if (c.repeats > 1) os << "; repeated " << c.repeats << " times";
+  return os.str();
+}
+
+std::string CandidateToml(const CandidateExperiment& c) {
+  std::ostringstream os;
+  os << "[[candidate]]\nname = \"" << c.name << "\"\nV_rms = [";
+  for (size_t k = 0; k < c.V_rms.size(); ++k) os << (k ? ", " : "") << Num(c.V_rms[k]);
+  os << "]\nduration = " << Num(c.duration) << "\nrate = " << Num(c.rate) << "\nnoise = \"" << ChannelList(c.noise)
+     << "\"\n";
+  if (!c.rates.empty()) os << "rates = \"" << ChannelList(c.rates) << "\"\n";
+  os << "repeats = " << c.repeats << "\n";
+  return os.str();
+}
+
+std::map<std::string, double> PeakOutputs(Rig& rig, const CandidateExperiment& c, double rtol) {
+  CandidateExperiment once = c;
+  once.repeats = 1;  // the repeats run the same experiment again
+  std::vector<FittedTrace> model;
+  NoiseFreeTraces(rig, once, rtol, &model);
+  const RigDescription& d = rig.Description();
+  std::map<std::string, double> peak;
+  for (size_t o = 0; o < d.outputs.size(); ++o) {
+    double& p = peak[d.outputs[o].name];
+    for (const FittedTrace& m : model)
+      for (double v : m.columns[1 + o]) p = std::max(p, std::fabs(v));
+  }
+  return peak;
+}
+
+std::vector<ExpectedProfile> ExpectedProfiles(Rig& rig, const CandidateExperiment& c, const PlanOptions& options,
+                                              const std::vector<std::string>& names) {
+  if (names.empty()) return {};
+  TraceIdentifyOptions o = PlanIdentifyOptions(rig, c, options);
+  o.profile.parameters = names;
+  o.profile.level = 0.95;
+  const FitReport f = IdentifyTraces(rig, NoiseFreeTraces(rig, c, options.rtol, nullptr), o).report;
+  std::vector<ExpectedProfile> out;
+  for (const ParameterProfile& p : f.profiles.parameters)
+    out.push_back({p.name, p.lower.end, p.upper.end, p.lower.termination, p.upper.termination});
+  return out;
+}
+
 std::vector<CandidateOutcome> PlanExperiments(Rig& rig, const std::vector<CandidateExperiment>& candidates,
-                                              const std::vector<std::string>& free, double rtol, int verify,
-                                              uint64_t seed, Progress* progress) {
+                                              const PlanOptions& options, Progress* progress) {
   std::vector<CandidateOutcome> out;
   size_t step = 0;
+  const int verify = options.verify;
   const size_t steps = candidates.size() * static_cast<size_t>(1 + verify);
   for (const CandidateExperiment& c : candidates) {
-    TraceIdentifyOptions o = DefaultIdentifyOptions(rig.Description());
-    o.rtol = rtol;
-    o.free = free;
-    o.noise = c.noise;
-    o.starts = 1;
+    const TraceIdentifyOptions o = PlanIdentifyOptions(rig, c, options);
     CandidateOutcome r;
     r.name = c.name;
-    const std::vector<TraceData> traces = CandidateTraces(rig, c);
-    r.predicted = PredictPrecision(rig, traces, o);
+    r.predicted = PredictPrecision(rig, CandidateTraces(rig, c), o);
     if (progress) progress->Update(static_cast<double>(++step) / static_cast<double>(steps), c.name + ": predicted");
+    if (options.profile_above) {
+      std::vector<std::string> poor;
+      for (size_t j = 0; j < r.predicted.names.size(); ++j) {
+        const auto& sd = r.predicted.std_error[j];
+        if (!sd || *sd > *options.profile_above * std::fabs(r.predicted.values[j])) poor.push_back(r.predicted.names[j]);
+      }
+      r.profiles = ExpectedProfiles(rig, c, options, poor);
+    }
     // Replicates: the model's outputs at the planned rows plus seeded N(0, σ²) noise, fitted
     // from the model's values as an identification would be.
     std::vector<double> sum(r.predicted.names.size(), 0.0), sum2 = sum;
-    std::mt19937_64 rng(seed);
+    std::mt19937_64 rng(options.seed);
     // The noise-free model at the planned rows, the same for every replicate.
-    std::vector<TraceData> prepared = traces;
-    std::vector<FittedTrace> model;
-    if (verify > 0) {
-      std::vector<std::string> notes;
-      rig.Prepare(prepared, rtol, &notes);
-      for (const TraceData& t : prepared) model.push_back(SimulateTrace(rig, t, {}));
-    }
+    const std::vector<TraceData> prepared = verify > 0 ? NoiseFreeTraces(rig, c, options.rtol, nullptr)
+                                                       : std::vector<TraceData>{};
     for (int k = 0; k < verify; ++k) {
       std::vector<TraceData> noisy = prepared;
-      for (size_t i = 0; i < noisy.size(); ++i)
-        for (MeasuredChannel& ch : noisy[i].channels) {
+      for (TraceData& t : noisy)
+        for (MeasuredChannel& ch : t.channels) {
           std::normal_distribution<double> noise(0.0, ch.sigma);
-          for (size_t s = 0; s < ch.rows.size(); ++s) ch.values[s] = model[i].columns[1 + ch.output][ch.rows[s]] + noise(rng);
+          for (double& v : ch.values) v += noise(rng);
         }
       ++r.replicates;
       try {

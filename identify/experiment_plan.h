@@ -26,9 +26,28 @@ struct CandidateExperiment {
   int repeats = 1;                        // identical experiments, their noise independent
 };
 
+// The experiment in words: "2 traces at 120, 170 V; 0.5 s at 5000 Hz; i1 (0.05), z (0.001) at 120 Hz".
+std::string DescribeCandidate(const CandidateExperiment& c);
+// The experiment as a [[candidate]] block of a plan file (docs/experiment_planning.md).
+std::string CandidateToml(const CandidateExperiment& c);
+
+// The largest |value| of each output of the rig over the candidate's traces at the model's
+// values, sampled at the candidate's rows (`rate`), e.g. {"i1": 31.2, "z": 0.041}.
+std::map<std::string, double> PeakOutputs(Rig& rig, const CandidateExperiment& c, double rtol);
+
+// The expected profile interval of parameters a candidate leaves poorly determined: the
+// profile likelihood of the noise-free simulated experiment (Raue et al. 2009), whose
+// crossings of the χ²₁(level) threshold are the interval the noisy fits will give on average.
+struct ExpectedProfile {
+  std::string name;
+  std::optional<double> lower, upper;  // absent: the profile stays below the threshold that side
+  std::string lower_termination, upper_termination;  // ProfileSide::termination
+};
+
 struct CandidateOutcome {
   std::string name;
   PredictedPrecision predicted;
+  std::vector<ExpectedProfile> profiles;        // profile_above: of the parameters above it
   std::vector<std::optional<double>> achieved;  // --verify: sd over the replicated fits, per parameter
   int replicates = 0, failed = 0;               // fits run, fits that did not converge
 };
@@ -38,10 +57,25 @@ struct CandidateOutcome {
 // trace's, or a rig that needs a measured input.
 std::vector<TraceData> CandidateTraces(const Rig& rig, const CandidateExperiment& c);
 
+struct PlanOptions {
+  std::vector<std::string> free;  // names of Rig::Parameters() (and sensor parameters)
+  double rtol = 1e-6;             // integration relative tolerance
+  int verify = 0;                 // replicated fits per candidate (0: none)
+  uint64_t seed = 1;              // of the replicates' noise
+  // Profile the expected likelihood of every parameter whose predicted relative σ̂ exceeds this
+  // (or that is not determined); absent: no profiles.
+  std::optional<double> profile_above;
+};
+
 // Predicts each candidate; with verify > 0 also fits `verify` seeded replicates of each (the
-// model's outputs plus Gaussian noise as planned) and reports the sd of every parameter.
+// model's outputs plus Gaussian noise as planned) and reports the sd of every parameter; with
+// profile_above, the expected profile intervals of the poorly determined parameters.
 std::vector<CandidateOutcome> PlanExperiments(Rig& rig, const std::vector<CandidateExperiment>& candidates,
-                                              const std::vector<std::string>& free, double rtol, int verify,
-                                              uint64_t seed, Progress* progress = nullptr);
+                                              const PlanOptions& options, Progress* progress = nullptr);
+
+// The expected profile intervals of `names` for one candidate (the noise-free fit at the
+// model's values, then ProfileLikelihoods at level 0.95). SolverError if the fit fails.
+std::vector<ExpectedProfile> ExpectedProfiles(Rig& rig, const CandidateExperiment& c, const PlanOptions& options,
+                                              const std::vector<std::string>& names);
 
 }  // namespace maglev::identify

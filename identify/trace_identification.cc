@@ -913,6 +913,14 @@ PredictedPrecision PredictPrecision(Rig& rig, std::vector<TraceData> traces, con
     out.std_error.push_back(null[j] ? std::nullopt
                                     : std::optional(free.boxes[j].coordinate == FitCoordinate::kLog ? start[j] * sd_theta : sd_theta));
   }
+  // Correlations do not depend on the coordinates' scale: F⁻¹ normalised by its diagonal.
+  out.correlation.assign(P, std::vector<std::optional<double>>(P));
+  for (size_t i = 0; i < P; ++i)
+    for (size_t j = 0; j < P; ++j) {
+      const auto I = static_cast<Eigen::Index>(i), J = static_cast<Eigen::Index>(j);
+      if (!null[i] && !null[j] && cov(I, I) > 0.0 && cov(J, J) > 0.0)
+        out.correlation[i][j] = cov(I, J) / std::sqrt(cov(I, I) * cov(J, J));
+    }
   return out;
 }
 

@@ -92,6 +92,8 @@ struct PredictedPrecision {
   std::vector<std::string> names, units;
   std::vector<double> values;
   std::vector<std::optional<double>> std_error;  // absent: not determined by the experiment
+  // correlation[i][j] of the predicted estimates (F⁻¹ normalised); absent where i or j is not determined.
+  std::vector<std::vector<std::optional<double>>> correlation;
   double d_score = 0.0, a_score = 0.0, e_score = 0.0;
 };
 // InputError as IdentifyTraces, and for a channel without a --noise value (the plan must say

@@ -110,6 +110,14 @@ void EquilibriumQuantities(const RingEquilibriumResult& r, Collector& c) {
   }
 }
 
+// Each candidate's predicted σ̂ of every parameter (not-determined ones null) and its D score.
+void PlanQuantities(const PlanResult& r, Collector& c) {
+  for (const PlannedCandidate& k : r.candidates) {
+    c.Add(k.name + ".d_score", k.d_score, "");
+    for (const PlannedParameter& p : k.parameters) c.Add(k.name + "." + p.name + ".std_error", p.std_error, p.unit);
+  }
+}
+
 }  // namespace
 
 std::vector<Quantity> ExtractQuantities(const ResultFile& r) {
@@ -122,6 +130,7 @@ std::vector<Quantity> ExtractQuantities(const ResultFile& r) {
       break;
     case ResultKind::kRoots: RootsQuantities("", d.roots.modes.spectral_abscissa, d.roots.modes, c); break;
     case ResultKind::kDesign: DesignQuantities(d.design, c); break;
+    case ResultKind::kPlan: PlanQuantities(d.plan, c); break;
     case ResultKind::kFitExponential:
     case ResultKind::kFitSemiEmpirical:
     case ResultKind::kFitInductanceGap:

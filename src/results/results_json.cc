@@ -151,6 +151,40 @@ json ProfilesJson(const LikelihoodProfiles& p) {
           {"parameters", list}};
 }
 
+// {name, description, d_score, a_score, e_score, parameters: [{name, unit, value, std_error,
+//  relative_std_error, determined, achieved_sd, relative_achieved_sd, profile}], correlation}
+json PlannedCandidateJson(const PlannedCandidate& c) {
+  json params = json::array();
+  for (const PlannedParameter& p : c.parameters) {
+    json j = {{"name", p.name},
+              {"unit", p.unit},
+              {"value", p.value},
+              {"std_error", NumberOrNull(p.std_error)},
+              {"relative_std_error", NumberOrNull(PlannedParameter::Relative(p.std_error, p.value))},
+              {"determined", p.std_error.has_value()},
+              {"achieved_sd", NumberOrNull(p.achieved)},
+              {"relative_achieved_sd", NumberOrNull(PlannedParameter::Relative(p.achieved, p.value))}};
+    if (p.profile) {
+      const PredictedInterval& i = *p.profile;
+      j["profile"] = {{"lower", NumberOrNull(i.lower)},
+                      {"upper", NumberOrNull(i.upper)},
+                      {"width", NumberOrNull(i.width())},
+                      {"lower_termination", i.lower_termination},
+                      {"upper_termination", i.upper_termination}};
+    }
+    params.push_back(j);
+  }
+  json corr = json::array();
+  for (const auto& row : c.correlation) {
+    json r = json::array();
+    for (const auto& v : row) r.push_back(NumberOrNull(v));
+    corr.push_back(r);
+  }
+  return {{"name", c.name},          {"description", c.description}, {"d_score", NumberOrNull(c.d_score)},
+          {"a_score", NumberOrNull(c.a_score)}, {"e_score", NumberOrNull(c.e_score)}, {"parameters", params},
+          {"correlation", corr},     {"replicates", c.replicates},   {"failed_replicates", c.failed}};
+}
+
 // ---------------------------------------------------------------------------------------
 // Reading: a node of the document with its key path, for errors naming file and key.
 
@@ -605,6 +639,67 @@ DesignResult ReadDesign(const Node& root, const std::vector<RecordedFile>& input
   return r;
 }
 
+PlanResult ReadPlan(const Node& root, const std::vector<RecordedFile>& inputs) {
+  PlanResult r;
+  ReadRun(root, inputs, &r);
+  r.from = root.StrOr("from", "");
+  r.free = root.At("free").Strings();
+  r.verify = static_cast<int>(root.At("verify").Int());
+  r.seed = root.At("seed").Unsigned();
+  for (const Node& c : root.At("candidates").Elements()) {
+    PlannedCandidate pc;
+    pc.name = c.At("name").Str();
+    pc.description = c.StrOr("description", "");
+    pc.d_score = c.At("d_score").OptNum().value_or(-HUGE_VAL);
+    pc.a_score = c.At("a_score").OptNum().value_or(HUGE_VAL);
+    pc.e_score = c.At("e_score").NumOrNaN();
+    for (const Node& p : c.At("parameters").Elements()) {
+      PlannedParameter pp;
+      pp.name = p.At("name").Str();
+      pp.unit = p.At("unit").Str();
+      pp.value = p.At("value").Num();
+      pp.std_error = p.At("std_error").OptNum();
+      pp.achieved = p.Has("achieved_sd") ? p.At("achieved_sd").OptNum() : std::nullopt;
+      if (p.Has("profile")) {
+        const Node i = p.At("profile");
+        PredictedInterval pi;
+        pi.lower = i.At("lower").OptNum();
+        pi.upper = i.At("upper").OptNum();
+        pi.lower_termination = i.StrOr("lower_termination", "");
+        pi.upper_termination = i.StrOr("upper_termination", "");
+        pp.profile = pi;
+      }
+      pc.parameters.push_back(std::move(pp));
+    }
+    if (c.Has("correlation"))
+      for (const Node& row : c.At("correlation").Elements()) {
+        std::vector<std::optional<double>> values;
+        for (const Node& v : row.Elements()) values.push_back(v.OptNum());
+        if (values.size() != pc.parameters.size()) row.Fail("expected one correlation per parameter");
+        pc.correlation.push_back(std::move(values));
+      }
+    pc.replicates = static_cast<int>(c.NumOr("replicates", 0));
+    pc.failed = static_cast<int>(c.NumOr("failed_replicates", 0));
+    r.candidates.push_back(std::move(pc));
+  }
+  if (r.candidates.empty()) root.At("candidates").Fail("no candidate");
+  if (root.Has("search")) {
+    const Node s = root.At("search");
+    PlanSearch ps;
+    ps.criterion = s.At("criterion").Str();
+    ps.method = s.StrOr("method", "");
+    ps.evaluations = s.At("evaluations").Int();
+    ps.choices = static_cast<int>(s.At("choices").Int());
+    ps.chosen = static_cast<size_t>(s.At("chosen").Int());
+    if (ps.chosen >= r.candidates.size()) s.At("chosen").Fail("not a candidate's index");
+    ps.peak_current = s.At("peak_current").NumOrNaN();
+    ps.peak_height = s.At("peak_height").NumOrNaN();
+    ps.candidate_toml = s.StrOr("candidate_toml", "");
+    r.search = ps;
+  }
+  return r;
+}
+
 bool IsEquilibriumArray(const json& j) {
   if (!j.is_array() || j.empty()) return false;
   for (const auto& e : j)
@@ -634,7 +729,7 @@ ResultKind Classify(const std::string& path, const json& j) {
   if (j.contains("command") && (!j.contains("parameters") || StartsWith(command, "maglev"))) {
     bool known = false;
     for (const char* name : {"simulate", "equilibrium", "roots", "design", "inductance", "fit", "identify",
-                             "validate", "report"})
+                             "validate", "report", "plan"})
       known = known || StartsWith(command, std::string("maglev ") + name + " ") ||
               command == std::string("maglev ") + name;
     if (!known)
@@ -642,6 +737,7 @@ ResultKind Classify(const std::string& path, const json& j) {
                        " is not the command line of a maglev command (\"maglev <command> ...\")");
   }
   if (StartsWith(command, "maglev design") && j.contains("by_sign")) return ResultKind::kDesign;
+  if (StartsWith(command, "maglev plan") && j.contains("candidates")) return ResultKind::kPlan;
   if (j.contains("parameters")) {
     if (StartsWith(command, "maglev fit exponential")) return ResultKind::kFitExponential;
     if (StartsWith(command, "maglev fit semi-empirical")) return ResultKind::kFitSemiEmpirical;
@@ -834,6 +930,29 @@ std::string ToJsonText(const DesignResult& r) {
   return Text(j);
 }
 
+std::string ToJsonText(const PlanResult& r) {
+  json j;
+  j["model"] = r.model;
+  j["from"] = r.from;
+  j["free"] = r.free;
+  j["verify"] = r.verify;
+  j["seed"] = r.seed;
+  j["candidates"] = json::array();
+  for (const PlannedCandidate& c : r.candidates) j["candidates"].push_back(PlannedCandidateJson(c));
+  j["best"] = {{"D", r.candidates.at(r.Best("D")).name},
+               {"A", r.candidates.at(r.Best("A")).name},
+               {"E", r.candidates.at(r.Best("E")).name}};
+  if (r.search) {
+    const PlanSearch& s = *r.search;
+    j["search"] = {{"criterion", s.criterion},       {"method", s.method},
+                   {"evaluations", s.evaluations},   {"choices", s.choices},
+                   {"chosen", s.chosen},             {"peak_current", NumberOrNull(s.peak_current)},
+                   {"peak_height", NumberOrNull(s.peak_height)}, {"candidate_toml", s.candidate_toml}};
+  }
+  j.update(Provenance(r.command, r.inputs));
+  return Text(j);
+}
+
 const char* KindName(ResultKind kind) {
   switch (kind) {
     case ResultKind::kRingEquilibrium: return "ring_equilibrium";
@@ -844,6 +963,7 @@ const char* KindName(ResultKind kind) {
     case ResultKind::kFitSemiEmpirical: return "fit_semi_empirical";
     case ResultKind::kFitInductanceGap: return "fit_inductance_gap";
     case ResultKind::kIdentify: return "identify";
+    case ResultKind::kPlan: return "plan";
     case ResultKind::kFit: return "fit";
   }
   return "unknown";
@@ -887,6 +1007,7 @@ ResultsDocument ReadResults(const std::string& path) {
       break;
     }
     case ResultKind::kDesign: doc.design = ReadDesign(root, doc.inputs); break;
+    case ResultKind::kPlan: doc.plan = ReadPlan(root, doc.inputs); break;
     default: {
       doc.fit = ReadFit(root, doc.inputs, &doc.fit_sections);
       // The curve a curve fit describes needs all of its parameters.

@@ -14,6 +14,7 @@
 #include "common/errors.h"
 #include "results/command_results.h"
 #include "results/fit_report.h"
+#include "results/plan_result.h"
 
 namespace maglev {
 
@@ -22,6 +23,7 @@ std::string ToJsonText(const RingEquilibriumResult& result);
 std::string ToJsonText(const TunedLcStaticResult& result);
 std::string ToJsonText(const RootsResult& result);
 std::string ToJsonText(const DesignResult& result);
+std::string ToJsonText(const PlanResult& result);
 
 enum class ResultKind {
   kRingEquilibrium,    // maglev equilibrium --json, thomson_ring: one object per V_rms
@@ -32,6 +34,7 @@ enum class ResultKind {
   kFitSemiEmpirical,   // maglev fit semi-empirical --json
   kFitInductanceGap,   // maglev fit inductance-gap --json
   kIdentify,           // maglev identify --json
+  kPlan,               // maglev plan --json
   kFit,                // another results file with a `parameters` table (the format of docs/file_formats.md)
 };
 
@@ -64,6 +67,7 @@ struct ResultsDocument {
   TunedLcStaticResult lc_static;
   RootsResult roots;
   DesignResult design;
+  PlanResult plan;
 };
 
 // ReadResults' error for a JSON file of no known result kind (other errors are InputError).

@@ -1,0 +1,253 @@
+#include "design/experiment_search.h"
+
+#include <algorithm>
+#include <nlopt.hpp>
+#include <random>
+#include <sstream>
+
+#include "common/errors.h"
+#include "common/progress.h"
+
+namespace maglev::design {
+namespace {
+
+using identify::CandidateExperiment;
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+// One integer/categorical combination: the number of traces, the channels and the camera rate.
+struct Choice {
+  int traces = 1, repeats = 1;
+  std::map<std::string, double> noise, rates;
+  std::string label;
+};
+
+std::vector<Choice> Choices(const ExperimentSearchOptions& o) {
+  const ExperimentSearchSpace& s = o.space;
+  std::vector<std::string> optional;
+  for (const auto& [name, sd] : s.optional) optional.push_back(name);
+  std::vector<std::optional<double>> cameras;
+  if (s.camera.empty()) cameras.push_back(std::nullopt);
+  for (double r : s.camera_rates) cameras.push_back(r);
+  std::vector<Choice> out;
+  for (int n = s.traces_min; n <= std::min(s.traces_max, o.limits.max_runs); ++n)
+    for (size_t mask = 0; mask < (size_t{1} << optional.size()); ++mask)
+      for (const std::optional<double>& camera : cameras) {
+        Choice c;
+        c.traces = n;
+        c.repeats = o.limits.max_runs / n;  // the most the run limit allows (see the header)
+        c.noise = s.noise;
+        std::string added;
+        for (size_t k = 0; k < optional.size(); ++k)
+          if (mask & (size_t{1} << k)) {
+            c.noise[optional[k]] = s.optional.at(optional[k]);
+            added += "+" + optional[k];
+          }
+        if (camera && c.noise.count(s.camera)) c.rates[s.camera] = *camera;
+        c.label = std::to_string(n) + (n == 1 ? " trace" : " traces") + " x" + std::to_string(c.repeats) +
+                  (added.empty() ? "" : " " + added) + (camera ? " " + s.camera + "@" + Num(*camera) + " Hz" : "");
+        out.push_back(std::move(c));
+      }
+  return out;
+}
+
+// The experiment of a choice at a point u in the unit cube (u_k: trace k's V_rms; the last: the duration).
+CandidateExperiment At(const ExperimentSearchSpace& s, const Choice& c, const std::vector<double>& u, int repeats) {
+  CandidateExperiment e;
+  e.name = "search: " + c.label;
+  for (int k = 0; k < c.traces; ++k) e.V_rms.push_back(s.V_min + std::clamp(u[static_cast<size_t>(k)], 0.0, 1.0) * (s.V_max - s.V_min));
+  std::sort(e.V_rms.begin(), e.V_rms.end());
+  e.duration = s.duration_min + std::clamp(u.back(), 0.0, 1.0) * (s.duration_max - s.duration_min);
+  e.rate = s.rate;
+  e.noise = c.noise;
+  e.rates = c.rates;
+  e.repeats = repeats;
+  return e;
+}
+
+// What the search knows about one choice: every point evaluated, the best one within the limits.
+struct ChoiceSearch {
+  Rig* rig;
+  const ExperimentSearchOptions* o;
+  const identify::PlanOptions* plan;
+  const Choice* choice;
+  std::vector<double> last_u;
+  double last_value = -HUGE_VAL;  // criterion of one run (repeats 1)
+  std::vector<double> last_excess;  // peak / limit − 1 of the current and height limits
+  long evaluations = 0;
+  std::optional<std::vector<double>> best_u;
+  double best_value = -HUGE_VAL;
+
+  void Evaluate(const std::vector<double>& u) {
+    if (u == last_u) return;
+    last_u = u;
+    const CandidateExperiment e = At(o->space, *choice, u, 1);
+    const std::map<std::string, double> peaks = identify::PeakOutputs(*rig, e, plan->rtol);
+    last_excess = {o->limits.max_current ? peaks.at("i1") / *o->limits.max_current - 1.0 : -1.0,
+                   o->limits.max_height ? peaks.at("z") / *o->limits.max_height - 1.0 : -1.0};
+    identify::TraceIdentifyOptions t = identify::DefaultIdentifyOptions(rig->Description());
+    t.rtol = plan->rtol;
+    t.free = plan->free;
+    t.noise = e.noise;
+    ++evaluations;
+    last_value = CriterionValue(identify::PredictPrecision(*rig, identify::CandidateTraces(*rig, e), t), o->criterion);
+    if (last_excess[0] <= 0.0 && last_excess[1] <= 0.0 && last_value > best_value) {
+      best_value = last_value;
+      best_u = u;
+    }
+  }
+  // Minimised by NLopt: −criterion (a finite stand-in where a parameter is not determined).
+  double Objective() const { return std::isfinite(last_value) ? -last_value : 1e30; }
+  // Of the starts: the least excess over the limits, then the best value.
+  double Rank() const {
+    const double excess = std::max(last_excess[0], last_excess[1]);
+    return excess > 0.0 ? 1e40 + excess : Objective();
+  }
+};
+
+double NloptObjective(unsigned n, const double* x, double*, void* data) {
+  auto* s = static_cast<ChoiceSearch*>(data);
+  s->Evaluate(std::vector<double>(x, x + n));
+  return s->Objective();
+}
+
+template <int Limit>
+double NloptConstraint(unsigned n, const double* x, double*, void* data) {
+  auto* s = static_cast<ChoiceSearch*>(data);
+  s->Evaluate(std::vector<double>(x, x + n));
+  return s->last_excess[Limit];
+}
+
+// The criterion of `repeats` identical runs from that of one (F scales by the repeats).
+double WithRepeats(double one_run, const std::string& criterion, int repeats, size_t parameters) {
+  const double n = repeats;
+  if (!std::isfinite(one_run)) return one_run;
+  if (criterion == "A") return one_run / n;  // −A / n
+  if (criterion == "E") return one_run * n;
+  return one_run + static_cast<double>(parameters) * std::log(n);
+}
+
+}  // namespace
+
+std::string ExperimentSearchOptions::Validate() const {
+  const ExperimentSearchSpace& s = space;
+  if (criterion != "D" && criterion != "A" && criterion != "E") return "criterion: must be \"D\", \"A\" or \"E\"";
+  if (!(s.V_min > 0.0) || !(s.V_max >= s.V_min)) return "V_rms: need 0 < min <= max [V]";
+  if (s.traces_min < 1 || s.traces_max < s.traces_min || s.traces_max > 10) return "traces: need 1 <= min <= max <= 10";
+  if (!(s.duration_min > 0.0) || !(s.duration_max >= s.duration_min)) return "duration: need 0 < min <= max [s]";
+  if (s.duration_max > limits.max_duration) return "duration: its maximum exceeds limits.max_duration";
+  if (!(s.rate > 0.0)) return "rate: must be > 0 [Hz]";
+  if (s.noise.empty()) return "noise: give the channels always measured";
+  if (s.optional.size() > 4) return "optional: at most 4 optional channels";
+  for (const auto& [name, sd] : s.optional)
+    if (s.noise.count(name)) return "optional: " + name + " is also in noise (always measured)";
+  if (!s.camera.empty() && !s.noise.count(s.camera) && !s.optional.count(s.camera))
+    return "camera: '" + s.camera + "' is not a measured channel";
+  if (!s.camera.empty() && s.camera_rates.empty()) return "camera_rates: give the camera's rates [Hz]";
+  for (double r : s.camera_rates)
+    if (!(r > 0.0) || r > s.rate) return "camera_rates: every rate must be in (0, rate]";
+  if (limits.max_runs < space.traces_min) return "limits.max_runs: below the fewest traces (traces)";
+  if (!(limits.max_duration > 0.0)) return "limits.max_duration: must be > 0 [s]";
+  if (limits.max_current && !(*limits.max_current > 0.0)) return "limits.max_current: must be > 0 [A]";
+  if (limits.max_height && !(*limits.max_height > 0.0)) return "limits.max_height: must be > 0 [m]";
+  if (evaluations < 1 || evaluations > 10000) return "evaluations: must be in 1..10000";
+  if (starts < 1 || starts > 100) return "starts: must be in 1..100";
+  return "";
+}
+
+double CriterionValue(const identify::PredictedPrecision& p, const std::string& criterion) {
+  if (criterion == "A") return std::isfinite(p.a_score) ? -p.a_score : -HUGE_VAL;
+  if (criterion == "E") return p.e_score > 0.0 ? p.e_score : -HUGE_VAL;
+  return p.d_score;
+}
+
+std::string ViolatedLimit(const CandidateExperiment& c, const std::map<std::string, double>& peaks,
+                          const ExperimentLimits& limits) {
+  if (c.duration > limits.max_duration)
+    return "limits.max_duration: " + c.name + " runs " + Num(c.duration) + " s, above " + Num(limits.max_duration) + " s";
+  const int runs = static_cast<int>(c.V_rms.size()) * c.repeats;
+  if (runs > limits.max_runs)
+    return "limits.max_runs: " + c.name + " needs " + std::to_string(runs) + " runs (traces x repeats), above " +
+           std::to_string(limits.max_runs);
+  if (limits.max_current && peaks.at("i1") > *limits.max_current)
+    return "limits.max_current: " + c.name + " reaches a peak |i1| of " + Num(peaks.at("i1")) + " A, above " +
+           Num(*limits.max_current) + " A";
+  if (limits.max_height && peaks.at("z") > *limits.max_height)
+    return "limits.max_height: " + c.name + " lifts the ring to " + Num(peaks.at("z")) + " m, above " +
+           Num(*limits.max_height) + " m";
+  return "";
+}
+
+ExperimentSearchResult SearchExperiment(Rig& rig, const ExperimentSearchOptions& o, const identify::PlanOptions& plan,
+                                        Progress* progress) {
+  if (const std::string why = o.Validate(); !why.empty()) throw InputError(why);
+  const std::vector<Choice> choices = Choices(o);
+  ExperimentSearchResult out;
+  out.choices = static_cast<int>(choices.size());
+  out.method = "NLopt LN_COBYLA (peak limits as inequality constraints) from the best of " +
+               std::to_string(o.starts) + " seeded starts, per integer/categorical combination";
+  nlopt::srand(o.seed);
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::optional<std::pair<const Choice*, std::vector<double>>> best;
+  for (size_t k = 0; k < choices.size(); ++k) {
+    const Choice& c = choices[k];
+    ChoiceSearch s{&rig, &o, &plan, &c, {}, -HUGE_VAL, {}, 0, std::nullopt, -HUGE_VAL};
+    const size_t dim = static_cast<size_t>(c.traces) + 1;
+    // Starts: the supplies spread evenly over the range at the longest duration, then seeded points.
+    std::vector<std::vector<double>> starts;
+    std::vector<double> spread(dim, 1.0);
+    for (size_t j = 0; j + 1 < dim; ++j) spread[j] = static_cast<double>(j + 1) / static_cast<double>(dim);
+    starts.push_back(spread);
+    while (starts.size() < static_cast<size_t>(o.starts)) {
+      std::vector<double> u(dim);
+      for (double& x : u) x = unit(rng);
+      starts.push_back(u);
+    }
+    std::vector<double> start;
+    double rank = HUGE_VAL;
+    for (const std::vector<double>& u : starts) {
+      s.Evaluate(u);
+      if (s.Rank() < rank) rank = s.Rank(), start = u;
+    }
+    nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(dim));
+    opt.set_lower_bounds(std::vector<double>(dim, 0.0));
+    opt.set_upper_bounds(std::vector<double>(dim, 1.0));
+    opt.set_min_objective(NloptObjective, &s);
+    if (o.limits.max_current) opt.add_inequality_constraint(NloptConstraint<0>, &s, 0.0);
+    if (o.limits.max_height) opt.add_inequality_constraint(NloptConstraint<1>, &s, 0.0);
+    opt.set_maxeval(std::max(1, o.evaluations - o.starts));
+    opt.set_initial_step(0.2);
+    opt.set_xtol_abs(1e-4);
+    double value = 0.0;
+    try {
+      opt.optimize(start, value);
+    } catch (const nlopt::roundoff_limited&) {
+    } catch (const nlopt::forced_stop&) {
+    } catch (const std::runtime_error&) {  // NLopt's generic failure: the points evaluated stand
+    }
+    out.evaluations += s.evaluations;
+    if (progress) progress->Update(static_cast<double>(k + 1) / static_cast<double>(choices.size()), c.label);
+    if (!s.best_u) {
+      out.notes.push_back(c.label + ": no point within the limits");
+      continue;
+    }
+    const double v = WithRepeats(s.best_value, o.criterion, c.repeats, plan.free.size());
+    if (!best || v > out.value) {
+      out.value = v;
+      best = std::make_pair(&c, *s.best_u);
+    }
+  }
+  if (!best) throw SolverError("plan --search: no experiment within the limits (every combination exceeds a peak limit)");
+  out.chosen = At(o.space, *best->first, best->second, best->first->repeats);
+  out.chosen.name = "search: best by " + o.criterion;
+  out.peaks = identify::PeakOutputs(rig, out.chosen, plan.rtol);
+  return out;
+}
+
+}  // namespace maglev::design

@@ -1,0 +1,81 @@
+// The search of `maglev plan --search` (docs/experiment_planning.md): the ring experiment with
+// the best D-, A- or E-score of its expected Fisher information (identify::PredictPrecision)
+// within limits that keep the rig safe and the model valid.
+//
+// Decision variables: each trace's supply V_rms and the duration (continuous, NLopt LN_COBYLA
+// with the peak current and height as inequality constraints, from the best of seeded starts),
+// the number of traces (integer) and which optional channels are measured and at which camera
+// rate (categorical), every integer and categorical combination searched on its own. The
+// repeats are not searched: n identical runs multiply F by n, which improves every score and
+// changes no peak, so each combination takes the most the run limit allows (floor(max_runs /
+// traces)); the scores of repeats are computed exactly from those of one run (D + P ln n, A / n, E n).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "identify/experiment_plan.h"
+
+namespace maglev {
+class Progress;
+}  // namespace maglev
+
+namespace maglev::design {
+
+// What keeps the rig safe and the model valid. Peaks are of the samples at the candidate's rate.
+struct ExperimentLimits {
+  std::optional<double> max_current;  // A: peak |i1| over every trace
+  std::optional<double> max_height;   // m: peak z (the ring must stay on the core's modelled part)
+  double max_duration = 1.0;          // s: of each trace
+  int max_runs = 1;                   // traces × repeats
+};
+
+struct ExperimentSearchSpace {
+  double V_min = 0.0, V_max = 0.0;             // V: each trace's V_rms
+  int traces_min = 1, traces_max = 1;          // traces per run
+  double duration_min = 0.0, duration_max = 0.0;  // s
+  double rate = 5000.0;                        // rows per second [Hz]
+  std::map<std::string, double> noise;         // channels always measured → noise sd
+  std::map<std::string, double> optional;      // channels that may be added (each in or out) → noise sd
+  std::string camera;                          // a channel whose rate is chosen ("": every row)
+  std::vector<double> camera_rates;            // its rates to choose from [Hz]
+};
+
+struct ExperimentSearchOptions {
+  ExperimentSearchSpace space;
+  ExperimentLimits limits;
+  std::string criterion = "D";  // D (log det F, largest), A (trace F⁻¹, smallest), E (smallest eigenvalue, largest)
+  int evaluations = 40;         // NLopt evaluations per integer/categorical combination
+  int starts = 4;               // seeded starting points scored before each local search
+  uint64_t seed = 1;            // of the starting points
+  std::string Validate() const; // "<key>: why" or ""
+};
+
+// The criterion as a number to maximise: D, −A or E (−inf when a parameter is not determined).
+double CriterionValue(const identify::PredictedPrecision& p, const std::string& criterion);
+
+// The first limit `c` violates with its peaks (PeakOutputs): "limits.max_current: peak |i1| 52 A
+// exceeds 40 A", or "".
+std::string ViolatedLimit(const identify::CandidateExperiment& c, const std::map<std::string, double>& peaks,
+                          const ExperimentLimits& limits);
+
+struct ExperimentSearchResult {
+  identify::CandidateExperiment chosen;    // name "search: best by <criterion>"
+  double value = -HUGE_VAL;                // CriterionValue of the chosen experiment (its repeats included)
+  std::map<std::string, double> peaks;     // its peak outputs
+  long evaluations = 0;                    // predictions computed
+  int choices = 0;                         // integer and categorical combinations searched
+  std::string method;
+  std::vector<std::string> notes;          // combinations without a feasible point
+};
+
+// SolverError if no combination has a point within the limits; InputError for options that
+// Validate rejects or the rig does not measure.
+ExperimentSearchResult SearchExperiment(Rig& rig, const ExperimentSearchOptions& options,
+                                        const identify::PlanOptions& plan, Progress* progress = nullptr);
+
+}  // namespace maglev::design
