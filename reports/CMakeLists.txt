@@ -7,5 +7,5 @@ target_link_libraries(maglev_reports PUBLIC maglev::core PRIVATE maglev_warnings
 target_sources(maglev_reports PRIVATE
   result_file.cc quantities.cc tolerances.cc regression.cc
   gnuplot.cc plot.cc series_data.cc html.cc rig_models.cc report_context.cc report.cc
-  fleet_report.cc section_summary.cc section_rig.cc section_parameters.cc section_profiles.cc section_traces.cc section_goodness.cc section_mz.cc section_heights.cc
+  fleet_report.cc section_summary.cc section_plan.cc section_rig.cc section_parameters.cc section_profiles.cc section_traces.cc section_goodness.cc section_mz.cc section_heights.cc
   section_poles.cc section_verification.cc section_regression.cc)

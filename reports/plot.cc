@@ -28,6 +28,7 @@ const char* StyleSpec(SeriesStyle style) {
     case SeriesStyle::kPoints: return "with points pt 7 ps 0.55";
     case SeriesStyle::kOpenPoints: return "with points pt 6 ps 0.9";
     case SeriesStyle::kCrosses: return "with points pt 2 ps 0.9";
+    case SeriesStyle::kBars: return "with boxes fs solid 0.75 border lc rgb '#444444'";
   }
   return "with lines";
 }
@@ -113,6 +114,18 @@ std::string GnuplotScript(const Plot& plot) {
   if (plot.xrange) os << "set xrange [" << plot.xrange->first << ":" << plot.xrange->second << "]\n";
   if (plot.yrange) os << "set yrange [" << plot.yrange->first << ":" << plot.yrange->second << "]\n";
   if (plot.log_x) os << "set logscale x\n";
+  if (plot.log_y) os << "set logscale y\n";
+  if (!plot.xtics.empty()) {
+    os << "set xtics (";
+    for (size_t k = 0; k < plot.xtics.size(); ++k)
+      os << (k ? ", " : "") << Quoted(plot.xtics[k].second) << " " << plot.xtics[k].first;
+    os << ")\nunset grid\nset grid ytics lc rgb '#dddddd'\n";
+  }
+  for (const Series& s : plot.series)
+    if (s.style == SeriesStyle::kBars) {
+      os << "set boxwidth " << plot.bar_width << " absolute\n";
+      break;
+    }
   if (plot.axes_through_origin) os << "set xzeroaxis lt -1 lw 0.6\nset yzeroaxis lt -1 lw 0.6\n";
   os << "plot ";
   for (size_t n = 0; n < drawn.size(); ++n) {

@@ -9,7 +9,8 @@
 
 namespace maglev::reports {
 
-enum class SeriesStyle { kLine, kDashed, kPoints, kOpenPoints, kCrosses };
+// kBars: filled boxes from the x axis (the bottom of a log axis) of width Plot::bar_width.
+enum class SeriesStyle { kLine, kDashed, kPoints, kOpenPoints, kCrosses, kBars };
 
 struct Series {
   std::string label;  // its legend entry; "": none (e.g. a band drawn beside its curve)
@@ -33,6 +34,9 @@ struct Plot {
   std::optional<std::pair<double, double>> xrange, yrange;
   bool axes_through_origin = false;  // draw x = 0 and y = 0 (pole maps)
   bool log_x = false;                // logarithmic x axis (x > 0)
+  bool log_y = false;                // logarithmic y axis (y > 0)
+  std::vector<std::pair<double, std::string>> xtics;  // labelled x positions (else numbers)
+  double bar_width = 0.2;            // of kBars series, in x units
   bool HasData() const;              // some series has a finite point
 };
 

@@ -33,7 +33,7 @@ ReportOutcome WriteReport(const ReportOptions& o) {
 
   Progress progress("report", o.progress);
   ReportContext ctx(std::move(results), std::move(rigs), o.title, &progress);
-  ctx.SetSteps(11 + static_cast<int>(ctx.rigs.rings.size()));
+  ctx.SetSteps(12 + static_cast<int>(ctx.rigs.rings.size()));
   ReportOutcome outcome;
   if (baseline) {
     std::vector<Quantity> current;
@@ -70,6 +70,8 @@ ReportOutcome WriteReport(const ReportOptions& o) {
   WritePolesSection(ctx);
   ctx.Step("verification");
   WriteVerificationSection(ctx);
+  ctx.Step("plan");
+  WritePlanSection(ctx);
   progress.Finish();
 
   WriteFileAtomically(o.out, ctx.html.Finish());

@@ -56,6 +56,7 @@ void WriteMzSection(ReportContext& ctx);            // id "mz"
 void WriteHeightsSection(ReportContext& ctx);       // id "heights": height vs V_rms
 void WritePolesSection(ReportContext& ctx);         // id "poles"
 void WriteVerificationSection(ReportContext& ctx);  // id "verification"
+void WritePlanSection(ReportContext& ctx);          // id "plan": predicted precision of planned experiments
 void WriteRegressionSection(ReportContext& ctx);    // id "regression" (regression mode only)
 
 }  // namespace maglev::reports

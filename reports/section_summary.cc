@@ -198,9 +198,16 @@ void WriteSummarySection(ReportContext& ctx) {
     } else if (r.kind == ResultKind::kDesign) {
       DesignSummary(ctx, r);
       any = true;
+    } else if (r.kind == ResultKind::kPlan) {
+      const PlanResult& p = r.doc.plan;
+      ctx.html.Paragraph("plan (" + r.path + "): " + std::to_string(p.candidates.size()) +
+                         " candidate experiment(s); best by D: " + p.candidates[p.Best("D")].name + ", by A: " +
+                         p.candidates[p.Best("A")].name + ", by E: " + p.candidates[p.Best("E")].name +
+                         " (details: Experiment plan).");
+      any = true;
     }
   }
-  if (!any) ctx.html.Note("These results hold no fit and no design; the sections below show them.");
+  if (!any) ctx.html.Note("These results hold no fit, design or plan; the sections below show them.");
   ctx.html.EndSection();
 }
 
