@@ -168,10 +168,12 @@ SearchFile ReadSearchFile(const std::string& path, const Rig& rig, const std::op
   design::ExperimentSearchSpace& s = o.space;
   o.criterion = root.OptionalString("criterion").value_or("D");
   if (o.criterion != "D" && o.criterion != "A" && o.criterion != "E") root.Fail("criterion", "must be \"D\", \"A\" or \"E\"");
-  o.evaluations = static_cast<int>(root.OptionalInteger("evaluations").value_or(40));
-  if (o.evaluations < 2 || o.evaluations > 10000) root.Fail("evaluations", "must be in 2..10000");
-  o.starts = static_cast<int>(root.OptionalInteger("starts").value_or(4));
-  if (o.starts < 1 || o.starts >= o.evaluations) root.Fail("starts", "must be in 1..evaluations - 1");
+  o.global_evaluations = static_cast<int>(root.OptionalInteger("global_evaluations").value_or(o.global_evaluations));
+  if (o.global_evaluations < 0 || o.global_evaluations > 10000) root.Fail("global_evaluations", "must be in 0..10000");
+  o.evaluations = static_cast<int>(root.OptionalInteger("evaluations").value_or(o.evaluations));
+  if (o.evaluations < 1 || o.evaluations > 10000) root.Fail("evaluations", "must be in 1..10000");
+  o.starts = static_cast<int>(root.OptionalInteger("starts").value_or(o.starts));
+  if (o.starts < 1 || o.starts > 100) root.Fail("starts", "must be in 1..100");
   o.seed = static_cast<uint64_t>(root.OptionalInteger("seed").value_or(1));
   std::tie(s.V_min, s.V_max) = Range(root, "V_rms", "V");
   if (!(s.V_min > 0.0)) root.Fail("V_rms", "must be > 0 [V]");

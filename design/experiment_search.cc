@@ -116,6 +116,22 @@ double NloptObjective(unsigned n, const double* x, double*, void* data) {
   return s->Objective();
 }
 
+// The global stage: every point ranked (Rank), the best kept as the local stage's start.
+struct GlobalStage {
+  ChoiceSearch* search;
+  std::vector<double>* best;
+  double* rank;
+};
+
+double GlobalObjective(unsigned n, const double* x, double*, void* data) {
+  auto* g = static_cast<GlobalStage*>(data);
+  const std::vector<double> u(x, x + n);
+  g->search->Evaluate(u);
+  const double rank = g->search->Rank();
+  if (rank < *g->rank) *g->rank = rank, *g->best = u;
+  return rank;
+}
+
 template <int Limit>
 double NloptConstraint(unsigned n, const double* x, double*, void* data) {
   auto* s = static_cast<ChoiceSearch*>(data);
@@ -156,6 +172,7 @@ std::string ExperimentSearchOptions::Validate() const {
   if (limits.max_current && !(*limits.max_current > 0.0)) return "limits.max_current: must be > 0 [A]";
   if (limits.max_height && !(*limits.max_height > 0.0)) return "limits.max_height: must be > 0 [m]";
   if (evaluations < 1 || evaluations > 10000) return "evaluations: must be in 1..10000";
+  if (global_evaluations < 0 || global_evaluations > 10000) return "global_evaluations: must be in 0..10000";
   if (starts < 1 || starts > 100) return "starts: must be in 1..100";
   return "";
 }
@@ -189,8 +206,10 @@ ExperimentSearchResult SearchExperiment(Rig& rig, const ExperimentSearchOptions&
   const std::vector<Choice> choices = Choices(o);
   ExperimentSearchResult out;
   out.choices = static_cast<int>(choices.size());
-  out.method = "NLopt LN_COBYLA (peak limits as inequality constraints) from the best of " +
-               std::to_string(o.starts) + " seeded starts, per integer/categorical combination";
+  out.method = "per integer/categorical combination: NLopt GN_DIRECT_L (" + std::to_string(o.global_evaluations) +
+               " evaluations, points beyond the limits ranked last) and " + std::to_string(o.starts) +
+               " seeded starts, then LN_COBYLA (" + std::to_string(o.evaluations) +
+               " evaluations, the peak limits as inequality constraints) from the best";
   nlopt::srand(o.seed);
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -199,21 +218,35 @@ ExperimentSearchResult SearchExperiment(Rig& rig, const ExperimentSearchOptions&
     const Choice& c = choices[k];
     ChoiceSearch s{&rig, &o, &plan, &c, {}, -HUGE_VAL, {}, 0, std::nullopt, -HUGE_VAL};
     const size_t dim = static_cast<size_t>(c.traces) + 1;
-    // Starts: the supplies spread evenly over the range at the longest duration, then seeded points.
-    std::vector<std::vector<double>> starts;
-    std::vector<double> spread(dim, 1.0);
-    for (size_t j = 0; j + 1 < dim; ++j) spread[j] = static_cast<double>(j + 1) / static_cast<double>(dim);
-    starts.push_back(spread);
-    while (starts.size() < static_cast<size_t>(o.starts)) {
-      std::vector<double> u(dim);
-      for (double& x : u) x = unit(rng);
-      starts.push_back(u);
-    }
-    std::vector<double> start;
-    double rank = HUGE_VAL;
-    for (const std::vector<double>& u : starts) {
+    // Global stage: DIRECT-L over the unit cube with the points outside the limits ranked
+    // behind every point within them (Rank), from which the local stage starts; the supplies
+    // spread evenly over the range at the longest duration and seeded points join its candidates.
+    std::vector<double> start(dim, 1.0);
+    for (size_t j = 0; j + 1 < dim; ++j) start[j] = static_cast<double>(j + 1) / static_cast<double>(dim);
+    s.Evaluate(start);
+    double rank = s.Rank();
+    const auto consider = [&](const std::vector<double>& u) {
       s.Evaluate(u);
       if (s.Rank() < rank) rank = s.Rank(), start = u;
+    };
+    for (int r = 1; r < o.starts; ++r) {
+      std::vector<double> u(dim);
+      for (double& x : u) x = unit(rng);
+      consider(u);
+    }
+    if (o.global_evaluations > 0) {
+      GlobalStage g{&s, &start, &rank};
+      nlopt::opt global(nlopt::GN_DIRECT_L, static_cast<unsigned>(dim));
+      global.set_lower_bounds(std::vector<double>(dim, 0.0));
+      global.set_upper_bounds(std::vector<double>(dim, 1.0));
+      global.set_min_objective(GlobalObjective, &g);
+      global.set_maxeval(o.global_evaluations);
+      std::vector<double> u(dim, 0.5);
+      double value = 0.0;
+      try {
+        global.optimize(u, value);
+      } catch (const std::runtime_error&) {  // roundoff or forced stop: the points evaluated stand
+      }
     }
     nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(dim));
     opt.set_lower_bounds(std::vector<double>(dim, 0.0));
@@ -221,7 +254,7 @@ ExperimentSearchResult SearchExperiment(Rig& rig, const ExperimentSearchOptions&
     opt.set_min_objective(NloptObjective, &s);
     if (o.limits.max_current) opt.add_inequality_constraint(NloptConstraint<0>, &s, 0.0);
     if (o.limits.max_height) opt.add_inequality_constraint(NloptConstraint<1>, &s, 0.0);
-    opt.set_maxeval(std::max(1, o.evaluations - o.starts));
+    opt.set_maxeval(o.evaluations);
     opt.set_initial_step(0.2);
     opt.set_xtol_abs(1e-4);
     double value = 0.0;

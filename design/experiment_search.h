@@ -2,8 +2,9 @@
 // the best D-, A- or E-score of its expected Fisher information (identify::PredictPrecision)
 // within limits that keep the rig safe and the model valid.
 //
-// Decision variables: each trace's supply V_rms and the duration (continuous, NLopt LN_COBYLA
-// with the peak current and height as inequality constraints, from the best of seeded starts),
+// Decision variables: each trace's supply V_rms and the duration (continuous: NLopt GN_DIRECT_L
+// over the box, points beyond a limit ranked behind every point within them, then LN_COBYLA with
+// the peak current and height as inequality constraints from the best point found),
 // the number of traces (integer) and which optional channels are measured and at which camera
 // rate (categorical), every integer and categorical combination searched on its own. The
 // repeats are not searched: n identical runs multiply F by n, which improves every score and
@@ -49,8 +50,9 @@ struct ExperimentSearchOptions {
   ExperimentSearchSpace space;
   ExperimentLimits limits;
   std::string criterion = "D";  // D (log det F, largest), A (trace F⁻¹, smallest), E (smallest eigenvalue, largest)
-  int evaluations = 40;         // NLopt evaluations per integer/categorical combination
-  int starts = 4;               // seeded starting points scored before each local search
+  int global_evaluations = 30;  // NLopt GN_DIRECT_L evaluations per integer/categorical combination
+  int evaluations = 30;         // NLopt LN_COBYLA evaluations from the best point found so far
+  int starts = 2;               // seeded points scored beside the global stage's
   uint64_t seed = 1;            // of the starting points
   std::string Validate() const; // "<key>: why" or ""
 };

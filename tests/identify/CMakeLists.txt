@@ -4,3 +4,5 @@ add_dependencies(test_identify maglev)
 target_sources(test_identify PRIVATE directions_test.cc)
 # Seeded Monte-Carlo calibration of the trace identification (with the RL test rig).
 maglev_add_test(test_calibration calibration_test.cc ../rig/rl_spring_rig.cc LIBS maglev::identify)
+# The experiment search of maglev plan --search against a hand-made grid.
+maglev_add_test(test_experiment_search experiment_search_test.cc LIBS maglev::design maglev::identify)
