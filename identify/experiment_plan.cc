@@ -59,10 +59,23 @@ std::string Num(double v) {
   return os.str();
 }
 
+// The shortest decimal form that reads back as `v` (a pasted block must be the same experiment:
+// the search's choice may sit on a limit).
+std::string ExactNum(double v) {
+  std::string text;
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::ostringstream os;
+    os << std::setprecision(digits) << v;
+    text = os.str();
+    if (std::stod(text) == v) break;
+  }
+  return text;
+}
+
 // "i1=0.05,z=0.001"
 std::string ChannelList(const std::map<std::string, double>& m) {
   std::string out;
-  for (const auto& [name, v] : m) out += (out.empty() ? "" : ",") + name + "=" + Num(v);
+  for (const auto& [name, v] : m) out += (out.empty() ? "" : ",") + name + "=" + ExactNum(v);
   return out;
 }
 
@@ -110,8 +123,8 @@ std::string DescribeCandidate(const CandidateExperiment& c) {
 std::string CandidateToml(const CandidateExperiment& c) {
   std::ostringstream os;
   os << "[[candidate]]\nname = \"" << c.name << "\"\nV_rms = [";
-  for (size_t k = 0; k < c.V_rms.size(); ++k) os << (k ? ", " : "") << Num(c.V_rms[k]);
-  os << "]\nduration = " << Num(c.duration) << "\nrate = " << Num(c.rate) << "\nnoise = \"" << ChannelList(c.noise)
+  for (size_t k = 0; k < c.V_rms.size(); ++k) os << (k ? ", " : "") << ExactNum(c.V_rms[k]);
+  os << "]\nduration = " << ExactNum(c.duration) << "\nrate = " << ExactNum(c.rate) << "\nnoise = \"" << ChannelList(c.noise)
      << "\"\n";
   if (!c.rates.empty()) os << "rates = \"" << ChannelList(c.rates) << "\"\n";
   os << "repeats = " << c.repeats << "\n";

@@ -448,6 +448,48 @@ std::vector<Fault> Catalogue(const std::string& roots_json) {
   option("inductance --out a folder", "inductance --geometry " + kGeometry + " --z 0.01 --out {d}", "--out");
   option("validate --json equal to --model", "validate --model " + kRing + " --trace " + kTrace + " --json " + kRing,
          "--json");
+
+  // maglev plan (issue 17): the candidates file, the search file and --from.
+  const std::string truth = SourcePath("datasets/thomson_ring/traces/truth.toml");
+  const std::string candidates = SourcePath("datasets/thomson_ring/plans/candidates.toml");
+  const std::string search = SourcePath("datasets/thomson_ring/plans/search.toml");
+  const std::string plan_c = "plan --model " + truth + " --candidates {in} --json {d}/out.json";
+  const std::string plan_s = "plan --model " + truth + " --search {in} --json {d}/out.json";
+  auto plan = [&](const std::string& name, const std::string& base, Mutation m, const std::string& args,
+                  const std::string& message) { rows.push_back({"plan: " + name, base, m, "p.toml", args, 2, message}); };
+  plan("unknown channel", candidates, Replace("noise = \"i1=0.05,i2=2,z=0.001\"", "noise = \"i1=0.05,i3=2,z=0.001\""),
+       plan_c, "p.toml:19: key 'candidate[2].noise': the thomson_ring rig has no measurable channel 'i3'");
+  plan("unknown free parameter", candidates, Replace("free = [\"R1\"", "free = [\"R9\""), plan_c,
+       "key 'free': unknown parameter 'R9'");
+  plan("negative noise", candidates, Replace("noise = \"i1=0.05,z=0.001\"", "noise = \"i1=-0.05,z=0.001\""), plan_c,
+       "key 'candidate[1].noise': the noise sd of i1 must be > 0");
+  plan("rate above the row rate", candidates, Replace("rates = \"z=120\"", "rates = \"z=12000\""), plan_c,
+       "key 'candidate[1].rates'");
+  plan("channels without --from", candidates, Replace("noise = \"i1=0.05,z=0.001\"", "channels = [\"i1\", \"z\"]"),
+       plan_c, "key 'candidate[1].channels'");
+  plan("malformed candidates TOML", candidates, Replace("[[candidate]]", "[[candidate]"), plan_c, "p.toml:");
+  plan("no free and no --from", candidates, Replace("free = [", "# free = ["), plan_c, "key 'free'");
+  plan("limit violated by the nominal experiment", search, Replace("max_height = 0.25", "max_height = 0.2"), plan_s,
+       "key 'limits.max_height': the nominal experiment already violates it");
+  plan("search duration above max_duration", search, Replace("duration = [0.2, 0.5]", "duration = [0.2, 0.9]"), plan_s,
+       "key 'duration'");
+  plan("malformed limits TOML", search, Replace("[limits]", "[limits"), plan_s, "p.toml:");
+  plan("missing [limits]", search, Replace("[limits]", "[limit]"), plan_s, "limits");
+  plan("unknown optional channel", search, Replace("optional = \"i2=2\"", "optional = \"q=2\""), plan_s,
+       "key 'optional'");
+  plan("criterion not D, A or E", search, Replace("criterion = \"D\"", "criterion = \"F\""), plan_s, "key 'criterion'");
+  plan("camera rate above the row rate", search, Replace("camera_rates = [60, 120]", "camera_rates = [60, 1e5]"), plan_s,
+       "key 'camera_rates'");
+  plan("max_runs below the fewest traces", search, Replace("max_runs = 2", "max_runs = 0"), plan_s,
+       "key 'limits.max_runs'");
+  option("plan --from a non-identify JSON", "plan --model " + truth + " --candidates " + candidates + " --from " +
+         kFitJson + " --json {d}/out.json", "--from: " + kFitJson + ": not the results of `maglev identify`");
+  rows.push_back({"plan: --from whose free parameters differ", "",
+                  Constant("{\"command\": \"maglev identify --model m.toml\", \"parameters\": {\"R1\": "
+                           "{\"value\": 10.6, \"std_error\": 0.01, \"unit\": \"Ohm\", \"fixed\": false}}}"),
+                  "r.json", "plan --model " + truth + " --candidates " + candidates + " --from {in} --json {d}/out.json",
+                  2, "key 'free': [R1, l1, R2, beta] differs from the free parameters of --from"});
+  option("plan without candidates or search", "plan --model " + truth + " --json {d}/out.json", "--candidates");
   return rows;
 }
 
