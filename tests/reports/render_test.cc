@@ -133,6 +133,56 @@ TEST(Render, ChromiumShowsSectionsAndPlots) {
   }
 }
 
+TEST(Render, PlanBarsShowEveryParametersColour) {
+  // The plan section's bar chart as Chromium draws it: gnuplot fills the bars of parameter j
+  // (1-based) in its line colour j at density 0.75 over white, so each of the 4 free
+  // parameters' colours — 0.75 c + 0.25 white — must cover a visible area (at least 400 px:
+  // one bar of ~40 x 10 px), and the same page without the figure must not have them.
+  ASSERT_EQ(std::system("command -v chromium > /dev/null"), 0) << "chromium is not installed: run scripts/setup.sh";
+  TempDir dir;
+  ReportOptions o;
+  o.results = {testing::PlanFixtureResult(dir)};
+  o.out = dir.path() + "/report.html";
+  o.progress = false;
+  WriteReport(o);
+  // The page with only the plan section's figure, and without it (the control).
+  std::string html = ReadFile(o.out);
+  const size_t section = html.find("<section id=\"plan\">");
+  ASSERT_NE(section, std::string::npos);
+  const auto cut = [](std::string text, size_t from, size_t to) {
+    for (size_t open = text.find("<svg", from); open != std::string::npos && open < to; open = text.find("<svg", from)) {
+      const size_t close = text.find("</svg>", open) + 6;
+      to -= close - open;
+      text.erase(open, close - open);
+    }
+    return text;
+  };
+  html = cut(html, 0, section);  // the rig's M(z) and heights figures, which share the palette
+  const size_t at = html.find("<section id=\"plan\">");
+  std::ofstream(o.out) << html;
+  std::ofstream(dir.path() + "/bare.html") << cut(html, at, html.size());
+  Chromium(dir, "--screenshot=" + dir.path() + "/report.png", o.out);
+  Chromium(dir, "--screenshot=" + dir.path() + "/bare.png", dir.path() + "/bare.html");
+  // gnuplot's default line colours 1-4 (its "podo" set): purple, green, sky blue, orange.
+  const int colours[4][3] = {{148, 0, 211}, {0, 158, 115}, {86, 180, 233}, {230, 159, 0}};
+  const auto count = [&](const maglev::testing::PngImage& img, const int* c) {
+    size_t n = 0;
+    for (size_t p = 0; p < size_t{img.width} * img.height; ++p) {
+      const uint8_t* px = &img.pixels[p * static_cast<size_t>(img.channels)];
+      bool near = true;
+      for (int k = 0; k < 3; ++k) near = near && std::abs(px[k] - (0.75 * c[k] + 0.25 * 255.0)) < 12.0;
+      n += near;
+    }
+    return n;
+  };
+  const auto shot = maglev::testing::ReadPng(dir.path() + "/report.png");
+  const auto bare = maglev::testing::ReadPng(dir.path() + "/bare.png");
+  for (const auto& c : colours) {
+    EXPECT_GE(count(shot, c), 400u) << c[0] << "," << c[1] << "," << c[2];
+    EXPECT_LT(count(bare, c), 50u) << c[0] << "," << c[1] << "," << c[2];
+  }
+}
+
 TEST(Render, TheFirstScreenHoldsTheSummary) {
   // In a 1200 x 900 px window (a laptop screen) the summary's heading, its first table (the
   // fitted values) and its first sentence lie above the fold: Chromium lays the page out and a

@@ -22,4 +22,16 @@ inline std::vector<std::string> ReportFixtureResults(const maglev::testing::Temp
   return {SourcePath("tests/reports/fixtures/exponential_fit.json"), design, eq};
 }
 
+// `maglev plan` on the bundled candidates (today's i1 and z, with i2, one 1 s trace) with 3
+// replicated fits each: a plan result with --verify sd (about 2 s).
+inline std::string PlanFixtureResult(const maglev::testing::TempDir& dir) {
+  using maglev::testing::SourcePath;
+  const std::string json = dir.path() + "/plan.json";
+  const auto p = maglev::testing::RunMaglev("plan --model " + SourcePath("datasets/thomson_ring/traces/truth.toml") +
+                                            " --candidates " + SourcePath("datasets/thomson_ring/plans/candidates.toml") +
+                                            " --verify 3 --json " + json);
+  if (p.status != 0) throw std::runtime_error("plan fixture run failed:\n" + p.output);
+  return json;
+}
+
 }  // namespace maglev::reports::testing

@@ -185,6 +185,44 @@ TEST(Report, ProfilesAreDrawnBesideTheirIntervals) {
   EXPECT_EQ(LoadResultFile(json).doc.fit.profiles.parameters.size(), 2u);
 }
 
+TEST(Report, PlanSectionDrawsEachCandidatesPredictedPrecision) {
+  // A plan result (3 candidates, 4 free parameters, --verify 3): the "plan" section draws one
+  // bar chart whose bars are the predicted relative sd of every determined (candidate,
+  // parameter) pair and whose crosses are the replicated fits' sd; its caption says what to
+  // look at; a sentence names the best candidate per criterion as the JSON's "best" block does.
+  TempDir dir;
+  const std::string json = testing::PlanFixtureResult(dir);
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  ReportOptions o;
+  o.results = {json};
+  o.out = dir.path() + "/r.html";
+  o.progress = false;
+  WriteReport(o);  // (the rig's M(z) and heights are drawn too, from the model the plan recorded)
+  const std::string html = ReadFile(o.out);
+  const size_t section = html.find("<section id=\"plan\">");
+  ASSERT_NE(section, std::string::npos);
+  const std::string plan = html.substr(section, html.find("</section>", section) - section);
+  size_t svgs = 0;
+  for (size_t at = plan.find("<svg"); at != std::string::npos; at = plan.find("<svg", at + 1)) ++svgs;
+  EXPECT_EQ(svgs, 1u);  // the bar chart
+  for (const char* text : {"Look at the tallest bar of each group", "Crosses: the sd that 3 simulated",
+                           "achieved sd of the replicated fits"})
+    EXPECT_NE(plan.find(text), std::string::npos) << text;
+  const std::string best = "Best by D: " + j["best"]["D"].get<std::string>() + "; best by A: " +
+                           j["best"]["A"].get<std::string>() + "; best by E: " + j["best"]["E"].get<std::string>();
+  EXPECT_NE(plan.find(best), std::string::npos) << best;
+  // The script gnuplot drew: one box per determined pair at its relative sd in per cent.
+  const ResultFile r = LoadResultFile(json);
+  size_t determined = 0;
+  for (const PlannedCandidate& c : r.doc.plan.candidates)
+    for (const PlannedParameter& p : c.parameters) determined += p.std_error.has_value();
+  EXPECT_EQ(determined, 12u);  // 3 candidates x 4 parameters, all determined by these experiments
+  const nlohmann::json& first = j["candidates"][0]["parameters"][2];  // R2 today: about 104 %
+  EXPECT_NEAR(first["relative_std_error"].get<double>(), 1.04, 0.05);
+  // The summary names the plan too.
+  EXPECT_NE(html.find("plan (" + json + "): 3 candidate experiment(s)"), std::string::npos);
+}
+
 TEST(Report, ChangedInputIsFlagged) {
   TempDir dir;
   // A copy of the fixture whose data file has changed since the (recorded) run.
