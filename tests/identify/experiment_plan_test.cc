@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "identify/experiment_plan.h"
 #include "identify_test_support.h"
 
 namespace maglev::identify {
@@ -71,6 +72,51 @@ TEST(ExperimentPlan, AnI2ChannelPredictsTheR2PrecisionThatReplicatedFitsAchieve)
   std::cout << "R2: predicted " << *with.std_error[2] << ", achieved " << sd << "\n";
   EXPECT_NEAR(*with.std_error[2] / sd, 1.0, 0.2) << "predicted " << *with.std_error[2] << " Ohm, achieved " << sd
                                                   << " Ohm over " << N << " fits (mean " << mean << ")";
+}
+
+}  // namespace
+}  // namespace maglev::identify
+
+namespace maglev::identify {
+namespace {
+
+TEST(ExperimentPlan, ExpectedProfileWidthIsTheQuadraticOneWhereTheFitIsLocallyLinear) {
+  // One 0.3 s trace at 170 V (i1, i2, z at 120 fps; 2 kHz rows), R1, l1, R2 and beta free.
+  // beta is determined to 0.2 %, where the model is linear in it over the interval: the
+  // expected profile of the noise-free experiment (Raue et al. 2009) must cross 3.84 at the
+  // quadratic approximation's ends, a width of 2 x 1.96 sd. Tolerance 1 %: the ends are
+  // interpolated in sqrt(delta) between profile points (measured: 1e-4).
+  // R2 (sd 56 %) is not locally linear: its profile is reported as an open side or an interval
+  // that differs from the Gaussian one, never as a width of a side that did not cross.
+  RingRig rig(testing::PerturbedTruth());
+  CandidateExperiment c;
+  c.name = "one trace with i2";
+  c.V_rms = {170.0};
+  c.duration = 0.3;
+  c.rate = 2000.0;
+  c.noise = {{"i1", 0.05}, {"i2", 2.0}, {"z", 0.001}};
+  c.rates = {{"z", 120.0}};
+  PlanOptions plan;
+  plan.free = {"R1", "l1", "R2", "beta"};
+  TraceIdentifyOptions o = testing::RingOptions();
+  o.free = plan.free;
+  o.noise = c.noise;
+  const PredictedPrecision p = PredictPrecision(rig, CandidateTraces(rig, c), o);
+  ASSERT_EQ(p.names[3], "beta");
+  ASSERT_TRUE(p.std_error[3]);
+  const std::vector<ExpectedProfile> profiles = ExpectedProfiles(rig, c, plan, {"R2", "beta"});
+  ASSERT_EQ(profiles.size(), 2u);
+  const ExpectedProfile& beta = profiles[1];
+  ASSERT_EQ(beta.name, "beta");
+  ASSERT_TRUE(beta.lower && beta.upper) << beta.lower_termination << " / " << beta.upper_termination;
+  const double quadratic = 2.0 * 1.96 * *p.std_error[3];
+  std::cout << "beta: expected profile width " << *beta.upper - *beta.lower << ", 2 x 1.96 sd " << quadratic << "\n";
+  EXPECT_NEAR((*beta.upper - *beta.lower) / quadratic, 1.0, 0.01);
+  EXPECT_LT(*beta.lower, p.values[3]);
+  EXPECT_GT(*beta.upper, p.values[3]);
+  const ExpectedProfile& R2 = profiles[0];
+  EXPECT_EQ(R2.lower.has_value(), R2.lower_termination == "threshold");
+  EXPECT_EQ(R2.upper.has_value(), R2.upper_termination == "threshold");
 }
 
 }  // namespace

@@ -321,3 +321,46 @@ TEST(IdentifyCli, ValidateOnCarriesTheFittedSensorsToHeldOutTraces) {
 
 }  // namespace
 }  // namespace maglev
+
+namespace maglev {
+namespace {
+
+TEST(PlanCli, FromAnIdentificationTakesItsFreeParametersAndNoiseAndWritesTheJson) {
+  // identify (R1 and beta free, i1 and z noise given) then plan --from its results with a
+  // candidate that names its channels only: the plan frees R1 and beta and weights i1 and z by
+  // the identification's noise (0.05 A and 1 mm, as given there); the results JSON reads back
+  // as a plan whose numbers are the terminal's, with relative = sd / |value|.
+  TempDir dir;
+  const std::string trace = MakeTrace(dir, "t.csv", 0.2), id = dir.File("id.json"), fitted = dir.File("fitted.toml");
+  const auto r = RunMaglev("identify --model " + SourcePath("datasets/thomson_ring/traces/truth.toml") + " --trace " +
+                           trace + " --free R1,beta --noise i1=0.05,z=0.001 --json " + id + " --out-model " + fitted);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ofstream(dir.File("c.toml")) << "[[candidate]]\nname = \"again\"\nV_rms = [170]\nduration = 0.2\nrate = 5000\n"
+                                       "channels = [\"i1\", \"z\"]\nrates = \"z=120\"\n";
+  const std::string json = dir.File("plan.json");
+  const auto p = RunMaglev("plan --model " + fitted + " --from " + id + " --candidates " + dir.File("c.toml") +
+                           " --json " + json);
+  ASSERT_EQ(p.status, 0) << p.output;
+  EXPECT_NE(p.output.find("i1 (sd 0.05), z (sd 0.001) at 120 Hz"), std::string::npos) << p.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_EQ(j["command"].get<std::string>().rfind("maglev plan ", 0), 0u);
+  EXPECT_EQ(j["from"], id);
+  std::vector<std::string> free = j["free"];
+  std::sort(free.begin(), free.end());
+  EXPECT_EQ(free, (std::vector<std::string>{"R1", "beta"}));
+  ASSERT_EQ(j["candidates"].size(), 1u);
+  for (const auto& q : j["candidates"][0]["parameters"]) {
+    const double sd = q["std_error"], value = q["value"];
+    EXPECT_NEAR(q["relative_std_error"].get<double>(), sd / std::fabs(value), 1e-12 * sd / std::fabs(value));
+    EXPECT_TRUE(q["determined"].get<bool>());
+  }
+  EXPECT_NEAR(j["candidates"][0]["correlation"][0][0].get<double>(), 1.0, 1e-12);  // a correlation matrix
+  EXPECT_EQ(j["best"]["D"], "again");
+  // A report reads it as a plan.
+  const auto rep = RunMaglev("report --results " + json + " --out " + dir.File("r.html"));
+  EXPECT_EQ(rep.status, 0) << rep.output;
+  EXPECT_NE(ReadFile(dir.File("r.html")).find("<section id=\"plan\">"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace maglev
