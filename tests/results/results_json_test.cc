@@ -552,6 +552,71 @@ TEST(ResultsJson, DesignRoundTrip) {
   EXPECT_EQ(b.verify->decays, v.decays);
 }
 
+TEST(ResultsJson, PlanRoundTrip) {
+  // Every field of a plan result, with a not-determined parameter (null sd, -inf D written as
+  // null), an open profile side and a search block, reads back as written.
+  TempDir dir;
+  PlanResult r;
+  r.command = "maglev plan --model model.toml --search s.toml";
+  r.model = "model.toml";
+  r.inputs = {InputFile(dir)};
+  r.free = {"R1", "R2"};
+  r.verify = 5;
+  r.seed = 7;
+  PlannedCandidate a;
+  a.name = "today";
+  a.description = "2 traces";
+  a.d_score = -HUGE_VAL;
+  a.a_score = HUGE_VAL;
+  a.e_score = 0.0;
+  a.parameters = {{"R1", "Ohm", 10.6, 0.002, 0.0021, std::nullopt},
+                  {"R2", "Ohm", 6.45e-5, std::nullopt, std::nullopt,
+                   PredictedInterval{std::nullopt, 1.3e-4, "bound", "threshold"}}};
+  a.correlation = {{1.0, std::nullopt}, {std::nullopt, 1.0}};
+  a.replicates = 5;
+  a.failed = 1;
+  PlannedCandidate b = a;
+  b.name = "with i2";
+  b.d_score = 52.5;
+  b.a_score = 0.05;
+  b.e_score = 19.7;
+  b.parameters[1].std_error = 1.45e-5;
+  b.parameters[1].profile.reset();
+  b.correlation = {{1.0, -0.31}, {-0.31, 1.0}};
+  r.candidates = {a, b};
+  r.search = PlanSearch{"A", "NLopt", 120, 4, 1, 16.7, 0.25, "[[candidate]]\n"};
+  const ResultsDocument doc = RoundTrip(dir, "plan.json", ToJsonText(r));
+  ASSERT_EQ(doc.kind, ResultKind::kPlan);
+  EXPECT_STREQ(KindName(doc.kind), "plan");
+  const PlanResult& q = doc.plan;
+  EXPECT_EQ(q.command, r.command);
+  EXPECT_EQ(q.free, r.free);
+  EXPECT_EQ(q.verify, 5);
+  EXPECT_EQ(q.seed, 7u);
+  ASSERT_EQ(q.candidates.size(), 2u);
+  EXPECT_EQ(q.candidates[0].d_score, -HUGE_VAL);
+  EXPECT_EQ(q.candidates[0].a_score, HUGE_VAL);
+  EXPECT_EQ(q.candidates[0].failed, 1);
+  EXPECT_DOUBLE_EQ(*q.candidates[0].parameters[0].std_error, 0.002);
+  EXPECT_DOUBLE_EQ(*q.candidates[0].parameters[0].achieved, 0.0021);
+  EXPECT_FALSE(q.candidates[0].parameters[1].std_error);
+  ASSERT_TRUE(q.candidates[0].parameters[1].profile);
+  EXPECT_FALSE(q.candidates[0].parameters[1].profile->lower);
+  EXPECT_DOUBLE_EQ(*q.candidates[0].parameters[1].profile->upper, 1.3e-4);
+  EXPECT_EQ(q.candidates[0].parameters[1].profile->lower_termination, "bound");
+  EXPECT_FALSE(q.candidates[0].correlation[0][1]);
+  EXPECT_DOUBLE_EQ(*q.candidates[1].correlation[0][1], -0.31);
+  EXPECT_DOUBLE_EQ(*q.candidates[1].parameters[1].std_error, 1.45e-5);
+  ASSERT_TRUE(q.search);
+  EXPECT_EQ(q.search->criterion, "A");
+  EXPECT_EQ(q.search->chosen, 1u);
+  EXPECT_EQ(q.search->evaluations, 120);
+  EXPECT_DOUBLE_EQ(q.search->peak_height, 0.25);
+  EXPECT_EQ(q.Best("D"), 1u);
+  EXPECT_EQ(q.Best("A"), 1u);
+  EXPECT_EQ(q.Best("E"), 1u);
+}
+
 TEST(ResultsJson, BaselineRoundTrip) {
   TempDir dir;
   Baseline base;
