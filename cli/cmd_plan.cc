@@ -239,18 +239,17 @@ void RegisterPlan(CLI::App& app) {
   cmd->add_option("--candidates", o->candidates, "plan file of candidate experiments (TOML)")->check(CLI::ExistingFile);
   cmd->add_option("--search", o->search, "search file: ranges, limits and the criterion (TOML)")->check(CLI::ExistingFile);
   cmd->add_option("--from", o->from,
-                  "results JSON of `maglev identify`: its free parameters and its channels' noise sd")
+                  "maglev identify results JSON: its free parameters and channel noise")
       ->check(CLI::ExistingFile);
   cmd->add_option("--verify", o->verify, "fit this many simulated replicates of each candidate")
       ->check(CLI::Range(0, 10000))->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the replicates' noise")->capture_default_str();
   cmd->add_option("--profiles", o->profiles,
-                  "expected profile interval (noise-free data, chi2(1) 95 %) of every parameter whose predicted "
-                  "relative sd exceeds this (e.g. 0.5) or that is not determined")
+                  "expected 95 % profile interval of parameters above this relative sd (e.g. 0.5)")
       ->check(PositiveUpTo(1e6));
   cmd->add_option("--rtol", o->rtol, "integration relative tolerance")->check(Within(1e-12, 1e-3))->capture_default_str();
   cmd->add_option("--out", o->out, "also write the table to this text file");
-  cmd->add_option("--json", o->json, "write the results JSON here (atomically; maglev report --results renders it)");
+  cmd->add_option("--json", o->json, "results JSON (atomic; maglev report --results draws it)");
   cmd->callback([o] { RunPlan(*o); });
 }
 

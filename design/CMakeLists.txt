@@ -1,4 +1,5 @@
-# maglev::design — NLopt gain search on the closed-loop polynomial, verification runs.
+# maglev::design — NLopt gain search on the closed-loop polynomial, verification runs, and the
+# experiment search of maglev plan --search (on maglev::identify's predicted precision).
 add_library(maglev_design STATIC)
 add_library(maglev::design ALIAS maglev_design)
 target_include_directories(maglev_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
