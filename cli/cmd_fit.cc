@@ -7,7 +7,7 @@
 #include <memory>
 #include <sstream>
 
-#include "cli/command_line.h"
+#include "common/command_line.h"
 #include "cli/commands.h"
 #include "cli/validators.h"
 #include "cli/output_paths.h"

@@ -8,14 +8,14 @@
 #include <optional>
 #include <sstream>
 
-#include "cli/command_line.h"
+#include "common/command_line.h"
 #include "cli/commands.h"
 #include "cli/validators.h"
 #include "cli/trace_options.h"
 #include "common/errors.h"
 #include "common/progress.h"
 #include "identify/measurement_noise.h"
-#include "identify/trace_identification.h"
+#include "identify/identify_request.h"
 #include "io/output_set.h"
 #include "io/csv.h"
 #include "rig/registry.h"
@@ -24,69 +24,11 @@
 namespace maglev::cli {
 namespace {
 
-struct IdentifyCliOptions {
-  TraceCliOptions in;  // model, traces, noise, rtol, rig options, trace format
-  std::string free, bounds;
-  std::string loss = "none";
-  double loss_scale = 3.0;
-  int starts = 4;  // one start can stop in a local minimum; several find it and say so
-  uint64_t seed = 1;
-  int threads = 2;
-  int max_iterations = 50;
+// The request (identify/identify_request.h) and where its outputs go.
+struct IdentifyCliOptions : identify::IdentifyRequest {
   std::string json, out_model, fitted_traces;
-  std::vector<std::string> validate_on;  // held-out traces for the fitted model
   std::string validation_json;
-  std::optional<std::string> profile;  // --profile R2,beta | all
-  std::string initial_state = "rest";  // rest | fit | fit:i1,z
-  int profile_points = 6, profile_steps = 30;
 };
-
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-// "R1=5:20,beta=0.1:1" → {R1: (5, 20), beta: (0.1, 1)}.
-identify::BoundsMap ParseBounds(const std::string& spec) {
-  identify::BoundsMap out;
-  for (const std::string& item : SplitList(spec)) {
-    const size_t eq = item.find('='), colon = item.find(':', eq == std::string::npos ? 0 : eq);
-    double lo = 0, hi = 0;
-    bool ok = eq != std::string::npos && colon != std::string::npos && colon > eq;
-    if (ok) {
-      try {
-        lo = std::stod(item.substr(eq + 1, colon - eq - 1));
-        hi = std::stod(item.substr(colon + 1));
-      } catch (const std::exception&) {
-        ok = false;
-      }
-    }
-    if (!ok) throw InputError("--bounds: expected name=lower:upper, got '" + item + "'");
-    out[item.substr(0, eq)] = {lo, hi};
-  }
-  return out;
-}
-
-// The command line as run, with every option that changes the result (rtol: the one used).
-std::string CommandLine(const IdentifyCliOptions& o, double rtol) {
-  std::ostringstream os;
-  os << "maglev identify --model " << o.in.model << " --free " << o.free;
-  if (!o.bounds.empty()) os << " --bounds " << o.bounds;
-  if (o.loss != "none") os << " --loss " << o.loss << " --loss-scale " << Exact(o.loss_scale);
-  if (o.starts > 1) os << " --starts " << o.starts << " --seed " << o.seed;
-  if (o.initial_state != "rest") os << " --initial-state " << o.initial_state;
-  if (o.profile)
-    os << " --profile " << *o.profile << " --profile-points " << o.profile_points << " --profile-steps "
-       << o.profile_steps;
-  os << " --max-iterations " << o.max_iterations << " --threads " << o.threads
-     << TraceCommandLine(o.in, rtol);
-  for (const std::string& t : o.validate_on) os << " --validate-on " << t;
-  return os.str();
-}
 
 // The outputs asked for: the results JSON (--json), the fitted model file (--out-model) and
 // <trace stem>_fit.csv of each trace's fitted model (--fitted-traces DIR), checked before the fit.
@@ -95,20 +37,6 @@ void ExpectOutputs(const IdentifyCliOptions& o, const std::vector<std::string>& 
   if (!o.out_model.empty()) outputs->Expect("--out-model", o.out_model);
   if (!o.validation_json.empty()) outputs->Expect("--validation-json", o.validation_json);
   ExpectPerTraceOutputs(outputs, "--fitted-traces", o.fitted_traces, fitted);
-}
-
-// --initial-state: "rest" (the rig's own start), "fit" (every state of the rig) or
-// "fit:i1,z" (those states), fitted for each trace.
-std::vector<std::string> InitialStates(const std::string& spec, const RigDescription& d) {
-  if (spec == "rest") return {};
-  if (spec == "fit") {
-    std::vector<std::string> all;
-    for (const StateInfo& s : d.states) all.push_back(s.name);
-    if (all.empty()) throw InputError("--initial-state fit: the " + d.system + " model does not support fitted initial states");
-    return all;
-  }
-  if (spec.rfind("fit:", 0) == 0 && spec.size() > 4) return SplitList(spec.substr(4));
-  throw InputError("--initial-state: expected rest, fit or fit:<state>,..., got '" + spec + "'");
 }
 
 // Writes them all together.
@@ -131,7 +59,7 @@ void WriteOutputs(const IdentifyCliOptions& o, const std::vector<std::string>& f
   for (const std::string& path : fitted) std::cout << "fitted trace written to " << path << "\n";
 }
 
-void RunIdentify(const IdentifyCliOptions& o) {
+void RunIdentifyCommand(const IdentifyCliOptions& o) {
   std::vector<std::string> inputs = o.in.traces;
   inputs.push_back(o.in.model);
   inputs.insert(inputs.end(), o.validate_on.begin(), o.validate_on.end());
@@ -140,53 +68,13 @@ void RunIdentify(const IdentifyCliOptions& o) {
   OutputSet outputs(inputs);
   const std::vector<std::string> fitted = PerTracePaths(o.fitted_traces, o.in.traces, "_fit");
   ExpectOutputs(o, fitted, &outputs);
-  std::unique_ptr<Rig> rig = LoadRigWithOptions(o.in);
-  const RigDescription& d = rig->Description();
-  std::vector<TraceData> traces = ReadTraces(o.in, d);
-  TraceCliOptions held_out = o.in;  // read with the same format options, before the fit
-  held_out.traces = o.validate_on;
-  if (held_out.switch_on.size() != 1) held_out.switch_on.clear();  // per-trace values belong to --trace
-  std::vector<TraceData> validation_traces = o.validate_on.empty() ? std::vector<TraceData>{} : ReadTraces(held_out, d);
-
-  identify::TraceIdentifyOptions io = identify::DefaultIdentifyOptions(d);
-  static_cast<identify::TraceModelOptions&>(io) = ModelOptions(o.in, d);
-  io.free = SplitList(o.free);
-  if (!o.bounds.empty()) io.bounds = ParseBounds(o.bounds);
-  io.loss = o.loss;
-  io.loss_scale = o.loss_scale;
-  io.starts = o.starts;
-  io.seed = o.seed;
-  io.threads = o.threads;
-  io.max_iterations = o.max_iterations;
-  io.initial_state = InitialStates(o.initial_state, d);
-  if (o.profile) {
-    std::vector<std::string> names = SplitList(*o.profile);
-    if (names.size() == 1 && names[0] == "all") names = io.free;
-    else if (std::find(names.begin(), names.end(), "all") != names.end())
-      throw InputError("--profile: 'all' stands alone (every free parameter); got '" + *o.profile + "'");
-    io.profile.parameters = names;
-    io.profile.points = o.profile_points;
-    io.profile.max_steps = o.profile_steps;
-  }
-
   Progress progress("identify");
-  identify::TraceIdentifyResult r = identify::IdentifyTraces(*rig, std::move(traces), io, &progress);
-  r.report.command = CommandLine(o, io.rtol);
-  r.report.inputs.push_back(o.in.model);
-  r.report.inputs.insert(r.report.inputs.end(), o.in.traces.begin(), o.in.traces.end());
-  for (size_t k = 0; k < fitted.size(); ++k) r.report.fitted_traces.emplace_back(o.in.traces[k], fitted[k]);
+  const identify::IdentifyOutcome outcome = identify::RunIdentify(o, fitted, &progress);
+  const identify::TraceIdentifyResult& r = outcome.result;
   std::cout << r.report.Summary() << "wall time " << r.report.seconds << " s\n";
-  std::optional<FitReport> validation;
-  if (!validation_traces.empty()) {
-    identify::TraceModelOptions vo = io;
-    vo.sensors = r.sensors;
-    validation = identify::ValidateTraces(*rig, std::move(validation_traces), vo, r.fitted).report;
-    validation->command = r.report.command + " (the fitted model validated on the --validate-on traces)";
-    validation->inputs = r.report.inputs;
-    validation->inputs.insert(validation->inputs.end(), o.validate_on.begin(), o.validate_on.end());
-    std::cout << "\n== validation of the fitted model on held-out traces ==\n" << validation->Summary();
-  }
-  WriteOutputs(o, fitted, *rig, r, validation, &outputs);
+  if (outcome.validation)
+    std::cout << "\n== validation of the fitted model on held-out traces ==\n" << outcome.validation->Summary();
+  WriteOutputs(o, fitted, *outcome.rig, r, outcome.validation, &outputs);
 }
 
 }  // namespace
@@ -265,7 +153,7 @@ void RegisterIdentify(CLI::App& app) {
                   "sensors) predicts it with nothing refitted, as `maglev validate` does")
       ->check(CLI::ExistingFile);
   cmd->add_option("--validation-json", o->validation_json, "write the --validate-on results JSON here");
-  cmd->callback([o] { RunIdentify(*o); });
+  cmd->callback([o] { RunIdentifyCommand(*o); });
 }
 
 }  // namespace maglev::cli

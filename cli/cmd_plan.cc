@@ -9,7 +9,7 @@
 #include <memory>
 #include <sstream>
 
-#include "cli/command_line.h"
+#include "common/command_line.h"
 #include "cli/commands.h"
 #include "cli/validators.h"
 #include "common/errors.h"

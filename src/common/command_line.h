@@ -5,7 +5,7 @@
 #include <sstream>
 #include <string>
 
-namespace maglev::cli {
+namespace maglev {
 
 // The shortest decimal form of `v` that reads back as `v` (120, 0.94, 1.0000001e-05).
 inline std::string Exact(double v) {
@@ -20,4 +20,4 @@ inline std::string Exact(double v) {
   return text;
 }
 
-}  // namespace maglev::cli
+}  // namespace maglev

@@ -1,0 +1,46 @@
+// What every command that reads measured traces with a rig's model (identify, validate; the
+// CLI and the Python module alike) is given: the model and traces, the noise, the integration
+// tolerance, the rigs' own options and how the trace files are read; and the helpers that turn
+// it into a loaded rig, read traces and the engine's model options.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "identify/trace_identification.h"
+#include "rig/rig.h"
+
+namespace maglev::identify {
+
+struct TraceInputs {
+  std::string model;
+  std::vector<std::string> traces;
+  std::string noise;           // "i1=0.05,z=0.001"
+  std::string sensors;         // "z.delay=0.004,z.offset=0.002"
+  std::optional<double> rtol;  // default: the rig's
+  std::map<std::string, std::vector<double>> rig_options;  // by option name; empty: not given
+  std::string delimiter = "auto", columns;  // delimiter: auto, comma, semicolon or tab
+  std::vector<std::string> switch_on;  // "auto" or seconds, one for all traces or one per trace
+  bool decimal_comma = false, bridge_gaps = false, force = false;
+};
+
+// The model's rig with the rig options given (InputError for one of another rig).
+std::unique_ptr<Rig> LoadRigWithOptions(const TraceInputs& o);
+
+// Every trace of `o` read for `rig` in the given format.
+std::vector<TraceData> ReadTraces(const TraceInputs& o, const RigDescription& rig);
+
+// The noise, rtol (default: the rig's) and sensors given.
+TraceModelOptions ModelOptions(const TraceInputs& o, const RigDescription& rig);
+
+// " --trace A ... [--noise ...] [--sensors ...] --rtol R [rig options] [format options]" as given.
+std::string TraceCommandLine(const TraceInputs& o, double rtol);
+
+// One output file per trace in folder `dir` ("" : none): <dir>/<trace stem><suffix>.csv.
+std::vector<std::string> PerTracePaths(const std::string& dir, const std::vector<std::string>& traces,
+                                       const std::string& suffix);
+
+}  // namespace maglev::identify
