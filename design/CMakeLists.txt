@@ -1,6 +1,7 @@
 # maglev::design — NLopt gain search on the closed-loop polynomial, verification runs.
 add_library(maglev_design STATIC)
 add_library(maglev::design ALIAS maglev_design)
-target_include_directories(maglev_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(maglev_design PUBLIC maglev::core PRIVATE maglev_warnings NLopt::nlopt)
+target_include_directories(maglev_design PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/maglev>)
+target_link_libraries(maglev_design PUBLIC maglev::core PRIVATE $<BUILD_INTERFACE:maglev_warnings> NLopt::nlopt)
 target_sources(maglev_design PRIVATE gain_design.cc verify.cc identified_sets.cc)

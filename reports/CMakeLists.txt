@@ -2,8 +2,9 @@
 # Plots are drawn by gnuplot (a run-time dependency, Debian's gnuplot-nox) as inline SVG.
 add_library(maglev_reports STATIC)
 add_library(maglev::reports ALIAS maglev_reports)
-target_include_directories(maglev_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(maglev_reports PUBLIC maglev::core PRIVATE maglev_warnings tomlplusplus::tomlplusplus)
+target_include_directories(maglev_reports PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/maglev>)
+target_link_libraries(maglev_reports PUBLIC maglev::core PRIVATE $<BUILD_INTERFACE:maglev_warnings> tomlplusplus::tomlplusplus)
 target_sources(maglev_reports PRIVATE
   result_file.cc quantities.cc tolerances.cc regression.cc
   gnuplot.cc plot.cc series_data.cc html.cc rig_models.cc report_context.cc report.cc

@@ -2,13 +2,14 @@
 # equilibrium and linear analysis, file formats. Each concept folder adds its sources.
 add_library(maglev_core STATIC)
 add_library(maglev::core ALIAS maglev_core)
-target_include_directories(maglev_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(maglev_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/maglev>)
 target_compile_definitions(maglev_core PUBLIC MAGLEV_VERSION="${PROJECT_VERSION}")
 # nlohmann_json is private: only the results layer (results/results_json.cc) reads and writes
 # JSON. Of Ceres the core needs only the header ceres/jet.h (no glog, gflags or libceres).
 target_link_libraries(maglev_core
   PUBLIC Eigen3::Eigen Boost::headers
-  PRIVATE maglev_warnings tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PRIVATE $<BUILD_INTERFACE:maglev_warnings> tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
           SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 target_include_directories(maglev_core SYSTEM PRIVATE
   $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)

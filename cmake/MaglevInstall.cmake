@@ -1,0 +1,57 @@
+# `cmake --install`: the CLI, the four static libraries with their public headers, and the
+# package files maglevConfig.cmake / maglevConfigVersion.cmake / maglevTargets.cmake, so that a
+# consumer writes find_package(maglev) and links maglev::core, maglev::identify, maglev::design
+# or maglev::reports (docs/library.md). Internal headers (templated dynamics, Ceres problems,
+# report sections) are not installed.
+include(CMakePackageConfigHelpers)
+
+set(MAGLEV_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/maglev)
+set(MAGLEV_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/maglev)
+
+# The public headers (docs/library.md) and what they include, by path under their library's
+# include folder. A consumer includes them as "ring/ring_model.h", "identify/curve_fits.h".
+set(MAGLEV_PUBLIC_HEADERS_CORE
+  common/command_line.h common/errors.h common/progress.h common/scalar.h
+  io/atomic_file.h io/csv.h io/model_system.h io/output_set.h io/toml_reader.h io/trace_reader.h
+  rig/registry.h rig/rig.h rig/trace.h
+  ring/mutual_inductance.h ring/ring_equilibrium.h ring/ring_model.h ring/ring_parameters.h
+  ring/ring_simulation.h
+  sim/ode_integrator.h sim/waveform.h
+  tuned_lc/characteristic.h tuned_lc/model.h tuned_lc/polynomial.h tuned_lc/simulation.h
+  tuned_lc/static_state.h
+  inductance/filament.h inductance/geometry.h inductance/geometry_curve.h inductance/z_grid.h
+  results/command_results.h results/fit_report.h results/results_json.h results/results_text.h)
+set(MAGLEV_PUBLIC_HEADERS_IDENTIFY
+  identify/curve_fits.h identify/experiment_plan.h identify/identify_request.h
+  identify/measurement_noise.h identify/parameter_bounds.h identify/profile_likelihood.h
+  identify/trace_identification.h identify/trace_least_squares.h identify/trace_inputs.h)
+set(MAGLEV_PUBLIC_HEADERS_DESIGN design/gain_design.h design/identified_sets.h design/verify.h)
+set(MAGLEV_PUBLIC_HEADERS_REPORTS
+  reports/fleet_report.h reports/quantities.h reports/regression.h reports/report.h
+  reports/result_file.h reports/tolerances.h)
+
+function(maglev_install_headers base)
+  foreach(header ${ARGN})
+    get_filename_component(dir ${header} DIRECTORY)
+    install(FILES ${base}/${header} DESTINATION ${MAGLEV_INSTALL_INCLUDEDIR}/${dir} COMPONENT maglev)
+  endforeach()
+endfunction()
+maglev_install_headers(${PROJECT_SOURCE_DIR}/src ${MAGLEV_PUBLIC_HEADERS_CORE})
+maglev_install_headers(${PROJECT_SOURCE_DIR} ${MAGLEV_PUBLIC_HEADERS_IDENTIFY}
+  ${MAGLEV_PUBLIC_HEADERS_DESIGN} ${MAGLEV_PUBLIC_HEADERS_REPORTS})
+
+set_target_properties(maglev_core PROPERTIES EXPORT_NAME core)
+set_target_properties(maglev_identify PROPERTIES EXPORT_NAME identify)
+set_target_properties(maglev_design PROPERTIES EXPORT_NAME design)
+set_target_properties(maglev_reports PROPERTIES EXPORT_NAME reports)
+install(TARGETS maglev_core maglev_identify maglev_design maglev_reports EXPORT maglevTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT maglev)
+install(TARGETS maglev RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT maglev)
+install(EXPORT maglevTargets NAMESPACE maglev:: DESTINATION ${MAGLEV_INSTALL_CMAKEDIR} COMPONENT maglev)
+
+configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/maglevConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/maglevConfig.cmake INSTALL_DESTINATION ${MAGLEV_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/maglevConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/maglevConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/maglevConfigVersion.cmake
+  DESTINATION ${MAGLEV_INSTALL_CMAKEDIR} COMPONENT maglev)
