@@ -43,6 +43,30 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 
+include(GNUInstallDirs)
+
+# The Python module `maglev` (python/, docs/python.md): built whenever pybind11 is found,
+# unless -DMAGLEV_PYTHON=OFF. Without pybind11 the rest builds as before.
+option(MAGLEV_PYTHON "Build the Python module maglev (pybind11) if pybind11 is found" ON)
+set(MAGLEV_PYTHON_BUILT OFF)
+if(MAGLEV_PYTHON)
+  # The module is for the Debian python3 with python3-numpy (setup.sh), not an interpreter that
+  # happens to come first in PATH (pyenv); -DPython3_EXECUTABLE=... chooses another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND AND Python3_FOUND)
+    set(MAGLEV_PYTHON_BUILT ON)
+    message(STATUS "maglev: Python bindings: module maglev in ${PROJECT_BINARY_DIR}/python (Python ${Python3_VERSION})")
+  else()
+    message(STATUS "maglev: Python bindings skipped: pybind11 not found (Debian: pybind11-dev python3-pybind11)")
+  endif()
+else()
+  message(STATUS "maglev: Python bindings skipped: MAGLEV_PYTHON is OFF")
+endif()
+
 # Warnings for the project's own targets only.
 add_library(maglev_warnings INTERFACE)
 target_compile_options(maglev_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -57,6 +81,12 @@ foreach(lib identify design reports)
   endif()
 endforeach()
 add_subdirectory(cli)
+include(cmake/MaglevInstall.cmake)  # cmake --install: libraries, public headers, maglevConfig.cmake
+include(cmake/MaglevPackage.cmake)  # cpack -G DEB
+
+if(MAGLEV_PYTHON_BUILT)
+  add_subdirectory(python)
+endif()
 
 if(MAGLEV_BUILD_TESTS)
   enable_testing()

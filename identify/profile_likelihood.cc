@@ -288,9 +288,14 @@ LikelihoodProfiles ProfileLikelihoods(const ProblemBuilder& build, const Profile
       }
       std::lock_guard<std::mutex> lock(mutex);
       ++done;
-      if (progress)
-        progress->Update(static_cast<double>(done) / static_cast<double>(tasks),
-                         "profiles: " + std::to_string(done) + "/" + std::to_string(tasks) + " sides done");
+      try {  // an interrupt (Progress::SetInterruptCheck) must not escape a worker thread
+        if (progress)
+          progress->Update(static_cast<double>(done) / static_cast<double>(tasks),
+                           "profiles: " + std::to_string(done) + "/" + std::to_string(tasks) + " sides done");
+      } catch (const Interrupted& e) {
+        errors[t] = e.what();
+        next = tasks;  // no further sides are started
+      }
     }
   };
   std::vector<std::thread> pool;

@@ -12,6 +12,8 @@ packages=(
   gnuplot-nox                           # maglev report draws its plots with gnuplot
   parallel                              # GNU parallel runs the jobs of `maglev batch plan`
   zlib1g-dev                            # PNG decoding in the report render test
+  pybind11-dev python3-pybind11 python3-dev  # the Python module maglev (docs/python.md)
+  python3-pytest                        # its tests (tests/python)
 )
 if [ "${1:-}" = "--tests" ]; then
   packages+=(chromium)                  # the report render test (headless Chromium)

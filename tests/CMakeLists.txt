@@ -25,6 +25,15 @@ add_subdirectory(rig)
 add_subdirectory(reports)
 add_subdirectory(results)
 add_subdirectory(fuzz)
+add_subdirectory(package)
+if(MAGLEV_PYTHON_BUILT)
+  add_subdirectory(python)
+else()
+  # Reported by ctest as skipped (exit 77), with the reason.
+  add_test(NAME python.Skipped COMMAND sh -c
+    "echo 'maglev: Python tests skipped: the module was not built (pybind11 not found or MAGLEV_PYTHON=OFF)'; exit 77")
+  set_tests_properties(python.Skipped PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 
 # The folders' one-way dependency chain (docs/architecture.md).
 add_test(NAME Architecture.IncludesRunOneWay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture_test.sh)

@@ -15,5 +15,11 @@ for ((k = 0; k < ${#layers[@]}; ++k)); do
     status=1
   fi
 done
+# The Python module stands beside the command line: it calls the libraries, never cli/.
+if hits=$(grep -rnE '^[[:space:]]*#[[:space:]]*include[[:space:]]*"cli/' "$root/python" --include='*.h' --include='*.cc' 2>/dev/null); then
+  echo "back-edge: python/ includes cli/:"
+  echo "${hits//$root\//}"
+  status=1
+fi
 [ $status -eq 0 ] && echo "one-way chain holds: ${layers[*]}"
 exit $status

@@ -21,4 +21,10 @@ class SolverError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The caller asked the job to stop (Progress::SetInterruptCheck; Ctrl-C in the Python module).
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace maglev

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <utility>
+
+#include "common/errors.h"
 
 namespace maglev {
 
@@ -12,9 +15,15 @@ Progress::Progress(std::string label, bool enabled)
 
 Progress::~Progress() { Finish(); }
 
+void Progress::SetInterruptCheck(std::function<bool()> interrupted) { interrupted_ = std::move(interrupted); }
+
 void Progress::Update(double fraction, const std::string& detail) {
-  if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
+  if (interrupted_ && now - last_check_ >= std::chrono::milliseconds(100)) {
+    last_check_ = now;
+    if (interrupted_()) throw Interrupted(label_ + ": interrupted");
+  }
+  if (!enabled_) return;
   if (drawn_ && now - last_draw_ < std::chrono::milliseconds(100)) return;
   last_draw_ = now;
   drawn_ = true;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <string>
 
 namespace maglev {
@@ -21,11 +22,18 @@ class Progress {
   // Clears the line.
   void Finish();
 
+  // A caller's stop request (the Python module's Ctrl-C): Update calls `interrupted` at most
+  // every 100 ms, from the thread that calls Update, and throws Interrupted (common/errors.h)
+  // when it returns true, so a long job stops at its next progress report.
+  void SetInterruptCheck(std::function<bool()> interrupted);
+
  private:
   std::string label_;
   bool enabled_;
   bool drawn_ = false;
   std::chrono::steady_clock::time_point last_draw_;
+  std::function<bool()> interrupted_;
+  std::chrono::steady_clock::time_point last_check_;
 };
 
 }  // namespace maglev

@@ -1,0 +1,285 @@
+"""The Python module maglev (docs/python.md): every verb, the two error types, identify equal to
+the CLI's to the last bit, Ctrl-C, and the example of docs/python.md.
+
+Run by ctest (python.Module) with PYTHONPATH at the built module, MAGLEV_CLI the built CLI and
+MAGLEV_SOURCE_DIR the repository. Each expectation says where it comes from.
+"""
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import threading
+import _thread
+import tomllib
+
+import numpy as np
+import pytest
+
+maglev = pytest.importorskip("maglev", reason="the module maglev was not built (PYTHONPATH=<build>/python)")
+
+SOURCE = os.environ.get("MAGLEV_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+CLI = os.environ.get("MAGLEV_CLI", "maglev")
+RING = os.path.join(SOURCE, "datasets/thomson_ring/maximov2020.toml")
+GEOMETRY = os.path.join(SOURCE, "datasets/thomson_ring/maximov2020_geometry.toml")
+LC = os.path.join(SOURCE, "datasets/tuned_lc/jin_higuchi1996.toml")
+HELD_OUT = os.path.join(SOURCE, "datasets/thomson_ring/traces/held_out_150V.csv")
+HEIGHTS = os.path.join(SOURCE, "datasets/thomson_ring/heights_synthetic.csv")
+GAP = os.path.join(SOURCE, "datasets/tuned_lc/inductance_gap.csv")
+
+
+def run_cli(*args):
+    return subprocess.run([CLI, *args], capture_output=True, text=True, cwd=SOURCE)
+
+
+def without(text, *keys):
+    """The JSON text without the lines of these keys (wall times, the command)."""
+    return "".join(line for line in text.splitlines(True)
+                   if not any(line.lstrip().startswith(f'"{k}"') for k in keys))
+
+
+def read_csv(path):
+    """A CSV with '#' comment lines and a header row, as a structured array (empty cells: NaN)."""
+    with open(path) as f:
+        return np.genfromtxt([line for line in f if not line.startswith("#")], delimiter=",", names=True)
+
+
+def toml(path):
+    with open(path, "rb") as f:
+        return tomllib.load(f)
+
+
+# --- models -------------------------------------------------------------------------------
+
+def test_model_parameters_are_the_files_values_and_edits_are_written():
+    model = maglev.Model(RING)
+    assert model.system == "thomson_ring"
+    # Expectation: the model file parsed independently by Python's tomllib.
+    ring = toml(RING)
+    flat = {k: v for table in ring.values() if isinstance(table, dict) for k, v in table.items()}
+    for name in ("R1", "l1", "R2", "m"):
+        assert model[name] == flat[name], name
+    assert model.units["R1"] == "ohm" or model.units["R1"].lower().startswith("ohm")
+    model["R1"] = 12.5
+    assert model.parameters["R1"] == 12.5
+    edited = tomllib.loads(model.to_toml())
+    assert any(isinstance(t, dict) and t.get("R1") == 12.5 for t in edited.values())
+    # The edited model drives the verbs: a round trip through from_toml keeps the value.
+    assert maglev.Model.from_toml(model.to_toml())["R1"] == 12.5
+
+
+def test_model_errors_are_input_errors_with_the_clis_message():
+    with pytest.raises(maglev.InputError, match="R9"):
+        maglev.Model(RING)["R9"] = 1.0
+    with pytest.raises(maglev.InputError):
+        maglev.Model(RING)["R1"] = -1.0  # a resistance must be positive (the rig's CheckValues)
+    missing = os.path.join(SOURCE, "no_such_model.toml")
+    cli = run_cli("equilibrium", "--model", missing)
+    with pytest.raises(maglev.InputError) as e:
+        maglev.Model(missing)
+    assert isinstance(e.value, maglev.Error)
+    # CLI11 rejects the missing file itself; the library's message names the file as well.
+    assert missing in str(e.value) and cli.returncode == 2
+
+
+# --- simulate -----------------------------------------------------------------------------
+
+def test_simulate_ring_arrays_follow_the_supply_and_match_the_cli(tmp_path):
+    run = maglev.simulate(RING, duration=0.05, rate=2000.0)
+    assert set(run) == {"t", "v", "i1", "i2", "z", "zdot"}
+    t, v = run["t"], run["v"]
+    assert isinstance(v, np.ndarray) and v.dtype == np.float64 and not v.flags.owndata  # no copy
+    # Expectation: the supply is sqrt(2) V_rms cos(2 pi f t + phase) (ring/ring_model.h, eq 1 of
+    # the ring paper) with the file's V_rms, f and phase.
+    supply = toml(RING)["supply"]
+    expected = math.sqrt(2) * supply["V_rms"] * np.cos(2 * np.pi * supply["f"] * t + supply.get("phase", 0.0))
+    assert np.max(np.abs(v - expected)) <= 1e-9 * math.sqrt(2) * supply["V_rms"]
+    # The same library call as `maglev simulate` (its CSV holds 17 significant digits).
+    out = tmp_path / "run.csv"
+    assert run_cli("simulate", "--model", RING, "--duration", "0.05", "--rate", "2000", "--out", str(out)).returncode == 0
+    cli = read_csv(out)
+    for column in ("i1", "z"):
+        np.testing.assert_allclose(run[column], cli[column], rtol=1e-14, atol=1e-300)
+
+
+def test_simulate_tuned_lc_columns():
+    run = maglev.simulate(LC, duration=0.01, samples_per_period=20)
+    assert set(run) == {"t", "e", "i", "x"}
+    # Expectation: samples at t_k = k / (f samples_per_period) (tuned_lc/simulation.h).
+    f = toml(LC)["supply"]["f"] if "supply" in toml(LC) else None
+    if f:
+        np.testing.assert_allclose(np.diff(run["t"]), 1.0 / (20 * f), rtol=1e-9)
+
+
+# --- equilibrium, roots, design -----------------------------------------------------------
+
+def test_equilibrium_fields_match_the_clis_json():
+    result = maglev.equilibrium(RING, V_rms=[150.0])
+    cli = run_cli("equilibrium", "--model", RING, "--V-rms", "150", "--json", "-")
+    assert cli.returncode == 0
+    # The same writer: the files differ in the command line only.
+    assert without(result.to_json(), "command") == without(cli.stdout, "command")
+    eq = json.loads(result.to_json())
+    assert result.fields() == eq
+
+
+def test_roots_match_the_clis_and_are_the_polynomials_roots():
+    result = maglev.roots(LC)
+    cli = run_cli("roots", "--model", LC, "--json")
+    assert cli.returncode == 0
+    assert without(result.to_json(), "command") == without(cli.stdout, "command")
+    # Expectation: the spectral abscissa is the largest real part of the roots [re, im], and the
+    # real polynomial's complex roots come in conjugate pairs.
+    assert result.spectral_abscissa == max(re for re, im in result.roots)
+    assert sorted(im for re, im in result.roots) == pytest.approx(sorted(-im for re, im in result.roots))
+
+
+def test_design_matches_the_clis_and_roots_confirm_its_gains(tmp_path):
+    result = maglev.design(LC, sign="both", seed=1)
+    out = tmp_path / "design.json"
+    cli = run_cli("design", "--model", LC, "--sign", "both", "--json", str(out))
+    assert cli.returncode == 0, cli.stderr
+    # The same search and writer: the files differ in the command line and wall time only.
+    assert without(result.to_json(), "command", "seconds") == without(out.read_text(), "command", "seconds")
+    assert result.status == "ok" and result.spectral_abscissa < 0
+    # Independent check: the characteristic polynomial's roots with those gains (roots verb)
+    # have the design's spectral abscissa.
+    roots = maglev.roots(LC, Kp=result.Kp, T=result.T, n=result.n, sign=result.sign)
+    assert roots.spectral_abscissa == pytest.approx(result.spectral_abscissa, rel=1e-9)
+    assert max(re for re, im in roots.roots) == pytest.approx(result.spectral_abscissa, rel=1e-12)
+
+
+def test_design_that_cannot_succeed_is_a_failed_job():
+    # min_damping 1 with the gain ceiling at 0: no gains can meet it (design exits 1 in the CLI).
+    with pytest.raises(maglev.JobFailed) as e:
+        maglev.design(LC, Kp=(0.0, 1e-6), min_damping=0.99)
+    assert isinstance(e.value, maglev.Error) and not isinstance(e.value, maglev.InputError)
+
+
+def test_bad_design_bounds_are_input_errors():
+    with pytest.raises(maglev.InputError, match="design"):
+        maglev.design(LC, Kp=(5.0, 1.0))
+
+
+# --- inductance and the curve fits --------------------------------------------------------
+
+def test_inductance_slope_is_the_derivative_of_m():
+    z = np.linspace(0.010, 0.012, 5)
+    curve = maglev.inductance(GEOMETRY, z, rel_tol=1e-9)
+    assert set(curve) >= {"z", "M", "dM_dz", "M_air", "M_core"}
+    np.testing.assert_array_equal(curve["z"], z)
+    # Expectation: dM/dz equals the central difference of M (step 0.5 mm: truncation ~h^2 M''').
+    fd = (curve["M"][2:] - curve["M"][:-2]) / (z[2:] - z[:-2])
+    np.testing.assert_allclose(curve["dM_dz"][1:-1], fd, rtol=1e-3)
+    np.testing.assert_allclose(curve["M"], curve["M_air"] + curve["M_core"], rtol=1e-15)
+
+
+def test_fit_semi_empirical_is_the_least_squares_line():
+    data = read_csv(HEIGHTS)
+    result = maglev.fit_semi_empirical(data["z"], data["V_rms"])
+    # Expectation: numpy's ordinary least squares line V = gamma z + delta (eq 50, absolute noise).
+    gamma, delta = np.polyfit(data["z"], data["V_rms"], 1)
+    assert result.parameters["gamma"]["value"] == pytest.approx(gamma, rel=1e-7)
+    assert result.parameters["delta"]["value"] == pytest.approx(delta, rel=1e-7)
+    assert set(result.fields()) >= {"parameters", "correlation", "statistics", "identifiability"}
+
+
+def test_fit_exponential_recovers_a_noise_free_curve():
+    # Expectation: eq 12 M = alpha1 exp(-beta1 z) + alpha2 exp(-beta2 z) with chosen values.
+    z = np.linspace(0.0, 0.1, 40)
+    truth = dict(alpha1=3e-4, beta1=20.0, alpha2=2e-4, beta2=90.0)
+    M = truth["alpha1"] * np.exp(-truth["beta1"] * z) + truth["alpha2"] * np.exp(-truth["beta2"] * z)
+    result = maglev.fit_exponential(z, M)
+    for name, value in truth.items():
+        assert result.parameters[name]["value"] == pytest.approx(value, rel=1e-5), name
+
+
+def test_fit_inductance_gap_recovers_the_generating_curve():
+    data = read_csv(GAP)
+    result = maglev.fit_inductance_gap(data["x"], data["L"], x_e=1.4e-3)
+    # Expectation: the file's header, L_inf = 0.005975 H (L times 1 + N(0, 0.1 %)).
+    p = result.parameters
+    assert abs(p["L_inf"]["value"] - 0.005975) < 5 * p["L_inf"]["std_error"] + 1e-9
+
+
+def test_shape_errors_are_input_errors():
+    with pytest.raises(maglev.InputError):
+        maglev.fit_semi_empirical(np.zeros(3), np.zeros(4))
+
+
+# --- identify -----------------------------------------------------------------------------
+
+IDENTIFY = dict(starts=2, seed=3, threads=1, max_iterations=20)
+
+
+def test_identify_writes_the_clis_file_to_the_last_bit(tmp_path):
+    out = tmp_path / "cli.json"
+    cli = run_cli("identify", "--model", RING, "--trace", HELD_OUT, "--free", "R1,beta", "--starts", "2",
+                  "--seed", "3", "--threads", "1", "--max-iterations", "20", "--json", str(out))
+    assert cli.returncode == 0, cli.stderr
+    result = maglev.identify(RING, [HELD_OUT], ["R1", "beta"], **IDENTIFY)
+    # Byte for byte, but for the wall time of the fit.
+    assert without(result.to_json(), "seconds") == without(out.read_text(), "seconds")
+    assert result.command.startswith("maglev identify --model ")
+    assert {n for n, p in result.parameters.items() if not p["fixed"]} == {"R1", "beta"}
+    assert "fitted by maglev identify" in result.fitted_model
+    assert set(result.fitted_traces[0]) >= {"t", "i1", "z"}
+
+
+def test_identify_from_numpy_arrays_equals_identify_from_the_file():
+    data = read_csv(HELD_OUT)  # empty z cells: NaN
+    arrays = {name: data[name] for name in data.dtype.names}
+    from_file = maglev.identify(RING, HELD_OUT, "R1", starts=1, threads=1, max_iterations=20)
+    from_arrays = maglev.identify(RING, arrays, "R1", starts=1, threads=1, max_iterations=20)
+    # 17 significant digits round-trip every double: the same fit, to the last bit.
+    assert from_arrays.parameters["R1"]["value"] == from_file.parameters["R1"]["value"]
+
+
+def test_identify_input_error_has_the_clis_message():
+    cli = run_cli("identify", "--model", RING, "--trace", HELD_OUT, "--free", "R9", "--json", "/tmp/unused.json")
+    assert cli.returncode == 2
+    with pytest.raises(maglev.InputError) as e:
+        maglev.identify(RING, HELD_OUT, "R9")
+    assert cli.stderr.strip() == "maglev: error: " + str(e.value)
+    with pytest.raises(maglev.InputError, match="unknown option"):
+        maglev.identify(RING, HELD_OUT, "R1", no_such_option=1)
+
+
+def test_identify_is_interrupted_by_ctrl_c():
+    # _thread.interrupt_main() is what the SIGINT handler does: the fit stops at its next
+    # progress report and KeyboardInterrupt reaches the caller.
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt) as e:
+            maglev.identify(RING, HELD_OUT, "R1,beta,l1", starts=8, threads=1, max_iterations=200)
+        # Raised by the module from inside the fit (a signal noticed only after the call
+        # returned would be a bare KeyboardInterrupt).
+        assert "interrupted" in str(e.value)
+    finally:
+        timer.cancel()
+
+
+# --- report -------------------------------------------------------------------------------
+
+def test_report_of_result_objects(tmp_path):
+    data = read_csv(HEIGHTS)
+    result = maglev.fit_semi_empirical(data["z"], data["V_rms"])
+    out = maglev.report([result], str(tmp_path / "report.html"))
+    html = open(out).read()
+    assert "<html" in html.lower() and "gamma" in html
+
+
+# --- docs/python.md -----------------------------------------------------------------------
+
+def test_the_example_in_docs_python_md_runs(tmp_path):
+    text = open(os.path.join(SOURCE, "docs/python.md")).read()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert blocks, "docs/python.md has no python example"
+    script = tmp_path / "example.py"
+    script.write_text(blocks[0])
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, cwd=SOURCE,
+                          env={**os.environ, "MPLBACKEND": "Agg", "MAGLEV_EXAMPLE_OUT": str(tmp_path)})
+    assert done.returncode == 0, done.stderr
+    assert "R1 =" in done.stdout
