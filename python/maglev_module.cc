@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/command_line.h"
 #include "common/errors.h"
 #include "common/progress.h"
 #include "design/gain_design.h"
@@ -270,32 +271,27 @@ std::string ModelPath(const py::object& model) {
   return py::str(py::module_::import("os").attr("fspath")(model));
 }
 
-// "i1=0.05,z=0.001" from a dict {"i1": 0.05, "z": 0.001} or the string itself.
-std::string ChannelSpec(const py::object& value) {
+// The CLI's "name=value,..." text of an option given as a dict (`value_text` writes one value,
+// numbers as Exact() writes them) or as that text itself; None: "".
+template <class ValueText>
+std::string DictSpec(const py::object& value, ValueText value_text) {
   if (value.is_none()) return "";
   if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  std::ostringstream os;
-  os.precision(17);
-  bool first = true;
-  for (const auto& [key, v] : value.cast<py::dict>()) {
-    os << (first ? "" : ",") << py::str(key).cast<std::string>() << "=" << v.cast<double>();
-    first = false;
-  }
-  return os.str();
+  std::string out;
+  for (const auto& [key, v] : value.cast<py::dict>())
+    out += (out.empty() ? "" : ",") + py::str(key).cast<std::string>() + "=" + value_text(v);
+  return out;
 }
-// "R1=5:20" from {"R1": (5, 20)} or the string itself.
+// "i1=0.05,z=0.001" from {"i1": 0.05, "z": 0.001}.
+std::string ChannelSpec(const py::object& value) {
+  return DictSpec(value, [](const py::handle& v) { return Exact(v.cast<double>()); });
+}
+// "R1=5:20" from {"R1": (5, 20)}.
 std::string BoundsSpec(const py::object& value) {
-  if (value.is_none()) return "";
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  std::ostringstream os;
-  os.precision(17);
-  bool first = true;
-  for (const auto& [key, v] : value.cast<py::dict>()) {
+  return DictSpec(value, [](const py::handle& v) {
     const auto range = v.cast<std::pair<double, double>>();
-    os << (first ? "" : ",") << py::str(key).cast<std::string>() << "=" << range.first << ":" << range.second;
-    first = false;
-  }
-  return os.str();
+    return Exact(range.first) + ":" + Exact(range.second);
+  });
 }
 // "a,b" from ["a", "b"] or the string itself.
 std::string ListSpec(const py::object& value) {

@@ -216,9 +216,12 @@ IDENTIFY = dict(starts=2, seed=3, threads=1, max_iterations=20)
 def test_identify_writes_the_clis_file_to_the_last_bit(tmp_path):
     out = tmp_path / "cli.json"
     cli = run_cli("identify", "--model", RING, "--trace", HELD_OUT, "--free", "R1,beta", "--starts", "2",
-                  "--seed", "3", "--threads", "1", "--max-iterations", "20", "--json", str(out))
+                  "--seed", "3", "--threads", "1", "--max-iterations", "20", "--bounds", "R1=5:20",
+                  "--noise", "i1=0.05,z=0.001", "--json", str(out))
     assert cli.returncode == 0, cli.stderr
-    result = maglev.identify(RING, [HELD_OUT], ["R1", "beta"], **IDENTIFY)
+    # Options as Python values: lists and dicts become the CLI's text (the recorded command too).
+    result = maglev.identify(RING, [HELD_OUT], ["R1", "beta"], bounds={"R1": (5, 20)},
+                             noise={"i1": 0.05, "z": 0.001}, **IDENTIFY)
     # Byte for byte, but for the wall time of the fit.
     assert without(result.to_json(), "seconds") == without(out.read_text(), "seconds")
     assert result.command.startswith("maglev identify --model ")
