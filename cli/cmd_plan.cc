@@ -11,7 +11,7 @@
 #include <memory>
 #include <sstream>
 
-#include "cli/command_line.h"
+#include "common/command_line.h"
 #include "cli/commands.h"
 #include "cli/plan_file.h"
 #include "cli/validators.h"

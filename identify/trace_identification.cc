@@ -803,59 +803,64 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   // sensitivities for the unmeasured channels' identifiability check; per-channel statistics.
   MissingChannelCheck check(P, Unmeasured(rig, traces));
   const std::vector<Sensor> sensors = free.Sensors(fitted, rig.Description().outputs.size());
-  std::vector<RowRun> finals(traces.size());
-  {
-    std::atomic<size_t> next_trace{0};
-    std::vector<std::string> final_failures(traces.size());  // a trace's integrator failure, said after the join
+  // `threads` traces at a time are simulated side by side, then used in trace order and released:
+  // a run with sensitivities holds every row's (tens of MB for a 10 s trace at 5 kHz), so the
+  // memory is that of `threads` runs, not of all, and the results are those of any thread count.
+  std::vector<double> row(P, 0.0);
+  for (size_t first = 0; first < traces.size(); first += static_cast<size_t>(threads)) {
+    const size_t last = std::min(traces.size(), first + static_cast<size_t>(threads));
+    std::vector<RowRun> finals(last - first);
+    std::vector<std::string> final_failures(last - first);  // a trace's integrator failure, said after the join
+    std::atomic<size_t> next_trace{first};
     auto simulate = [&] {
-      for (size_t k = next_trace++; k < traces.size(); k = next_trace++) {
+      for (size_t k = next_trace++; k < last; k = next_trace++) {
         try {
-          finals[k] = SimulateRows(rig, traces[k], free.ForTrace(fitted, k), sensors, check.Needed() || free.HasDelay());
+          finals[k - first] =
+              SimulateRows(rig, traces[k], free.ForTrace(fitted, k), sensors, check.Needed() || free.HasDelay());
         } catch (const SolverError& e) {
-          final_failures[k] = e.what();
+          final_failures[k - first] = e.what();
         }
       }
     };
     std::vector<std::thread> helpers;
-    for (int w = 1; w < threads; ++w) helpers.emplace_back(simulate);
+    for (size_t w = first + 1; w < last; ++w) helpers.emplace_back(simulate);
     simulate();
     for (std::thread& th : helpers) th.join();
-    for (size_t k = 0; k < traces.size(); ++k) {
-      if (final_failures[k].empty()) continue;
+    for (size_t k = first; k < last; ++k) {
+      if (final_failures[k - first].empty()) continue;
       std::ostringstream values;
       values.precision(6);
       for (size_t j = 0; j < P; ++j) values << (j ? ", " : "") << free_names[j] << " = " << fitted[j];
       throw SolverError("the fitted model (" + rig.ModelFile() + ") cannot be simulated over every row of " +
-                        traces[k].file + " at " + values.str() + ": " + final_failures[k]);
+                        traces[k].file + " at " + values.str() + ": " + final_failures[k - first]);
     }
-  }
-  std::vector<double> row(P, 0.0);
-  for (size_t tk = 0; tk < traces.size(); ++tk) {
-    const TraceData& trace = traces[tk];
-    const RowRun& run = finals[tk];
-    const RunColumns columns = free.Columns(tk);
-    for (const MeasuredChannel& ch : trace.channels) {
-      const Sensor& sensor = sensors[ch.output];
-      auto predicted = [&](size_t k) { return run.Measured(ch, k, sensor, columns, nullptr); };
-      report.channels.push_back(ChannelFitStatistics(trace.file, ch, predicted));
-      report.channels.back().goodness =
-          Goodness(trace, ch, predicted,
-                   static_cast<double>(P) * static_cast<double>(ch.values.size()) / static_cast<double>(residuals));
-      check.AddMeasured(ch.values.size(), ch.sigma, [&](size_t k) {
-        std::fill(row.begin(), row.end(), 0.0);
-        run.Measured(ch, k, sensor, columns, row.data());
-        return row.data();
-      });
+    for (size_t tk = first; tk < last; ++tk) {
+      const TraceData& trace = traces[tk];
+      const RowRun& run = finals[tk - first];
+      const RunColumns columns = free.Columns(tk);
+      for (const MeasuredChannel& ch : trace.channels) {
+        const Sensor& sensor = sensors[ch.output];
+        auto predicted = [&](size_t k) { return run.Measured(ch, k, sensor, columns, nullptr); };
+        report.channels.push_back(ChannelFitStatistics(trace.file, ch, predicted));
+        report.channels.back().goodness =
+            Goodness(trace, ch, predicted,
+                     static_cast<double>(P) * static_cast<double>(ch.values.size()) / static_cast<double>(residuals));
+        check.AddMeasured(ch.values.size(), ch.sigma, [&](size_t k) {
+          std::fill(row.begin(), row.end(), 0.0);
+          run.Measured(ch, k, sensor, columns, row.data());
+          return row.data();
+        });
+      }
+      for (size_t c = 0; c < check.missing().size(); ++c) {
+        const size_t output = check.missing()[c].output;
+        check.AddMissing(c, trace.t.size(), [&](size_t r) { return run.Value(r, output); }, [&](size_t r) {
+          std::fill(row.begin(), row.end(), 0.0);  // no sensor parameter moves an unmeasured output
+          columns.Scatter(run.run.Sensitivity(run.at.index[output][r], output), 1.0, row.data());
+          return row.data();
+        });
+      }
+      result.fitted_traces.push_back(ToFittedTrace(rig, trace, run, sensors));
     }
-    for (size_t c = 0; c < check.missing().size(); ++c) {
-      const size_t output = check.missing()[c].output;
-      check.AddMissing(c, trace.t.size(), [&](size_t r) { return run.Value(r, output); }, [&](size_t r) {
-        std::fill(row.begin(), row.end(), 0.0);  // no sensor parameter moves an unmeasured output
-        columns.Scatter(run.run.Sensitivity(run.at.index[output][r], output), 1.0, row.data());
-        return row.data();
-      });
-    }
-    result.fitted_traces.push_back(ToFittedTrace(rig, trace, run, sensors));
   }
   if (!free.sensors.empty() || !free.fixed_sensors.empty())
     report.notes.push_back("the fitted traces and channel statistics include the fitted sensor gains, "

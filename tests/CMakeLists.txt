@@ -25,6 +25,23 @@ add_subdirectory(rig)
 add_subdirectory(reports)
 add_subdirectory(results)
 add_subdirectory(fuzz)
+if(MAGLEV_SANITIZE)
+  # The installed package is the Release artefact: a consumer of sanitized static libraries would
+  # need the sanitizer runtime on its own link line, which the exported targets do not carry.
+  add_test(NAME package.Skipped COMMAND sh -c
+    "echo 'maglev: package tests skipped: a sanitized build (MAGLEV_SANITIZE); they run in the Release suite'; exit 77")
+  set_tests_properties(package.Skipped PROPERTIES SKIP_RETURN_CODE 77)
+else()
+  add_subdirectory(package)
+endif()
+if(MAGLEV_PYTHON_BUILT)
+  add_subdirectory(python)
+else()
+  # Reported by ctest as skipped (exit 77), with the reason.
+  add_test(NAME python.Skipped COMMAND sh -c
+    "echo 'maglev: Python tests skipped: the module was not built (pybind11 not found, MAGLEV_PYTHON=OFF or a sanitized build)'; exit 77")
+  set_tests_properties(python.Skipped PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 
 # The folders' one-way dependency chain (docs/architecture.md).
 add_test(NAME Architecture.IncludesRunOneWay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture_test.sh)
