@@ -4,18 +4,13 @@
 #include <set>
 
 #include "common/errors.h"
+#include "common/join.h"
 #include "identify/measurement_noise.h"
 #include "io/toml_reader.h"
 #include "results/results_json.h"
 
 namespace maglev::cli {
 namespace {
-
-std::string Join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
 
 // The rig's measurable channels, and whether `name` is one.
 bool Measurable(const Rig& rig, const std::string& name) {

@@ -15,17 +15,12 @@
 #include <thread>
 
 #include "common/errors.h"
+#include "common/join.h"
 #include "common/progress.h"
 #include "identify/solver_options.h"
 
 namespace maglev::identify {
 namespace {
-
-std::string Join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
 
 std::string Number(double x, int digits = 4) {
   std::ostringstream os;

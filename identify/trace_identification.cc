@@ -18,6 +18,7 @@
 #include <Eigen/Dense>
 
 #include "common/errors.h"
+#include "common/join.h"
 #include "identify/goodness_of_fit.h"
 #include "identify/missing_channels.h"
 #include "identify/uncertainty.h"
@@ -222,6 +223,14 @@ RowRun SimulateRows(const Rig& rig, const TraceData& trace, const FreeParameters
 // "R1, l1, z.delay, x0.z[1]": the free parameters' names, in θ order.
 std::vector<std::string> FreeNames(const FreeSet& free);
 
+// "R1 = 10.6, l1 = 0.0035, ...": parameter values with their names, for messages (6 digits).
+std::string NamedValues(const std::vector<std::string>& names, const std::vector<double>& values) {
+  std::ostringstream os;
+  os.precision(6);
+  for (size_t j = 0; j < values.size(); ++j) os << (j ? ", " : "") << names[j] << " = " << values[j];
+  return os.str();
+}
+
 // The trial points of a search at which the model could not be simulated (an integrator
 // failure): the cost function says so to Ceres, which rejects the step and shrinks it, so the
 // fit goes on. Kept for the report: how many, and the last one's trace, values and reason.
@@ -229,14 +238,10 @@ class IntegratorFailures {
  public:
   void Record(const std::string& trace, const std::vector<std::string>& names, const std::vector<double>& values,
               const std::string& reason) {
-    std::ostringstream os;
-    os.precision(6);
-    os << trace << " at ";
-    for (size_t j = 0; j < values.size(); ++j) os << (j ? ", " : "") << names[j] << " = " << values[j];
-    os << ": " << reason;
+    std::string described = trace + " at " + NamedValues(names, values) + ": " + reason;
     std::lock_guard<std::mutex> lock(mutex_);
     ++count_;
-    last_ = os.str();
+    last_ = std::move(described);
   }
   size_t Count() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -337,12 +342,6 @@ class TraceCost final : public ceres::CostFunction {
   const bool moving_times_ = free_.HasDelay();
   mutable Cache cache_;
 };
-
-std::string Join(const std::vector<std::string>& names, const char* separator = ", ") {
-  std::string s;
-  for (const std::string& n : names) s += (s.empty() ? "" : separator) + n;
-  return s;
-}
 
 // "z.offset" / "i1.gain" / "z.delay": a sensor parameter of a measured channel of `rig`.
 std::optional<SensorParameter> ParseSensor(const Rig& rig, const std::string& name) {
@@ -731,7 +730,8 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   rig.Prepare(traces, options.rtol, &report.notes);
   AddInitialStates(rig, options, traces, &free);
   const size_t P = free.size();
-  const std::vector<size_t> profiled = ResolveProfiled(options.profile, FreeNames(free), FixedNames(rig, free));
+  const std::vector<std::string> free_names = FreeNames(free);
+  const std::vector<size_t> profiled = ResolveProfiled(options.profile, free_names, FixedNames(rig, free));
   size_t residuals = 0;
   for (const TraceData& trace : traces)
     for (const MeasuredChannel& ch : trace.channels) residuals += ch.values.size();
@@ -759,15 +759,11 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   for (const FitBox& box : free.boxes) start.push_back(box.start);
   const std::string why_not = rig.CheckValues(free.At(start));
   const int threads = std::min(options.threads, static_cast<int>(traces.size()));
-  std::ostringstream start_values;
-  start_values.precision(6);
-  const std::vector<std::string> start_names = FreeNames(free);
-  for (size_t j = 0; j < P; ++j) start_values << (j ? ", " : "") << start_names[j] << " = " << start[j];
   MultiStartResult search;
   try {
     search = SolveFromStarts(
         build, free.boxes, options, threads,
-        "the model cannot be simulated at its starting values (" + rig.ModelFile() + ": " + start_values.str() + ")" +
+        "the model cannot be simulated at its starting values (" + rig.ModelFile() + ": " + NamedValues(free_names, start) + ")" +
             (why_not.empty() ? "" : ": " + why_not),
         &report, progress);
   } catch (const SolverError& e) {
@@ -782,7 +778,6 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   result.fitted = free.At(fitted);
   for (const auto& [sp, value] : free.fixed_sensors) result.sensors[sp.name] = value;
   for (size_t k = 0; k < free.sensors.size(); ++k) result.sensors[free.sensors[k].name] = fitted[free.slots.size() + k];
-  const std::vector<std::string> free_names = FreeNames(free);
   for (size_t j = 0; j < P; ++j) {
     const size_t s = free.slots.size(), n = s + free.sensors.size();
     const std::string& unit = j < s ? free.slots[j].unit : j < n ? free.sensors[j - s].unit : free.initial[j - n].unit;
@@ -828,11 +823,8 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
     for (std::thread& th : helpers) th.join();
     for (size_t k = first; k < last; ++k) {
       if (final_failures[k - first].empty()) continue;
-      std::ostringstream values;
-      values.precision(6);
-      for (size_t j = 0; j < P; ++j) values << (j ? ", " : "") << free_names[j] << " = " << fitted[j];
       throw SolverError("the fitted model (" + rig.ModelFile() + ") cannot be simulated over every row of " +
-                        traces[k].file + " at " + values.str() + ": " + final_failures[k - first]);
+                        traces[k].file + " at " + NamedValues(free_names, fitted) + ": " + final_failures[k - first]);
     }
     for (size_t tk = first; tk < last; ++tk) {
       const TraceData& trace = traces[tk];
