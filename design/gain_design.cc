@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "common/progress.h"
+#include "tuned_lc/true_characteristic.h"
 
 namespace maglev::design {
 
@@ -45,12 +46,33 @@ struct Score {
   double damping = 1.0;
 };
 
+// The reported score: from AnalyseModes, the full modal analysis of the degree-8 polynomial.
 Score Evaluate(const std::vector<TunedLcParameters>& sets, const TunedLcGains& gains) {
   Score score;
   for (const TunedLcParameters& p : sets) {
     const TunedLcModes modes = AnalyseModes(p, gains);
     score.abscissa = std::max(score.abscissa, modes.spectral_abscissa);
     score.damping = std::min(score.damping, modes.min_slow_damping);
+  }
+  return score;
+}
+
+// The searched score: the same quantities from the degree-7 true polynomial of each set, split
+// once per set and sign (true_characteristic.h; equal to Evaluate's to rounding).
+using Splits = std::vector<TunedLcTrueSplit>;
+
+Splits SplitSets(const std::vector<TunedLcParameters>& sets, int sign) {
+  Splits splits;
+  for (const TunedLcParameters& p : sets) splits.push_back(SplitTrueCharacteristic(p, sign));
+  return splits;
+}
+
+Score EvaluateSplit(const Splits& splits, const TunedLcGains& gains) {
+  Score score;
+  for (const TunedLcTrueSplit& split : splits) {
+    const TunedLcStability s = TrueStability(split, gains);
+    score.abscissa = std::max(score.abscissa, s.spectral_abscissa);
+    score.damping = std::min(score.damping, s.min_slow_damping);
   }
   return score;
 }
@@ -73,7 +95,7 @@ struct Box {
 };
 
 struct Search {
-  const std::vector<TunedLcParameters>* sets;
+  const Splits* splits;
   double min_damping;
   Box box;
   int n;
@@ -86,7 +108,7 @@ struct Search {
 double NloptObjective(const std::vector<double>& u, std::vector<double>& /*grad*/, void* data) {
   auto* s = static_cast<Search*>(data);
   ++s->evaluations;
-  const double v = Penalised(Evaluate(*s->sets, s->box.Gains(u.data(), s->n, s->sign)), s->min_damping);
+  const double v = Penalised(EvaluateSplit(*s->splits, s->box.Gains(u.data(), s->n, s->sign)), s->min_damping);
   if (v < s->best_value) {
     s->best_value = v;
     s->best_u = u;
@@ -137,9 +159,10 @@ SignDesign DesignSign(const std::vector<TunedLcParameters>& sets, const GainDesi
     Search search;
   };
   std::vector<Candidate> candidates;
+  const Splits splits = SplitSets(sets, sign);
   for (int n : SearchedN(b)) {
     const double Kp_hi = b.max_gain ? std::min(b.Kp_max, *b.max_gain - n) : b.Kp_max;
-    Search s{&sets, b.min_damping, {b.Kp_min, Kp_hi, std::log10(b.T_min), std::log10(b.T_max)},
+    Search s{&splits, b.min_damping, {b.Kp_min, Kp_hi, std::log10(b.T_min), std::log10(b.T_max)},
              n, sign};
     RunNlopt(nlopt::GN_DIRECT_L, o.global_evaluations, 0.0, s, {0.5, 0.5});
     out.evaluations += s.evaluations;
@@ -176,7 +199,7 @@ SignDesign DesignSign(const std::vector<TunedLcParameters>& sets, const GainDesi
 
 double DesignObjective(const std::vector<TunedLcParameters>& sets, const TunedLcGains& gains,
                        double min_damping) {
-  return Penalised(Evaluate(sets, gains), min_damping);
+  return Penalised(EvaluateSplit(SplitSets(sets, gains.sign), gains), min_damping);
 }
 
 GainDesignResult DesignGains(const std::vector<TunedLcParameters>& sets,
