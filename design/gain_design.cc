@@ -103,12 +103,19 @@ struct Search {
   long evaluations = 0;
   double best_value = HUGE_VAL;
   std::vector<double> best_u = {0.5, 0.5};
+  std::exception_ptr error = nullptr;  // an objective's exception (NLopt would keep only "nlopt failure")
 };
 
 double NloptObjective(const std::vector<double>& u, std::vector<double>& /*grad*/, void* data) {
   auto* s = static_cast<Search*>(data);
   ++s->evaluations;
-  const double v = Penalised(EvaluateSplit(*s->splits, s->box.Gains(u.data(), s->n, s->sign)), s->min_damping);
+  double v = 0.0;
+  try {
+    v = Penalised(EvaluateSplit(*s->splits, s->box.Gains(u.data(), s->n, s->sign)), s->min_damping);
+  } catch (...) {  // e.g. a root finder that did not converge: stop, and rethrow in RunNlopt
+    s->error = std::current_exception();
+    throw nlopt::forced_stop();
+  }
   if (v < s->best_value) {
     s->best_value = v;
     s->best_u = u;
@@ -134,6 +141,7 @@ void RunNlopt(nlopt::algorithm algorithm, int max_evaluations, double xtol, Sear
   } catch (const nlopt::roundoff_limited&) {
   } catch (const nlopt::forced_stop&) {
   }
+  if (search.error) std::rethrow_exception(search.error);
 }
 
 // The n the search of a sign visits: those whose gain ceiling (it bounds the controller's
