@@ -26,7 +26,8 @@ void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model
     os << e.description.system << " " << e.description.rtol;
     rtols += (rtols.empty() ? "" : ", ") + os.str();
   }
-  cmd->add_option("--rtol", o->rtol, "CVODES relative tolerance (states and sensitivities); default " + rtols)
+  cmd->add_option("--rtol", o->rtol, "relative tolerance of the rig's integrator (thomson_ring, ball_levitator: DOP853; tuned_lc:\n"
+                  "CVODES, on states and sensitivities); default " + rtols)
       ->check(Within(1e-12, 1e-3));
   for (const RigEntry& e : RegisteredRigs()) {
     for (const RigOptionInfo& info : e.description.options) {

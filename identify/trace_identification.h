@@ -29,7 +29,7 @@ namespace maglev::identify {
 struct TraceModelOptions {
   // Noise standard deviation per channel (in its unit); absent: estimated per trace.
   std::map<std::string, double> noise;
-  // CVODES relative tolerance of states and sensitivities (each rig sets its absolute ones).
+  // The integrator's relative tolerance (each rig sets its absolute ones and its default).
   double rtol = 1e-6;
   // Sensor parameters at known values ("z.delay" → 0.004 s, "i1.gain" → 1.02; the sensor model
   // of docs/identification.md); one also in --free starts there.

@@ -80,7 +80,7 @@ struct RigDescription {
   std::vector<StateInfo> states;  // empty: its initial state cannot be fitted
   std::vector<RigOptionInfo> options;
   std::string parameters_help;  // the names --free accepts, for --help
-  // Defaults of the fit: CVODES rtol and Ceres' stopping tolerances (trace_least_squares.h).
+  // Defaults of the fit: the integrator's rtol and Ceres' stopping tolerances (trace_least_squares.h).
   double rtol = 1e-6;
   double function_tolerance = 1e-6, parameter_tolerance = 1e-8, gradient_tolerance = 1e-10;
 };

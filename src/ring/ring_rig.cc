@@ -32,7 +32,10 @@ const RigDescription& Describe() {
     r.parameters_help =
         "R1,l1,R2,l2,m,beta, and alpha1,alpha2,beta1,beta2 (exponential M) or gamma,delta\n"
         "    (semi_empirical M)";
-    r.rtol = 1e-6;
+    // DOP853, the sensitivities outside its error test (ring_sensitivity.h): at 1e-9 its optimum
+    // lies within 0.003 of the best cost on the bench and the lab-like traces; at 1e-8 0.024
+    // above it on the lab-like ones (a 100 kHz supply), at 1e-6 0.35 (bench/README.md).
+    r.rtol = 1e-9;
     return r;
   }();
   return d;

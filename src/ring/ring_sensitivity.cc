@@ -3,12 +3,14 @@
 #include <ceres/jet.h>
 
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "common/errors.h"
 #include "ring/ring_dynamics.h"
 #include "ring/ring_events.h"
 #include "sim/augmented_state.h"
+#include "sim/dop853.h"
 
 namespace maglev {
 namespace {
@@ -53,9 +55,9 @@ RingSensitivityResult Simulate(const RingModel& model, const std::vector<int>& f
   if (contact == RingContact::kResting)  // on the coil: z = ż = 0 whatever was given
     for (size_t j = 0; j < n / kRingStates; ++j) X[j * kRingStates + kZ] = X[j * kRingStates + kZdot] = 0.0;
 
-  OdeIntegrator::Problem problem;
-  problem.num_states = n;
-  problem.rhs = [&](double t, const double* state, double* rate) {
+  // The right-hand side of the augmented state X = (x, S): f and (∂f/∂x) S + ∂f/∂θ from one
+  // Jet evaluation.
+  auto rhs = [&](double t, const double* state, double* rate) {
     const double v = supply.Voltage(t);
     if (!with_sens) {
       RingRhs<double>(mz, p, omega, contact, v, state, rate);
@@ -66,30 +68,57 @@ RingSensitivityResult Simulate(const RingModel& model, const std::vector<int>& f
     RingRhs<Jet>(mz, pj, omega, contact, Jet(v), xj, fj);
     StoreAugmented(fj, kRingStates, P, rate);
   };
-  // For BDF: the state Jacobian in every diagonal block (the sensitivity equations' own
-  // Newton matrix; the coupling ∂(J S)/∂x is left out, which only slows Newton's convergence).
-  problem.jacobian = [&](double t, const double* state, double* jac) {
-    double j4[kRingStates * kRingStates];
-    RingStateJacobian(mz, p, omega, contact, supply.Voltage(t), state, j4);
-    std::fill(jac, jac + n * n, 0.0);
-    for (size_t b = 0; b < n / kRingStates; ++b)
-      for (size_t r = 0; r < kRingStates; ++r)
-        for (size_t c = 0; c < kRingStates; ++c)
-          jac[(b * kRingStates + r) + n * (b * kRingStates + c)] = j4[r + kRingStates * c];
-  };
-  problem.num_roots = kNumRingEvents;
-  problem.root_directions = {-1, -1, -1};
-  problem.roots = [&](double, const double* state, double* g) {
+  auto roots = [&](double, const double* state, double* g) {
     RingEventFunctions<double>(mz, p, omega, contact, state, g);
   };
-  OdeOptions ode = options.ode;
-  if (ode.atol.size() == kRingStates && with_sens)  // S_ij carries the unit of x_i
-    for (size_t j = 0; j < P; ++j)
-      for (size_t i = 0; i < kRingStates; ++i) ode.atol.push_back(options.ode.atol[i]);
-  OdeIntegrator integrator(std::move(problem), ode);
+  const std::vector<int> directions = {-1, -1, -1};
+  std::unique_ptr<Dop853Integrator> dop853;
+  std::unique_ptr<OdeIntegrator> cvodes;
+  if (options.integrator == RingIntegrator::kDop853) {
+    // S is carried outside the error test: the steps are those of the plain forward solve, and
+    // S is the exact derivative of its discrete solution (src/sim/dop853.h).
+    Dop853Integrator::Problem problem;
+    problem.num_states = kRingStates;
+    problem.num_carried = n - kRingStates;
+    problem.rhs = rhs;
+    problem.num_roots = kNumRingEvents;
+    problem.root_directions = directions;
+    problem.roots = roots;
+    // Steps stop at the last output time: a measured supply waveform ends there.
+    dop853 = std::make_unique<Dop853Integrator>(std::move(problem), options.ode, times.back());
+  } else {
+    OdeIntegrator::Problem problem;
+    problem.num_states = n;
+    problem.rhs = rhs;
+    // For BDF: the state Jacobian in every diagonal block (the sensitivity equations' own
+    // Newton matrix; the coupling ∂(J S)/∂x is left out, which only slows Newton's convergence).
+    problem.jacobian = [&](double t, const double* state, double* jac) {
+      double j4[kRingStates * kRingStates];
+      RingStateJacobian(mz, p, omega, contact, supply.Voltage(t), state, j4);
+      std::fill(jac, jac + n * n, 0.0);
+      for (size_t b = 0; b < n / kRingStates; ++b)
+        for (size_t r = 0; r < kRingStates; ++r)
+          for (size_t c = 0; c < kRingStates; ++c)
+            jac[(b * kRingStates + r) + n * (b * kRingStates + c)] = j4[r + kRingStates * c];
+    };
+    problem.num_roots = kNumRingEvents;
+    problem.root_directions = directions;
+    problem.roots = roots;
+    OdeOptions ode = options.ode;
+    if (ode.atol.size() == kRingStates && with_sens)  // S_ij carries the unit of x_i
+      for (size_t j = 0; j < P; ++j)
+        for (size_t i = 0; i < kRingStates; ++i) ode.atol.push_back(options.ode.atol[i]);
+    cvodes = std::make_unique<OdeIntegrator>(std::move(problem), ode);
+  }
+  // The two integrators share Reset / AdvanceTo / Statistics.
+  auto reset = [&](double t0, const double* x0) { dop853 ? dop853->Reset(t0, x0) : cvodes->Reset(t0, x0); };
+  auto advance = [&](double tout, double* t_reached, double* x, std::vector<int>* fired) {
+    return dop853 ? dop853->AdvanceTo(tout, t_reached, x, nullptr, fired)
+                  : cvodes->AdvanceTo(tout, t_reached, x, nullptr, fired);
+  };
 
   double t = times.front();
-  integrator.Reset(t, X.data());
+  reset(t, X.data());
 
   // The sensitivity jump at an event (header comment): g is the event function of the mode
   // before, `reset_zdot` says whether h sets z and ż to zero (landing) or keeps them.
@@ -146,7 +175,7 @@ RingSensitivityResult Simulate(const RingModel& model, const std::vector<int>& f
       if (!result.liftoff_time) result.liftoff_time = time;
       if (with_sens) jump(before, x_minus, false, time);
     }
-    integrator.Reset(time, X.data());
+    reset(time, X.data());
   };
 
   OutputRun& run = result.outputs;
@@ -157,7 +186,7 @@ RingSensitivityResult Simulate(const RingModel& model, const std::vector<int>& f
   if (options.sensitivities) run.rates.reserve(times.size() * kNumRingOutputs);
   std::vector<int> fired;
   for (double tk : times) {
-    while (tk > t && !integrator.AdvanceTo(tk, &t, X.data(), nullptr, &fired))
+    while (tk > t && !advance(tk, &t, X.data(), &fired))
       handle_event(fired, t);
     run.values.push_back(supply.Voltage(tk));
     run.values.insert(run.values.end(), X.begin(), X.begin() + kRingStates);
@@ -172,7 +201,7 @@ RingSensitivityResult Simulate(const RingModel& model, const std::vector<int>& f
     for (size_t i = 0; i < kRingStates; ++i)
       for (size_t j = 0; j < P; ++j) run.sensitivities.push_back(X[SensIndex(i, j)]);
   }
-  result.statistics = integrator.Statistics();
+  result.statistics = dop853 ? dop853->Statistics() : cvodes->Statistics();
   return result;
 }
 

@@ -1,7 +1,9 @@
 // The identification's forward model of the jumping ring: the switch-on transient of eqs 5–7
 // from rest, with the forward sensitivities S = ∂x/∂θ of the state with respect to the free
-// parameters in log coordinates (θ_j = log p_j), integrated alongside the state by CVODES:
-//   S' = (∂f/∂x) S + ∂f/∂θ,   both from one ceres::Jet evaluation of the templated RingRhs.
+// parameters in log coordinates (θ_j = log p_j), integrated alongside the state,
+//   S' = (∂f/∂x) S + ∂f/∂θ,   both from one ceres::Jet evaluation of the templated RingRhs,
+// by DOP853 (S outside the error test: the exact derivative of the discrete solution whose
+// steps the states choose; the default, faster at equal accuracy, bench/README.md) or CVODES.
 // Lift-off and landing are the events of src/ring/ring_events.h, as in SimulateRing. At an
 // event at time τ(θ) defined by g(x, θ) = 0 with state reset x⁺ = h(x⁻) and right-hand side
 // f⁻ → f⁺, the sensitivities jump (docs/identification.md):
@@ -13,6 +15,7 @@
 
 #include "rig/rig.h"
 #include "ring/ring_model.h"
+#include "ring/ring_simulation.h"
 #include "sim/ode_integrator.h"
 
 namespace maglev {
@@ -23,7 +26,10 @@ constexpr int kMaxFreeRingParameters = 10;
 constexpr int kMaxFreeRingColumns = kMaxFreeRingParameters + 4;
 
 struct RingSensitivityOptions {
-  OdeOptions ode;                 // Adams by default; sensitivities share the error test
+  // DOP853: S carried outside the error test, the exact derivative of the discrete solution;
+  // CVODES (ode.method Adams or BDF): S in the error test with the tolerances of its state.
+  RingIntegrator integrator = RingIntegrator::kDop853;
+  OdeOptions ode;
   bool sensitivities = true;      // false: the state only (a plain forward solve)
   // dp/dθ of each free parameter; empty: θ = log p for all (dp/dθ = p).
   std::vector<double> free_scale;
@@ -49,7 +55,7 @@ struct RingSensitivityResult {
 // t0 = times.front() and reports the state (and sensitivities) at every time in `times`
 // (non-decreasing). free_slots:
 // RingParameter slots of the free parameters (at most kMaxFreeRingParameters, all > 0).
-// Throws SolverError when CVODES fails or the ring leaves the range of M(z).
+// Throws SolverError when the integrator fails or the ring leaves the range of M(z).
 RingSensitivityResult SimulateRingSensitivities(const RingModel& model,
                                                 const std::vector<int>& free_slots,
                                                 const std::vector<double>& times,

@@ -87,7 +87,8 @@ struct Dop853Integrator::Impl {
   OdeOptions options;
   double stop_time = INFINITY;
   size_t n = 0;  // error-controlled states
-  size_t m = 0;  // states + quadratures
+  size_t c = 0;  // states + carried components (formed at every stage)
+  size_t m = 0;  // states + carried + quadratures
   std::vector<double> atol;
 
   // The current step [t_old, t]: y_old, y and f(t, y), f_old = f(t_old, y_old). K holds the
@@ -145,14 +146,14 @@ struct Dop853Integrator::Impl {
   }
 
   // y_stage = base + (Σ_{j<S} a_Sj k_j) h from the step start `base`, for the first `count`
-  // components: the states for an inner stage (the right-hand side does not read the
-  // quadratures), all of them for the solution at the step's end.
+  // components: the states and carried components for an inner stage (the right-hand side
+  // does not read the quadratures), all of them for the solution at the step's end.
   template <int S>
   void StageStateFor(double h, const double* base, size_t count) {
     for (size_t i = 0; i < count; ++i)
       y_stage[i] = base[i] + StageDot<S>(K.data() + i, m, std::make_index_sequence<S>()) * h;
   }
-  void StageState(int s, double h, const double* base) { StageState(s, h, base, n); }
+  void StageState(int s, double h, const double* base) { StageState(s, h, base, c); }
   void StageState(int s, double h, const double* base, size_t count) {
     switch (s) {
       case 1: return StageStateFor<1>(h, base, count);
@@ -266,18 +267,19 @@ struct Dop853Integrator::Impl {
     dense_ready = true;
   }
 
-  // The solution at `time` in [t_old, t]: the states into x, the quadratures into q (if not
-  // null; contiguous after the states when q == x + n).
-  void Interpolate(double time, double* x, double* q) {
+  // The solution at `time` in [t_old, t]: the first `count_x` components (the states, or the
+  // states and the carried ones) into x, the quadratures into q (if not null; then count_x
+  // must be c, and q == x + c makes them contiguous).
+  void Interpolate(double time, double* x, double* q, size_t count_x) {
     if (time == t) {
-      std::copy(y.begin(), y.begin() + n, x);
-      if (q) std::copy(y.begin() + n, y.end(), q);
+      std::copy(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(count_x), x);
+      if (q) std::copy(y.begin() + static_cast<std::ptrdiff_t>(c), y.end(), q);
       return;
     }
     Dense();
     const double s = (time - t_old) / (t - t_old), s1 = 1.0 - s;
     const double* Fp = F.data();
-    const size_t count = q ? m : n;
+    const size_t count = q ? m : count_x;
     for (size_t i = 0; i < count; ++i) {
       // y_old + s (F0 + s1 (F1 + s (F2 + s1 (F3 + s (F4 + s1 (F5 + s F6))))))
       double v = Fp[5 * m + i] + s * Fp[6 * m + i];
@@ -286,7 +288,7 @@ struct Dop853Integrator::Impl {
       v = Fp[2 * m + i] + s1 * v;
       v = Fp[m + i] + s * v;
       v = Fp[i] + s1 * v;
-      (i < n ? x[i] : q[i - n]) = y_old[i] + s * v;
+      (i < count_x ? x[i] : q[i - count_x]) = y_old[i] + s * v;
     }
   }
 
@@ -313,18 +315,18 @@ struct Dop853Integrator::Impl {
       double a = t_lo, b = t, ga = g_lo[k], gb = g_new[k];
       int retained = 0;  // +1: a kept last time, −1: b kept
       for (int it = 0; it < 200 && b - a > kRootTolerance; ++it) {
-        double c = b - gb * (b - a) / (gb - ga);
-        if (!(c > a && c < b)) c = 0.5 * (a + b);
-        Interpolate(c, out.data(), nullptr);
-        Roots(out.data(), c, g_trial.data());
+        double tc = b - gb * (b - a) / (gb - ga);
+        if (!(tc > a && tc < b)) tc = 0.5 * (a + b);
+        Interpolate(tc, out.data(), nullptr, n);  // the event functions read the states only
+        Roots(out.data(), tc, g_trial.data());
         const double gc = g_trial[k];
         if (Crossed(k, g_lo[k], gc)) {
-          b = c;
+          b = tc;
           gb = gc;
           if (retained == 1) ga *= 0.5;
           retained = 1;
         } else {
-          a = c;
+          a = tc;
           ga = gc;
           if (retained == -1) gb *= 0.5;
           retained = -1;
@@ -337,7 +339,7 @@ struct Dop853Integrator::Impl {
     }
     if (first == nr) return false;
     *t_event = best;
-    Interpolate(best, out.data(), nullptr);
+    Interpolate(best, out.data(), nullptr, n);
     Roots(out.data(), best, g_trial.data());
     fired->assign(nr, 0);
     for (size_t k = 0; k < nr; ++k)
@@ -360,7 +362,8 @@ Dop853Integrator::Dop853Integrator(Problem problem, const OdeOptions& options, d
   d.options = options;
   d.stop_time = stop_time;
   d.n = n;
-  d.m = n + d.problem.num_quadratures;
+  d.c = n + d.problem.num_carried;
+  d.m = d.c + d.problem.num_quadratures;
   d.atol.resize(n);
   for (size_t i = 0; i < n; ++i) d.atol[i] = options.atol.size() == 1 ? options.atol[0] : options.atol[i];
   for (auto* v : {&d.y_old, &d.y, &d.f, &d.f_old, &d.y_stage, &d.out}) v->assign(d.m, 0.0);
@@ -377,8 +380,8 @@ void Dop853Integrator::Reset(double t0, const double* x0, const double* q0) {
   Impl& d = *impl_;
   if (d.initialised) ++d.stats.restarts;
   if (t0 > d.stop_time) throw std::logic_error("Dop853Integrator::Reset after the stop time");
-  std::copy(x0, x0 + d.n, d.y.begin());
-  for (size_t i = d.n; i < d.m; ++i) d.y[i] = q0 ? q0[i - d.n] : 0.0;
+  std::copy(x0, x0 + d.c, d.y.begin());
+  for (size_t i = d.c; i < d.m; ++i) d.y[i] = q0 ? q0[i - d.c] : 0.0;
   d.t = d.t_old = d.t_lo = t0;
   d.Eval(t0, d.y.data(), d.f.data());
   d.h_abs = d.options.initial_step > 0.0 ? d.options.initial_step : d.InitialStep();
@@ -398,7 +401,7 @@ bool Dop853Integrator::AdvanceTo(double tout, double* t, double* x, double* q,
   std::vector<int>* events = fired ? fired : &fired_local;
   auto deliver = [&](double time) {
     *t = time;
-    d.Interpolate(time, x, q);
+    d.Interpolate(time, x, q, d.c);
   };
   long steps = 0;
   for (;;) {

@@ -25,13 +25,20 @@ namespace maglev {
 
 class Dop853Integrator {
  public:
-  // Writes num_states + num_quadratures derivatives at (t, y): first the error-controlled
-  // states, then the quadratures q' = h(t, x). Reads only the states y[0, num_states): the
-  // quadrature entries of y are not formed at inner stages. Must not throw.
+  // Writes num_states + num_carried + num_quadratures derivatives at (t, y): first the
+  // error-controlled states, then the carried components, then the quadratures q' = h(t, x).
+  // Reads only y[0, num_states + num_carried): the quadrature entries of y are not formed at
+  // inner stages. Must not throw.
   using Rhs = std::function<void(double t, const double* y, double* ydot)>;
 
   struct Problem {
     size_t num_states = 0;       // error-controlled states x
+    // Components integrated at every stage like the states but outside the error norm and the
+    // step-size control: forward sensitivities S = ∂x/∂θ, which then are the exact derivative
+    // of the discrete solution for the steps the states alone choose (the stages of an explicit
+    // Runge–Kutta step are differentiable; the step sizes are held). Passed with the states
+    // (x and x0 hold num_states + num_carried values).
+    size_t num_carried = 0;
     size_t num_quadratures = 0;  // integrated by the same stages, outside the error norm
     Rhs rhs;
     size_t num_roots = 0;
@@ -48,6 +55,7 @@ class Dop853Integrator {
   Dop853Integrator& operator=(const Dop853Integrator&) = delete;
 
   // (Re)starts at (t0, x0) with quadratures q0 (zeros if null); selects a new first step.
+  // x0 (and x below) hold the states followed by the carried components.
   void Reset(double t0, const double* x0, const double* q0 = nullptr);
 
   // Integrates towards `tout` (<= stop_time). Returns true if `tout` was reached, false if an

@@ -3,12 +3,31 @@
 #include <algorithm>
 
 namespace maglev {
+namespace {
+
+// The index of the first sample time after `time` (std::upper_bound's), found in O(1) for
+// (nearly) uniform sampling: a guess from the mean interval, then a short walk; a binary search
+// if the walk is long. An integrator calls Evaluate ~16 times per step.
+size_t UpperBound(const std::vector<double>& t, double time) {
+  const size_t n = t.size();
+  if (n < 2 || !(time >= t.front())) return time < t.front() ? 0 : n;
+  if (time >= t.back()) return n;
+  const double position = (time - t.front()) / (t.back() - t.front()) * static_cast<double>(n - 1);
+  size_t i = std::min(n - 1, static_cast<size_t>(position) + 1);  // t[i] > time is the goal
+  for (int walk = 0; walk < 8; ++walk) {
+    if (t[i] <= time) ++i;                      // too early: step right
+    else if (i > 0 && t[i - 1] > time) --i;     // too late: step left
+    else return i;                              // t[i−1] <= time < t[i]
+  }
+  return static_cast<size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin());
+}
+
+}  // namespace
 
 double Waveform::Evaluate(double time) const {
-  auto it = std::upper_bound(t.begin(), t.end(), time);
-  if (it == t.begin()) return v.front();
-  if (it == t.end()) return v.back();
-  const size_t i = static_cast<size_t>(it - t.begin());
+  const size_t i = UpperBound(t, time);
+  if (i == 0) return v.front();
+  if (i == t.size()) return v.back();
   const double h = t[i] - t[i - 1];
   const double s = (time - t[i - 1]) / h;
   if (curvature.empty()) return v[i - 1] + s * (v[i] - v[i - 1]);
@@ -19,8 +38,7 @@ double Waveform::Evaluate(double time) const {
 
 double Waveform::Slope(double time) const {
   if (t.size() < 2 || time < t.front() || time > t.back()) return 0.0;
-  auto it = std::upper_bound(t.begin(), t.end(), time);
-  const size_t i = it == t.end() ? t.size() - 1 : static_cast<size_t>(it - t.begin());
+  const size_t i = std::min(UpperBound(t, time), t.size() - 1);
   const double h = t[i] - t[i - 1];
   const double s = (time - t[i - 1]) / h;
   const double secant = (v[i] - v[i - 1]) / h;

@@ -64,6 +64,81 @@ TEST(Dop853, OscillatorQuadratureAndRootMatchExactSolution) {
   EXPECT_NEAR(q[0], std::sin(10.0), 1e-9);
 }
 
+// x'' = −ω² x from (1, 0) with its sensitivity s = ∂x/∂ω carried: s'' = −ω² s − 2ω x.
+Dop853Integrator::Problem OscillatorWithSensitivity(double omega, bool carried) {
+  Dop853Integrator::Problem p;
+  p.num_states = 2;
+  p.num_carried = carried ? 2 : 0;
+  p.rhs = [omega, carried](double, const double* y, double* f) {
+    f[0] = y[1];
+    f[1] = -omega * omega * y[0];
+    if (!carried) return;
+    f[2] = y[3];
+    f[3] = -omega * omega * y[2] - 2.0 * omega * y[0];
+  };
+  return p;
+}
+
+TEST(Dop853, CarriedSensitivitiesLeaveTheStepsAloneAndMatchTheExactDerivative) {
+  // The carried components are outside the error test: the accepted steps and the states are
+  // bit for bit those of the run without them. Their values: the exact ∂x/∂ω = −t sin ωt, to
+  // the method's global error at rtol 1e-12 (1e-9 over 10 periods, as the oscillator test).
+  const double omega = 2.0;
+  const OdeOptions o = Tolerances(1e-12, 1e-12);
+  Dop853Integrator plain(OscillatorWithSensitivity(omega, false), o);
+  Dop853Integrator with(OscillatorWithSensitivity(omega, true), o);
+  plain.RecordSteps(true);
+  with.RecordSteps(true);
+  const double x0[4] = {1.0, 0.0, 0.0, 0.0};
+  plain.Reset(0.0, x0);
+  with.Reset(0.0, x0);
+  double t = 0.0, xp[2], xw[4];
+  for (int k = 1; k <= 40; ++k) {
+    const double tk = 0.25 * M_PI * k / omega * 2.0;
+    ASSERT_TRUE(plain.AdvanceTo(tk, &t, xp));
+    ASSERT_TRUE(with.AdvanceTo(tk, &t, xw));
+    EXPECT_EQ(xw[0], xp[0]);
+    EXPECT_EQ(xw[1], xp[1]);
+    EXPECT_NEAR(xw[2], -tk * std::sin(omega * tk), 1e-9) << tk;
+  }
+  EXPECT_EQ(with.StepTimes(), plain.StepTimes());
+}
+
+TEST(Dop853, CarriedSensitivitiesAreTheDerivativeOfTheDiscreteSolution) {
+  // With a fixed step h = 0.6 (initial_step = max_step, a loose tolerance so that none is
+  // rejected) s differs from the exact −t sin ωt by up to 2e-5 (measured), yet it must be the
+  // derivative of the discrete solution: against central differences of that solution in ω
+  // with δ = 1e-4 (truncation δ²/6 ∂³x/∂ω³ ≈ 1.7e-9 t³, measured 1.6e-9 (1 + t³); rounding
+  // 1e-16/δ), at the step ends and on the dense output between them (both linear in the
+  // stages). Tolerance 1e-8 (1 + t³): 1e-6 at t = 4.5, where s − exact is 2e-5.
+  const double omega = 2.0, delta = 1e-4, h = 0.6;
+  OdeOptions o = Tolerances(1e-2, 1e-2);
+  o.initial_step = h;
+  o.max_step = h;
+  auto run = [&](double w, bool carried, std::vector<double>* out) {
+    Dop853Integrator d(OscillatorWithSensitivity(w, carried), o);
+    const double x0[4] = {1.0, 0.0, 0.0, 0.0};
+    d.Reset(0.0, x0);
+    double t = 0.0, x[4];
+    for (int k = 1; k <= 30; ++k) {
+      ASSERT_TRUE(d.AdvanceTo(0.15 * k, &t, x));
+      out->push_back(carried ? x[2] : x[0]);
+    }
+    EXPECT_EQ(d.Statistics().error_test_failures, 0);
+  };
+  std::vector<double> s, up, down;
+  run(omega, true, &s);
+  run(omega + delta, false, &up);
+  run(omega - delta, false, &down);
+  double worst_exact = 0.0;
+  for (size_t k = 0; k < s.size(); ++k) {
+    const double t = 0.15 * static_cast<double>(k + 1);
+    EXPECT_NEAR(s[k], (up[k] - down[k]) / (2.0 * delta), 1e-8 * (1.0 + t * t * t)) << t;
+    worst_exact = std::max(worst_exact, std::fabs(s[k] + t * std::sin(omega * t)));
+  }
+  EXPECT_GT(worst_exact, 1e-5);  // the discrete derivative really differs from the exact one
+}
+
 TEST(Dop853, ErrorFallsAsTheEighthPowerOfTheStep) {
   // Expectation: a fixed step (initial_step = max_step = h, tolerances so loose that no step
   // is rejected) on y' = y, y(0) = 1 over [0, 4]: the global error of an 8th-order method falls

@@ -1,6 +1,8 @@
 // The identification's Jacobian: forward sensitivities ∂x(t_k)/∂log p_j against central
 // finite differences of whole simulations (in this test only), including a run with a
-// landing and a second lift-off, where the event jumps of the sensitivities matter.
+// landing and a second lift-off, where the event jumps of the sensitivities matter. Every test
+// runs with both integrators: DOP853 (S carried outside the error test) and CVODES Adams (S in
+// the error test).
 #include "ring/ring_sensitivity.h"
 
 #include <gtest/gtest.h>
@@ -23,8 +25,11 @@ std::vector<double> Times(double duration, int n) {
   return t;
 }
 
-RingSensitivityOptions Tight(bool sens) {
+class RingSensitivity : public ::testing::TestWithParam<RingIntegrator> {};
+
+RingSensitivityOptions Tight(bool sens, RingIntegrator integrator) {
   RingSensitivityOptions o;
+  o.integrator = integrator;
   o.ode.rtol = 1e-11;
   o.ode.atol = {1e-11, 1e-10, 1e-13, 1e-12};
   o.sensitivities = sens;
@@ -34,17 +39,18 @@ RingSensitivityOptions Tight(bool sens) {
 // Central differences in θ = log p with step h = 1e-3: truncation error O(h²) ~ 1e-6 of the
 // column, plus the integration noise of the two runs, ~ rtol · |x_i| / h (with a factor 20
 // for its growth over the run). The tolerance is 1e-4 of each column's peak on top of that.
-void CheckAgainstFiniteDifferences(const RingModel& model, double duration, int outputs) {
+void CheckAgainstFiniteDifferences(const RingModel& model, double duration, int outputs,
+                                    RingIntegrator integrator) {
   const std::vector<double> times = Times(duration, outputs);
-  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, times, Tight(true));
+  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, times, Tight(true, integrator));
   const size_t P = kAllSlots.size();
   const double h = 1e-3;
   for (size_t j = 0; j < P; ++j) {
     RingModel plus = model, minus = model;
     plus.parameters[static_cast<size_t>(kAllSlots[j])] *= std::exp(h);
     minus.parameters[static_cast<size_t>(kAllSlots[j])] *= std::exp(-h);
-    const RingSensitivityResult a = SimulateRingSensitivities(plus, kAllSlots, times, Tight(false));
-    const RingSensitivityResult b = SimulateRingSensitivities(minus, kAllSlots, times, Tight(false));
+    const RingSensitivityResult a = SimulateRingSensitivities(plus, kAllSlots, times, Tight(false, integrator));
+    const RingSensitivityResult b = SimulateRingSensitivities(minus, kAllSlots, times, Tight(false, integrator));
     for (size_t i = 0; i < kRingStates; ++i) {
       double scale = 0.0;  // peak |x_i| over the run
       for (size_t k = 0; k < times.size(); ++k) scale = std::max(scale, std::fabs(s.outputs.Value(k, RingOutputOfState(i))));
@@ -66,27 +72,30 @@ void CheckAgainstFiniteDifferences(const RingModel& model, double duration, int 
   }
 }
 
-TEST(RingSensitivity, MatchesCentralDifferencesThroughLiftOff) {
+TEST_P(RingSensitivity, MatchesCentralDifferencesThroughLiftOff) {
+  const RingIntegrator integrator = GetParam();
   // 120 V: one lift-off at ~1 ms and a flight towards the equilibrium height.
   RingModel model = testing::Table1Model();
   model.supply.V_rms = 120.0;
-  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, Times(0.3, 60), Tight(false));
+  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, Times(0.3, 60), Tight(false, integrator));
   ASSERT_EQ(s.liftoffs, 1);
-  CheckAgainstFiniteDifferences(model, 0.3, 60);
+  CheckAgainstFiniteDifferences(model, 0.3, 60, integrator);
 }
 
-TEST(RingSensitivity, MatchesCentralDifferencesThroughLandingAndSecondLiftOff) {
+TEST_P(RingSensitivity, MatchesCentralDifferencesThroughLandingAndSecondLiftOff) {
+  const RingIntegrator integrator = GetParam();
   // 60 V: the ring hops, lands (inelastic: z = ż = 0, where the current sensitivities jump
   // because the motional EMF vanishes) and lifts off again.
   RingModel model = testing::Table1Model();
   model.supply.V_rms = 60.0;
-  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, Times(1.0, 100), Tight(false));
+  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, Times(1.0, 100), Tight(false, integrator));
   ASSERT_GE(s.landings, 1);
   ASSERT_GE(s.liftoffs, 2);
-  CheckAgainstFiniteDifferences(model, 1.0, 100);
+  CheckAgainstFiniteDifferences(model, 1.0, 100, integrator);
 }
 
-TEST(RingSensitivity, InitialStateColumnsMatchCentralDifferences) {
+TEST_P(RingSensitivity, InitialStateColumnsMatchCentralDifferences) {
+  const RingIntegrator integrator = GetParam();
   // A log that starts mid-flight (120 V, the ring 3 cm up and rising, currents on): the columns
   // of the four free initial states (after R1's) against central differences in x0 with
   // h = 1e-6 of each state's scale; truncation O(h²), integration noise rtol |x| / h as in
@@ -94,7 +103,7 @@ TEST(RingSensitivity, InitialStateColumnsMatchCentralDifferences) {
   RingModel model = testing::Table1Model();
   model.supply.V_rms = 120.0;
   const std::vector<double> times = Times(0.2, 80);
-  RingSensitivityOptions o = Tight(true);
+  RingSensitivityOptions o = Tight(true, integrator);
   o.initial = {{kI1, 3.0}, {kI2, -50.0}, {kZ, 0.03}, {kZdot, 0.1}};
   const RingSensitivityResult s = SimulateRingSensitivities(model, {kR1}, times, o);
   ASSERT_EQ(s.outputs.num_free, 5u);
@@ -103,7 +112,7 @@ TEST(RingSensitivity, InitialStateColumnsMatchCentralDifferences) {
   const double scales[kRingStates] = {10.0, 100.0, 0.1, 1.0};  // A, A, m, m/s
   for (size_t q = 0; q < kRingStates; ++q) {
     const double h = 1e-6 * scales[q];
-    RingSensitivityOptions plus = Tight(false), minus = Tight(false);
+    RingSensitivityOptions plus = Tight(false, integrator), minus = Tight(false, integrator);
     plus.initial = minus.initial = o.initial;
     plus.initial[q].second += h;
     minus.initial[q].second -= h;
@@ -124,13 +133,14 @@ TEST(RingSensitivity, InitialStateColumnsMatchCentralDifferences) {
   }
 }
 
-TEST(RingSensitivity, AnInitialStateAtRestIsTheSwitchOnFromRest) {
+TEST_P(RingSensitivity, AnInitialStateAtRestIsTheSwitchOnFromRest) {
+  const RingIntegrator integrator = GetParam();
   // Given z = 0 (and currents 0) the ring rests on the coil as at switch-on: the same run as
   // without initial states, to the last bit, whatever ż was given.
   RingModel model = testing::Table1Model();
   model.supply.V_rms = 120.0;
   const std::vector<double> times = Times(0.1, 40);
-  RingSensitivityOptions o = Tight(false);
+  RingSensitivityOptions o = Tight(false, integrator);
   const RingSensitivityResult from_rest = SimulateRingSensitivities(model, {}, times, o);
   o.initial = {{kZ, 0.0}, {kZdot, 0.5}};
   const RingSensitivityResult given = SimulateRingSensitivities(model, {}, times, o);
@@ -138,7 +148,8 @@ TEST(RingSensitivity, AnInitialStateAtRestIsTheSwitchOnFromRest) {
   EXPECT_EQ(given.liftoffs, from_rest.liftoffs);
 }
 
-TEST(RingSensitivity, StatesMatchSimulateRing) {
+TEST_P(RingSensitivity, StatesMatchSimulateRing) {
+  const RingIntegrator integrator = GetParam();
   // The forward model is SimulateRing's: same events, same trajectory (1e-7 m, 1e-5 A).
   RingModel model = testing::Table1Model();
   model.supply.V_rms = 60.0;
@@ -148,7 +159,7 @@ TEST(RingSensitivity, StatesMatchSimulateRing) {
   so.ode.rtol = 1e-10;
   so.ode.atol = {1e-12};
   const RingSimulationResult ref = SimulateRing(model, so);
-  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, ref.trace.t, Tight(true));
+  const RingSensitivityResult s = SimulateRingSensitivities(model, kAllSlots, ref.trace.t, Tight(true, integrator));
   EXPECT_EQ(s.liftoffs, ref.liftoffs);
   EXPECT_EQ(s.landings, ref.landings);
   for (size_t k = 0; k < ref.trace.t.size(); ++k) {
@@ -157,7 +168,8 @@ TEST(RingSensitivity, StatesMatchSimulateRing) {
   }
 }
 
-TEST(RingSensitivity, RatesMatchCentralDifferencesInTime) {
+TEST_P(RingSensitivity, RatesMatchCentralDifferencesInTime) {
+  const RingIntegrator integrator = GetParam();
   // The states' rates f(x) reported beside the outputs (a channel delay's derivative) against
   // (x(t + h) − x(t − h)) / 2h, h = 1e-6 s, away from the events: truncation h² x⃛ / 6 (i1'' ~
   // ω² i1) and integration noise ~ rtol |x| / h; tolerance 1e-5 of each rate's peak plus that.
@@ -167,10 +179,10 @@ TEST(RingSensitivity, RatesMatchCentralDifferencesInTime) {
   const double h = 1e-6;
   for (int k = 1; k <= 60; ++k) times.push_back(0.01 + 0.3 * k / 60.0 + 1.7e-5);
   for (size_t k = 1; k < times.size(); ++k) plus.push_back(times[k] + h), minus.push_back(times[k] - h);
-  const RingSensitivityResult s = SimulateRingSensitivities(model, {}, times, Tight(true));
+  const RingSensitivityResult s = SimulateRingSensitivities(model, {}, times, Tight(true, integrator));
   ASSERT_EQ(s.outputs.rates.size(), s.outputs.values.size());
-  const RingSensitivityResult a = SimulateRingSensitivities(model, {}, plus, Tight(false));
-  const RingSensitivityResult b = SimulateRingSensitivities(model, {}, minus, Tight(false));
+  const RingSensitivityResult a = SimulateRingSensitivities(model, {}, plus, Tight(false, integrator));
+  const RingSensitivityResult b = SimulateRingSensitivities(model, {}, minus, Tight(false, integrator));
   for (size_t i = 0; i < kRingStates; ++i) {
     const size_t c = RingOutputOfState(i);
     double peak = 0.0, worst = 0.0, scale = 0.0;
@@ -183,6 +195,12 @@ TEST(RingSensitivity, RatesMatchCentralDifferencesInTime) {
     EXPECT_LE(worst, 1e-5 * peak + 20.0 * 1e-11 * scale / h) << "state " << i << ": worst " << worst << ", peak " << peak;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(BothIntegrators, RingSensitivity,
+                         ::testing::Values(RingIntegrator::kDop853, RingIntegrator::kCvodes),
+                         [](const ::testing::TestParamInfo<RingIntegrator>& param_info) {
+                           return param_info.param == RingIntegrator::kDop853 ? "Dop853" : "Cvodes";
+                         });
 
 }  // namespace
 }  // namespace maglev
