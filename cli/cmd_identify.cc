@@ -87,7 +87,8 @@ void RegisterIdentify(CLI::App& app) {
       "identify",
       "Identify a rig's parameters (" + systems + ") from measured traces: a joint weighted\n"
       "least-squares fit of all traces with the model in the loop, exact gradients from\n"
-      "CVODES-integrated forward sensitivities, log parametrisation and bounds, optional robust\n"
+      "forward sensitivities (DOP853's discrete derivative for the ring and ball, CVODES for the\n"
+      "tuned-LC rig), log parametrisation and bounds, optional robust\n"
       "loss and seeded parallel multi-start. Reports standard errors, correlations,\n"
       "identifiability warnings and the goodness of fit of every channel. A ring trace starts at\n"
       "switch-on with the ring resting on the coil; a tuned_lc trace on the equilibrium orbit,\n"
