@@ -171,26 +171,88 @@ std::vector<Eigen::VectorXd> NullDirections(const Eigen::MatrixXd& jacobian,
   return out;
 }
 
+namespace {
+
+// The weighted Jacobian J (N×P) of `problem` by θ at θ, reduced to its triangular factor R
+// (J = Q R), with the cost and N.
+struct JacobianFactor {
+  Eigen::MatrixXd R;  // P×P, upper triangular
+  double cost = 0.0;
+  size_t residuals = 0;
+};
+
+// Evaluates the residual blocks in chunks of at least kChunkRows rows (each by the problem, so
+// a loss function is applied as in the fit) and folds each chunk's rows into R by a Householder
+// QR of [R; J_chunk]: the memory is that of one chunk, not of J. The residuals are evaluated
+// once over all blocks first (on 2 threads), so that cost functions that cache their last
+// evaluation answer the chunks from the cache.
+JacobianFactor FactorJacobian(ceres::Problem* problem, double* theta, int P) {
+  constexpr int kChunkRows = 4096;
+  JacobianFactor out;
+  ceres::Problem::EvaluateOptions all;
+  all.parameter_blocks = {theta};
+  all.num_threads = 2;
+  std::vector<double> residuals;
+  if (!problem->Evaluate(all, &out.cost, &residuals, nullptr, nullptr))
+    throw SolverError("the model could not be evaluated at the optimum");
+  out.residuals = residuals.size();
+  residuals = {};
+  std::vector<ceres::ResidualBlockId> blocks;
+  problem->GetResidualBlocks(&blocks);
+  out.R = Eigen::MatrixXd::Zero(P, P);
+  for (size_t first = 0; first < blocks.size();) {
+    ceres::Problem::EvaluateOptions chunk;
+    chunk.parameter_blocks = {theta};
+    int rows = 0;
+    for (; first < blocks.size() && rows < kChunkRows; ++first) {
+      chunk.residual_blocks.push_back(blocks[first]);
+      rows += problem->GetCostFunctionForResidualBlock(blocks[first])->num_residuals();
+    }
+    double cost = 0.0;
+    ceres::CRSMatrix crs;
+    if (!problem->Evaluate(chunk, &cost, nullptr, nullptr, &crs))
+      throw SolverError("the model could not be evaluated at the optimum");
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(P + crs.num_rows, P);
+    A.topRows(P) = out.R;
+    for (int r = 0; r < crs.num_rows; ++r)
+      for (int k = crs.rows[static_cast<size_t>(r)]; k < crs.rows[static_cast<size_t>(r) + 1]; ++k)
+        A(P + r, crs.cols[static_cast<size_t>(k)]) = crs.values[static_cast<size_t>(k)];
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
+    out.R = qr.matrixQR().topRows(P).triangularView<Eigen::Upper>();
+  }
+  return out;
+}
+
+// (JᵀJ)⁺ from the SVD of R (the singular values and right singular vectors of J), truncated
+// where σ_i < σ_max √min_reciprocal_condition_number: what ceres::Covariance computes with
+// DENSE_SVD and null_space_rank −1 (a Jacobi SVD of J, whose QR preconditioner reduces J to
+// R first). False if J is zero or the result is not finite.
+bool PseudoInverseOfNormalMatrix(const Eigen::MatrixXd& R, double min_reciprocal_condition_number,
+                                 Eigen::MatrixXd* C) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeFullV);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  *C = Eigen::MatrixXd::Zero(R.cols(), R.cols());
+  if (sv.size() == 0 || !(sv[0] > 0.0)) return false;
+  const double ratio = std::sqrt(min_reciprocal_condition_number);
+  for (Eigen::Index i = 0; i < sv.size() && sv[i] / sv[0] >= ratio; ++i)
+    *C += svd.matrixV().col(i) * svd.matrixV().col(i).transpose() / (sv[i] * sv[i]);
+  return C->allFinite();
+}
+
+}  // namespace
+
 void ComputeUncertainty(ceres::Problem* problem, double* theta,
                         const std::vector<bool>& log_coordinate, const RemedyFn& remedy,
                         const UncertaintyOptions& options, FitReport* report,
                         const std::vector<double>& linear_scale) {
   const int P = static_cast<int>(log_coordinate.size());
   std::vector<FitParameter>& params = report->parameters;
-  // The weighted Jacobian at the optimum, dense (N×P).
-  ceres::Problem::EvaluateOptions eval;
-  eval.parameter_blocks = {theta};
-  eval.num_threads = 2;
-  double cost = 0.0;
-  std::vector<double> residuals;
-  ceres::CRSMatrix crs;
-  if (!problem->Evaluate(eval, &cost, &residuals, nullptr, &crs))
-    throw SolverError("the model could not be evaluated at the optimum");
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-  for (int r = 0; r < crs.num_rows; ++r)
-    for (int k = crs.rows[static_cast<size_t>(r)]; k < crs.rows[static_cast<size_t>(r) + 1]; ++k)
-      J(r, crs.cols[static_cast<size_t>(k)]) = crs.values[static_cast<size_t>(k)];
-  const size_t N = residuals.size();
+  // The weighted Jacobian at the optimum as its factor R, which stands in for J below (the
+  // analyses depend on J only through JᵀJ = RᵀR).
+  const JacobianFactor factor = FactorJacobian(problem, theta, P);
+  const Eigen::MatrixXd& J = factor.R;
+  const double cost = factor.cost;
+  const size_t N = factor.residuals;
   report->residuals = N;
   report->residual_variance = N > static_cast<size_t>(P) ? 2.0 * cost / static_cast<double>(N - static_cast<size_t>(P)) : NAN;
   const double s2 = report->residual_variance;
@@ -252,20 +314,14 @@ void ComputeUncertainty(ceres::Problem* problem, double* theta,
     report->identifiability.push_back({"rank_deficient", involved_names(idx), msg.str(), remedy(idx)});
   }
 
-  // Covariance of θ by ceres::Covariance, scaled by the residual variance.
-  ceres::Covariance::Options copt;
-  copt.algorithm_type = ceres::DENSE_SVD;
-  copt.null_space_rank = -1;  // pseudo-inverse: null directions are reported, not inverted
-  copt.min_reciprocal_condition_number = options.rank_tolerance * options.rank_tolerance;
-  copt.num_threads = 2;
-  ceres::Covariance covariance(copt);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> C(P, P);
-  const std::vector<std::pair<const double*, const double*>> blocks = {{theta, theta}};
-  const bool have_cov = covariance.Compute(blocks, problem) &&
-                        covariance.GetCovarianceBlock(theta, theta, C.data());
+  // Covariance of θ, the pseudo-inverse (null directions are reported, not inverted), scaled
+  // by the residual variance.
+  Eigen::MatrixXd C;
+  const bool have_cov = PseudoInverseOfNormalMatrix(J, options.rank_tolerance * options.rank_tolerance, &C);
   if (!have_cov) {
     for (int j = 0; j < P; ++j) identifiable[static_cast<size_t>(j)] = false;
-    report->notes.push_back("ceres::Covariance failed; no standard errors are reported");
+    report->notes.push_back("the covariance could not be computed (a zero or non-finite Jacobian); "
+                            "no standard errors are reported");
   }
   if (have_cov) C *= s2;
   for (int j = 0; j < P; ++j) {

@@ -1,7 +1,11 @@
 // Uncertainty at the optimum of a least-squares fit, and the identifiability analysis.
-//   * covariance: ceres::Covariance (DENSE_SVD) of the fit coordinates θ, scaled by the
-//     residual variance s² = 2 cost / (N − P); standard errors of the physical parameters by
-//     the delta method, σ_p = |dp/dθ| σ_θ (p σ_θ for a log parametrisation).
+//   * covariance: the pseudo-inverse (JᵀJ)⁺ of the fit coordinates θ from the SVD of J, as
+//     ceres::Covariance's DENSE_SVD computes it, scaled by the residual variance
+//     s² = 2 cost / (N − P); standard errors of the physical parameters by the delta method,
+//     σ_p = |dp/dθ| σ_θ (p σ_θ for a log parametrisation).
+//   * J (N×P) is never held whole: a row-block Householder QR over the residual blocks gives
+//     its P×P factor R (J = Q R, JᵀJ = RᵀR), which has J's column norms, singular values and
+//     right singular vectors; every analysis below runs on R.
 //   * identifiability: from the SVD of the column-scaled Jacobian J D⁻¹ (D = column norms):
 //     a zero column is a parameter the data do not depend on; a singular value below
 //     rank_tolerance × the largest is a null direction, and every parameter with a component
