@@ -145,8 +145,14 @@ MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<
   MultiStartResult result;
   result.starts.resize(starts.size());
   std::vector<StartRun> runs(starts.size());
-  const int workers = std::min(options.threads, options.starts);
-  const int ceres_threads = options.starts == 1 ? threads_per_start : 1;
+  // When a start can keep every thread busy by itself (threads_per_start = the threads; its
+  // traces in parallel), the starts run one after another: a running start holds Ceres'
+  // Jacobian, its QR copy and the cost functions' cached Jacobian, ~3 N·P doubles, so starts
+  // side by side would multiply the peak memory by the threads. Else `threads` starts at once,
+  // one thread each.
+  const bool one_by_one = options.starts == 1 || threads_per_start >= options.threads;
+  const int workers = one_by_one ? 1 : std::min(options.threads, options.starts);
+  const int ceres_threads = one_by_one ? threads_per_start : 1;
   std::atomic<size_t> next{0};
   std::mutex mutex;  // guards the error messages and the progress line
   size_t done = 0;
@@ -163,13 +169,21 @@ MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<
                                 : static_cast<double>(done) / static_cast<double>(starts.size());
     progress->Update(fraction, os.str());
   };
+  // With several starts no start keeps its problem (whose cost functions cache a residual
+  // vector and a Jacobian of every trace, ~N·P doubles): the best one's is built again over
+  // its θ at the end, so the memory is that of the running start alone.
+  const bool keep_problems = starts.size() == 1;
   auto work = [&] {
     for (size_t s = next++; s < starts.size(); s = next++) {
       try {
-        runs[s] = RunStart(build, boxes, std::move(starts[s]), s == 0 ? std::move(probe) : nullptr,
-                           options, ceres_threads,
-                           [&, s](int iteration, double cost) { show(s, iteration, cost); });
-        result.starts[s] = runs[s].outcome;
+        StartRun run = RunStart(build, boxes, std::move(starts[s]), s == 0 ? std::move(probe) : nullptr,
+                                options, ceres_threads,
+                                [&, s](int iteration, double cost) { show(s, iteration, cost); });
+        if (keep_problems) runs[s].problem = std::move(run.problem);
+        std::lock_guard<std::mutex> lock(mutex);  // (run's problem, if not kept, is freed after it)
+        result.starts[s] = run.outcome;
+        runs[s].outcome = run.outcome;
+        runs[s].theta = std::move(run.theta);
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(mutex);
         result.starts[s].message = e.what();
@@ -215,7 +229,7 @@ MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<
                             std::to_string(best) + ":\n" + all.str());
   result.best = best;
   result.theta = std::move(runs[best].theta);
-  result.problem = std::move(runs[best].problem);
+  result.problem = keep_problems ? std::move(runs[best].problem) : build(result.theta.data());
   return result;
 }
 

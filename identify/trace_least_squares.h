@@ -31,7 +31,7 @@ struct LeastSquaresOptions {
   int starts = 1;             // start 0 is the model file; the others perturb it
   uint64_t seed = 1;
   double start_spread = 0.3;  // sd of the log-normal perturbation of the extra starts
-  int threads = 2;            // worker threads (starts, or traces when there is one start)
+  int threads = 2;            // worker threads (traces, or starts when there are fewer traces)
   int max_iterations = 50;    // Levenberg–Marquardt iterations per start
   // Ceres: |Δcost| < function_tolerance · cost, or |Δθ| < parameter_tolerance (|θ| + tol),
   // or max|projected gradient| < gradient_tolerance.
@@ -71,7 +71,9 @@ struct MultiStartResult {
   std::vector<StartOutcome> starts;
   size_t best = 0;                          // the best converged start
   std::vector<double> theta;                // its final θ
-  std::unique_ptr<ceres::Problem> problem;  // its problem: the costs hold the optimum
+  // Its problem over `theta`: with one start the solved one (its costs cached at the
+  // optimum), with several built afresh.
+  std::unique_ptr<ceres::Problem> problem;
   MultiStartResult();
   MultiStartResult(MultiStartResult&&) noexcept;
   MultiStartResult& operator=(MultiStartResult&&) noexcept;
@@ -80,11 +82,12 @@ struct MultiStartResult {
 
 // Start 0 at the boxes' start values, starts 1… at seeded normal perturbations of θ (sd
 // start_spread; for a linear coordinate, start_spread × max(|start|, (upper − lower)/100)),
-// clamped to the bounds, `threads` at a time; a single start gives Ceres
-// `threads_per_start` threads. First checks that the problem evaluates at start 0, else
-// SolverError(start_failure). Fills report->converged, termination, message, iterations,
-// initial_cost (start 0), final_cost, and notes on the starts. SolverError listing every
-// start when none converges. `progress` (may be null) shows the starts done and the latest
+// clamped to the bounds: one after another, each giving Ceres `threads_per_start` threads, if
+// there is one start or threads_per_start ≥ threads (the memory of one running start, not of
+// `threads`); else `threads` at a time, one thread each. First checks that the problem
+// evaluates at start 0, else SolverError(start_failure). Fills report->converged,
+// termination, message, iterations, initial_cost (start 0), final_cost, and notes on the
+// starts. SolverError listing every start when none converges. `progress` (may be null) shows the starts done and the latest
 // iteration's cost.
 MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<FitBox>& boxes,
                                  const LeastSquaresOptions& options, int threads_per_start,
