@@ -8,7 +8,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -31,10 +33,11 @@ namespace {
 // sample, after its delay): the trace's first row (where the model starts), then every
 // distinct requested time in order, each clamped to the trace's span (the model is not run
 // before its start or past the last row; a sample clamped there reads the end value, and its
-// delay derivative is 0), and per channel the index of each sample among those times.
+// delay derivative is 0), and per channel the index of each sample among those times (32
+// bits: a trace holds far fewer than 2³² samples).
 struct TraceSchedule {
   std::vector<double> times;
-  std::vector<std::vector<size_t>> index;    // index[c][k]
+  std::vector<std::vector<uint32_t>> index;  // index[c][k]
   std::vector<std::vector<bool>> clamped;    // clamped[c][k]
   size_t residuals = 0;
 };
@@ -57,12 +60,14 @@ TraceSchedule MakeSchedule(const std::vector<double>& t, const std::vector<std::
     }
     s.residuals += sample_times[c].size();
   }
+  if (requests.size() >= std::numeric_limits<uint32_t>::max())
+    throw std::length_error("MakeSchedule: more than 2^32 samples in one trace");
   std::stable_sort(requests.begin(), requests.end(),
                    [](const Request& a, const Request& b) { return a.time < b.time; });
   s.times.push_back(first);
   for (const Request& r : requests) {
     if (r.time != s.times.back()) s.times.push_back(r.time);
-    s.index[r.c][r.k] = s.times.size() - 1;
+    s.index[r.c][r.k] = static_cast<uint32_t>(s.times.size() - 1);
   }
   return s;
 }
@@ -267,11 +272,14 @@ class IntegratorFailures {
 // cache saves a whole forward solve per iteration at the price of a costlier rejected step.
 class TraceCost final : public ceres::CostFunction {
  public:
-  // `failures` (may be null) records the trial points the model cannot be simulated at.
+  // `schedule`: MeasuredSchedule of the trace under the fixed sensors (SharedSchedule), one
+  // for every problem built over the trace. `failures` (may be null) records the trial points
+  // the model cannot be simulated at.
   TraceCost(const Rig& rig, const TraceData& trace, size_t trace_index, const FreeSet& free,
-            const RobustResidual& robust, IntegratorFailures* failures = nullptr)
+            const RobustResidual& robust, std::shared_ptr<const TraceSchedule> schedule,
+            IntegratorFailures* failures = nullptr)
       : rig_(rig), trace_(trace), trace_index_(trace_index), free_(free), robust_(robust), failures_(failures),
-        schedule_(MeasuredSchedule(trace, free.FixedOnly(rig.Description().outputs.size()))) {
+        shared_(std::move(schedule)), schedule_(*shared_) {
     set_num_residuals(static_cast<int>(schedule_.residuals));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(free.size()));
   }
@@ -338,10 +346,17 @@ class TraceCost final : public ceres::CostFunction {
   const RobustResidual& robust_;
   IntegratorFailures* const failures_;
   const RunColumns columns_ = free_.Columns(trace_index_);
-  TraceSchedule schedule_;
+  const std::shared_ptr<const TraceSchedule> shared_;
+  const TraceSchedule& schedule_;
   const bool moving_times_ = free_.HasDelay();
   mutable Cache cache_;
 };
+
+// The schedule of trace `trace` that every TraceCost over it shares: its measured samples'
+// times under the fixed sensors.
+std::shared_ptr<const TraceSchedule> SharedSchedule(const Rig& rig, const TraceData& trace, const FreeSet& free) {
+  return std::make_shared<const TraceSchedule>(MeasuredSchedule(trace, free.FixedOnly(rig.Description().outputs.size())));
+}
 
 // "z.offset" / "i1.gain" / "z.delay": a sensor parameter of a measured channel of `rig`.
 std::optional<SensorParameter> ParseSensor(const Rig& rig, const std::string& name) {
@@ -744,10 +759,13 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
 
   const RobustResidual robust(options.loss, options.loss_scale);
   IntegratorFailures failures;
+  std::vector<std::shared_ptr<const TraceSchedule>> schedules;
+  for (const TraceData& trace : traces) schedules.push_back(SharedSchedule(rig, trace, free));
   auto build = [&](double* theta) {
     auto problem = std::make_unique<ceres::Problem>();
     for (size_t k = 0; k < traces.size(); ++k)
-      problem->AddResidualBlock(new TraceCost(rig, traces[k], k, free, robust, &failures), nullptr, theta);
+      problem->AddResidualBlock(new TraceCost(rig, traces[k], k, free, robust, schedules[k], &failures), nullptr,
+                                theta);
     for (size_t j = 0; j < P; ++j) {
       const FitBox& box = free.boxes[j];
       problem->SetParameterLowerBound(theta, static_cast<int>(j), box.ToTheta(box.lower));
@@ -905,7 +923,7 @@ PredictedPrecision PredictPrecision(Rig& rig, std::vector<TraceData> traces, con
   const RobustResidual plain("none", 1.0);
   Eigen::MatrixXd F = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(P), static_cast<Eigen::Index>(P));
   for (size_t k = 0; k < traces.size(); ++k) {
-    TraceCost cost(rig, traces[k], k, free, plain);
+    TraceCost cost(rig, traces[k], k, free, plain, SharedSchedule(rig, traces[k], free));
     const size_t n = static_cast<size_t>(cost.num_residuals());
     std::vector<double> r(n), jac(n * P);
     const double* params[] = {theta.data()};
