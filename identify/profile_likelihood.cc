@@ -10,12 +10,9 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
-#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
-
-#include <Eigen/Dense>
 
 #include "common/errors.h"
 #include "common/join.h"
@@ -32,104 +29,10 @@ std::string Number(double x, int digits = 4) {
   return os.str();
 }
 
-// The Gauss–Newton model ½ |r + J δ|² of the cost at θ with θ_j held. With the QR of
-// [J_o  J_j  r] (J_o: the other columns, J_j: column j),
-//   R = [R_oo R_oj R_or; 0 R_jj R_jr; 0 0 R_rr], and
-//   (P1) the decrease left by moving the others:     ½ |R_or|²
-//   (P2) the Gauss–Newton correction of the others:  δ_o = −R_oo⁻¹ R_or
-//   (P3) the slope of the profile's path:            dθ_o/dθ_j = −R_oo⁻¹ R_oj
-// (P3 from the normal equations J_oᵀ(J_o dθ_o + J_j dθ_j) = 0 of the others' optimum).
-struct LocalModel {
-  double cost = 0.0;      // ½ |r|²
-  double decrease = 0.0;  // (P1)
-  std::vector<double> correction, slope;  // (P2), (P3); 0 at j
-};
-
-// The model at θ from every residual block's cost function (a cache hit right after the
-// problem was evaluated at θ). The engine's blocks carry no loss function (it robustifies
-// inside its cost), so ½ |r|² is the cost. Absent if a block cannot be evaluated (*evaluated
-// false) or the model is unusable: a block with a loss function, or R_oo singular.
-std::optional<LocalModel> ModelAt(const ceres::Problem& problem, const double* theta, size_t P, size_t j,
-                                  bool* evaluated) {
-  *evaluated = true;
-  std::vector<ceres::ResidualBlockId> blocks;
-  problem.GetResidualBlocks(&blocks);
-  const auto m = static_cast<Eigen::Index>(P + 1);  // columns: the others, j, r
-  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(m, m);
-  double cost = 0.0;
-  for (ceres::ResidualBlockId id : blocks) {
-    const ceres::CostFunction* f = problem.GetCostFunctionForResidualBlock(id);
-    if (problem.GetLossFunctionForResidualBlock(id) != nullptr || f->parameter_block_sizes().size() != 1 ||
-        f->parameter_block_sizes()[0] != static_cast<int>(P))
-      return std::nullopt;
-    const auto n = static_cast<Eigen::Index>(f->num_residuals());
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(n, static_cast<Eigen::Index>(P));
-    Eigen::VectorXd r(n);
-    const double* parameters[] = {theta};
-    double* jacobians[] = {jac.data()};
-    if (!f->Evaluate(parameters, r.data(), jacobians)) {
-      *evaluated = false;
-      return std::nullopt;
-    }
-    cost += 0.5 * r.squaredNorm();
-    // Stack this block's rows under the R so far and re-triangularise (a row-block QR).
-    Eigen::MatrixXd A(m + n, m);
-    A.topRows(m) = R;
-    for (Eigen::Index c = 0, o = 0; c < static_cast<Eigen::Index>(P); ++c)
-      A.block(m, c == static_cast<Eigen::Index>(j) ? m - 2 : o++, n, 1) = jac.col(c);
-    A.block(m, m - 1, n, 1) = r;
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
-    R = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
-  }
-  if (P < 2) return std::nullopt;
-  const Eigen::Index q = m - 2;  // the others
-  const Eigen::MatrixXd Roo = R.topLeftCorner(q, q);
-  const double largest = Roo.diagonal().cwiseAbs().maxCoeff();
-  if (!(Roo.diagonal().cwiseAbs().minCoeff() > 1e-10 * largest)) return std::nullopt;
-  const Eigen::VectorXd correction = -Roo.triangularView<Eigen::Upper>().solve(R.col(m - 1).head(q));
-  const Eigen::VectorXd slope = -Roo.triangularView<Eigen::Upper>().solve(R.col(m - 2).head(q));
-  LocalModel out;
-  out.cost = cost;
-  out.decrease = 0.5 * R.col(m - 1).head(q).squaredNorm();
-  out.correction.assign(P, 0.0);
-  out.slope.assign(P, 0.0);
-  for (size_t i = 0, o = 0; i < P; ++i) {
-    if (i == j) continue;
-    out.correction[i] = correction[static_cast<Eigen::Index>(o)];
-    out.slope[i] = slope[static_cast<Eigen::Index>(o++)];
-  }
-  return out;
-}
-
-// Stops Levenberg–Marquardt after an accepted step once the model at the new θ leaves at most
-// `tolerance` of cost to gain; keeps the model at the current θ (the start's until a step is
-// accepted). Needs Solver::Options::update_state_every_iteration.
-class StopWhenModelConverged final : public ceres::IterationCallback {
- public:
-  StopWhenModelConverged(const ceres::Problem& problem, const double* theta, size_t P, size_t j, double tolerance,
-                         std::optional<LocalModel> start)
-      : model(std::move(start)), problem_(problem), theta_(theta), P_(P), j_(j), tolerance_(tolerance) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    if (s.iteration == 0 || !s.step_is_successful) return ceres::SOLVER_CONTINUE;
-    bool evaluated = false;
-    model = ModelAt(problem_, theta_, P_, j_, &evaluated);
-    return model && model->decrease <= tolerance_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
-  }
-  std::optional<LocalModel> model;
-
- private:
-  const ceres::Problem& problem_;
-  const double* theta_;
-  size_t P_, j_;
-  double tolerance_;
-};
-
-// One point of a profile: θ_j, Δ = 2 (cost − cost(θ̂)), the whole θ it was solved to, and the
-// cost's model there (absent: unusable).
+// One point of a profile: θ_j, Δ = 2 (cost − cost(θ̂)) and the whole θ it was solved to.
 struct Point {
   double theta_j = 0.0, delta = 0.0;
   std::vector<double> theta;
-  std::optional<LocalModel> model;
   double root() const { return std::sqrt(std::max(delta, 0.0)); }  // √Δ: linear in θ_j near θ̂
 };
 
@@ -146,15 +49,13 @@ class SideTracer {
   SideTracer(const ProblemBuilder& build, const ProfileStart& start, size_t j, int direction,
              const ProfileOptions& options, const LeastSquaresOptions& solver)
       : start_(start), boxes_(*start.boxes), j_(j), direction_(direction), options_(options),
-        start_point_{start.theta[j], 0.0, start.theta, std::nullopt}, theta_(start.theta),
-        tolerance_(0.5 * options.decrease_tolerance * start.threshold) {
+        start_point_{start.theta[j], 0.0, start.theta}, theta_(start.theta) {
     problem_ = build(theta_.data());
     if (theta_.size() > 1)
       problem_->SetManifold(theta_.data(), new ceres::SubsetManifold(static_cast<int>(theta_.size()),
                                                                      {static_cast<int>(j)}));
     so_ = DenseLevenbergMarquardt(solver.max_iterations, solver.function_tolerance, solver.parameter_tolerance,
                                   solver.gradient_tolerance, 1);
-    so_.update_state_every_iteration = true;  // StopWhenModelConverged reads θ
   }
 
   SideRun Run() {
@@ -172,11 +73,7 @@ class SideTracer {
       h = box.coordinate == FitCoordinate::kLog ? 0.05 : (box.ToTheta(box.upper) - box.ToTheta(box.lower)) / 100.0;
     h = std::min(h, (box.ToTheta(box.upper) - box.ToTheta(box.lower)) / 4.0);
     const double min_step = h / 1024.0;
-    if (theta_.size() > 1) {  // the path's slope at the optimum, for the first prediction
-      bool evaluated = false;
-      start_point_.model = ModelAt(*problem_, start_.theta.data(), theta_.size(), j_, &evaluated);
-    }
-    Point previous = start_point_;
+    Point previous{start_.theta[j_], 0.0, start_.theta};
     ProfileSide& side = run.side;
     side.termination = "step_limit";
     side.message = "the step limit (" + std::to_string(options_.max_steps) + " points) was reached below the threshold";
@@ -239,10 +136,8 @@ class SideTracer {
   }
 
  private:
-  // θ_j = theta_j with the other parameters re-optimised from `from`: not at all if the cost's
-  // model there leaves at most tolerance_ to gain (and its correction stays in the box), else
-  // by Levenberg–Marquardt until it does (or Ceres' own tolerances stop it). False (with
-  // *why) if the model cannot be simulated there or the solver did not converge.
+  // θ_j = theta_j with the other parameters re-optimised from `from`. False (with *why) if the
+  // solver did not converge.
   bool Solve(double theta_j, const std::vector<double>& from, Point* out, std::string* why, SideRun* run) {
     std::copy(from.begin(), from.end(), theta_.begin());
     theta_[j_] = theta_j;
@@ -253,60 +148,23 @@ class SideTracer {
         *why = "the model cannot be simulated there";
         return false;
       }
-      *out = {theta_j, 2.0 * (cost - start_.cost), theta_, std::nullopt};
-      return true;
+    } else {
+      ceres::Solver::Summary summary;
+      ceres::Solve(so_, problem_.get(), &summary);
+      if (summary.termination_type != ceres::CONVERGENCE) {
+        *why = summary.message;
+        return false;
+      }
+      cost = summary.final_cost;
     }
-    bool evaluated = false;
-    std::optional<LocalModel> model = ModelAt(*problem_, theta_.data(), theta_.size(), j_, &evaluated);
-    if (!evaluated) {
-      *why = "the model cannot be simulated there";
-      return false;
-    }
-    if (model && model->decrease <= tolerance_ && InBox(*model)) {
-      *out = {theta_j, 2.0 * (model->cost - start_.cost), theta_, std::move(model)};
-      return true;
-    }
-    StopWhenModelConverged stop(*problem_, theta_.data(), theta_.size(), j_, tolerance_, std::move(model));
-    ceres::Solver::Options so = so_;
-    so.callbacks.push_back(&stop);
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, problem_.get(), &summary);  // its first evaluation is the cache's
-    if (summary.termination_type != ceres::CONVERGENCE && summary.termination_type != ceres::USER_SUCCESS) {
-      *why = summary.message;
-      return false;
-    }
-    cost = summary.final_cost;
-    *out = {theta_j, 2.0 * (cost - start_.cost), theta_, std::move(stop.model)};
+    *out = {theta_j, 2.0 * (cost - start_.cost), theta_};
     return true;
   }
 
-  // Whether θ + the model's correction of the others stays within their bounds (else the
-  // unconstrained model overstates what is left to gain, or understates it: not trusted).
-  bool InBox(const LocalModel& model) const {
-    for (size_t i = 0; i < theta_.size(); ++i) {
-      const FitBox& b = boxes_[i];
-      const double x = theta_[i] + model.correction[i];
-      if (i != j_ && (x < b.ToTheta(b.lower) || x > b.ToTheta(b.upper))) return false;
-    }
-    return true;
-  }
-
-  // The start of the other parameters at θ_j, clamped into the box: the previous point's θ
-  // with its model's correction, moved along the path's slope there (P2, P3; exact to second
-  // order in the step); without a model, the previous point's θ extrapolated linearly along
-  // the path through the point before it (order-1 predictor).
+  // The start of the other parameters at θ_j: the previous point's, extrapolated linearly
+  // along the path through the point before it (order-1 predictor), clamped into the box.
   std::vector<double> Predict(const SideRun& run, const Point& previous, double theta_j) const {
     std::vector<double> from = previous.theta;
-    if (previous.model) {
-      for (size_t i = 0; i < from.size(); ++i) {
-        if (i == j_) continue;
-        const FitBox& b = boxes_[i];
-        from[i] = std::clamp(previous.theta[i] + previous.model->correction[i] +
-                                 (theta_j - previous.theta_j) * previous.model->slope[i],
-                             b.ToTheta(b.lower), b.ToTheta(b.upper));
-      }
-      return from;
-    }
     const Point* before = run.points.size() > 1 ? &run.points[run.points.size() - 2]
                                                 : run.points.size() == 1 ? &start_point_ : nullptr;
     if (before == nullptr || before->theta_j == previous.theta_j) return from;
@@ -343,7 +201,6 @@ class SideTracer {
   const ProfileOptions& options_;
   Point start_point_;          // the optimum, the first point of every side
   std::vector<double> theta_;  // the problem's parameter block
-  double tolerance_;           // [cost] what a re-optimisation may leave to gain
   std::unique_ptr<ceres::Problem> problem_;
   ceres::Solver::Options so_;
 };
@@ -364,7 +221,6 @@ std::string ProfileOptions::Validate() const {
   if (max_steps < 1) return "profile step limit must be >= 1";
   if (!(max_growth > 1.0)) return "profile step growth must be > 1";
   if (!(jump_tolerance > 0.0)) return "profile jump tolerance must be > 0";
-  if (!(decrease_tolerance > 0.0)) return "profile decrease tolerance must be > 0";
   return "";
 }
 

@@ -1,9 +1,8 @@
 // Profile likelihoods of a trace fit (after pyPESTO's `profile` and Data2Dynamics' PLE; method
 // in docs/identification.md): for a free parameter j, the profile on its fit coordinate θ_j
 //   PL(θ_j) = min over the other free θ of cost(θ),   Δ(θ_j) = 2 (PL(θ_j) − cost(θ̂)),
-// traced both ways from the optimum θ̂ — each point re-optimised from its neighbour's optimum
-// moved along the profile's tangent (warm start), until the Gauss–Newton model leaves less than
-// decrease_tolerance to gain, the step adapted so that √Δ grows by about √threshold / points per step, a point
+// traced both ways from the optimum θ̂ — each point re-optimised from its neighbour (warm
+// start), the step adapted so that √Δ grows by about √threshold / points per step, a point
 // solved again when the profile drops below its neighbour — until Δ exceeds the threshold,
 // the parameter's bound or the step limit. The likelihood-ratio interval is where Δ crosses
 // the threshold (χ²₁ quantile when σ is given; s² F(1, N − P) when any σ is estimated).
@@ -36,13 +35,6 @@ struct ProfileOptions {
   // the previous points are solved again from the new one (a better optimum is warned of).
   // Above the cost's noise from the integration tolerance.
   double jump_tolerance = 0.05;
-  // A point's re-optimisation stops once the Gauss–Newton model of the cost at the current θ
-  // says that moving the other parameters can lower Δ by at most this fraction of the
-  // threshold (0.005: 0.019 in Δ at χ²₁ 3.84, i.e. ~0.01 in cost). For a quadratic profile
-  // an error ε in Δ moves an interval end by σ̂_θ ε / (2 √threshold): 0.0025 σ̂_θ here, far
-  // below the cost's integration noise. Often the predicted start already meets it: the
-  // point then costs one evaluation.
-  double decrease_tolerance = 0.005;
   std::string Validate() const;  // reason, or "" if usable
 };
 

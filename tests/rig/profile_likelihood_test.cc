@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <iostream>
 #include <random>
 
 #include "common/errors.h"
@@ -77,15 +76,13 @@ Fixture& Data() {
 }
 
 TraceIdentifyResult Fit(const std::vector<std::string>& free, const std::vector<std::string>& profile,
-                        const BoundsMap& bounds = {}, const std::string& model = Data().model,
-                        double decrease_tolerance = ProfileOptions().decrease_tolerance) {
+                        const BoundsMap& bounds = {}, const std::string& model = Data().model) {
   std::unique_ptr<Rig> rig = LoadRig(model);
   TraceIdentifyOptions o = DefaultIdentifyOptions(rig->Description());
   o.free = free;
   o.bounds = bounds;
   o.noise = {{"i", kSigmaI}, {"y", kSigmaY}};
   o.profile.parameters = profile;
-  o.profile.decrease_tolerance = decrease_tolerance;
   return IdentifyTraces(*rig, {ReadTrace(Data().csv, rig->Description())}, o);
 }
 
@@ -170,35 +167,6 @@ TEST(ProfileLikelihood, WellPosedNonlinearProfilesAreSmoothAndNearTheWaldInterva
   }
   for (const IdentifiabilityWarning& w : rep.identifiability)
     EXPECT_NE(w.kind, "profile_better_optimum") << w.message;
-}
-
-TEST(ProfileLikelihood, StoppingOnTheModelsDecreaseKeepsTheIntervals) {
-  // A point's re-optimisation stops once the Gauss–Newton model leaves at most ε = 0.005 ×
-  // threshold to gain in Δ (ProfileOptions::decrease_tolerance). The reference: the same
-  // profiles with ε = 1e-12 (every point re-optimised by Levenberg–Marquardt to Ceres'
-  // tolerances, as before the rule). An error ε in Δ moves an end of a quadratic profile by
-  // σ_θ ε / (2 √threshold) = 0.0025 σ_θ ≈ 0.0013 of the half-width 1.96 σ_θ; allowed: 0.01 of
-  // it (the reference's own solver tolerance and the profile's curvature on top).
-  const std::vector<std::string> free = {"R", "L0", "x0", "k", "c", "y.offset"}, profiled = {"R", "k", "x0"};
-  const TraceIdentifyResult fast = Fit(free, profiled);
-  const TraceIdentifyResult tight = Fit(free, profiled, {}, Data().model, 1e-12);
-  ASSERT_EQ(fast.report.profiles.parameters.size(), 3u);
-  ASSERT_EQ(tight.report.profiles.parameters.size(), 3u);
-  int fast_solves = 0, tight_solves = 0;
-  for (size_t k = 0; k < 3; ++k) {
-    const ParameterProfile& a = fast.report.profiles.parameters[k];
-    const ParameterProfile& b = tight.report.profiles.parameters[k];
-    EXPECT_EQ(a.verdict, b.verdict) << a.name;
-    ASSERT_TRUE(a.lower.end && a.upper.end && b.lower.end && b.upper.end && b.std_error) << a.name;
-    auto theta = [&](double v) { return a.log_coordinate ? std::log(v) : v; };
-    const double half = 1.959964 * *b.std_error / (a.log_coordinate ? b.value : 1.0);
-    EXPECT_NEAR(theta(*a.lower.end), theta(*b.lower.end), 0.01 * half) << a.name;
-    EXPECT_NEAR(theta(*a.upper.end), theta(*b.upper.end), 0.01 * half) << a.name;
-    ExpectMonotoneOutwards(a);
-    fast_solves += a.solves;
-    tight_solves += b.solves;
-  }
-  std::cout << "profile points solved: " << fast_solves << " (model rule) against " << tight_solves << "\n";
 }
 
 TEST(ProfileLikelihood, AFlatDirectionIsPracticallyNonIdentifiable) {
