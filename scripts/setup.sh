@@ -2,6 +2,8 @@
 # Installs the Debian 12 packages maglev needs, only those that are missing. Idempotent.
 # `setup.sh --tests` adds what only the test suite needs (headless Chromium for the report
 # render test; Slurm and munge for the single-node Slurm test of the fleet path).
+# `setup.sh --bench` adds the Octave peers of bench/ (octave: ode45 in bench/simulate;
+# octave-optim: lsqnonlin in bench/identify).
 set -euo pipefail
 
 packages=(
@@ -19,6 +21,9 @@ if [ "${1:-}" = "--tests" ]; then
   packages+=(chromium)                  # the report render test (headless Chromium)
   packages+=(slurm-wlm munge)           # tests/cli/slurm_test.sh starts a single-node Slurm
   packages+=(lintian)                   # tests/package/lintian_test.sh checks the .deb packages
+fi
+if [ "${1:-}" = "--bench" ]; then
+  packages+=(octave octave-optim)       # the Octave peers of bench/simulate and bench/identify
 fi
 
 missing=()
