@@ -3,8 +3,9 @@
 # solve_ivp(DOP853) on 10 s of the Table 1 ring at 120 V, rtol 1e-9, atol 1e-10, in one run.
 # Two configurations: the 5 kHz trace and the mean height only. Checks that the mean heights
 # agree to 1e-6 m and that maglev's 5 kHz samples are no less accurate than SciPy's (both
-# against CVODES Adams at rtol 1e-13), prints the ratios, then the well-kept explicit
-# integrators (explicit_candidates.cc) and the SUNDIALS survey (sundials_methods.cc).
+# against CVODES Adams at rtol 1e-13), prints the ratios, then Octave's ode45 when octave is
+# installed (simulate_octave.m), the well-kept explicit integrators (explicit_candidates.cc)
+# and the SUNDIALS survey (sundials_methods.cc).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${MAGLEV_BUILD_DIR:-$root/build}"
@@ -39,6 +40,31 @@ for name in ("i1", "z"):
           f"({'no less accurate' if good else 'LESS ACCURATE'})")
 sys.exit(0 if ok else 1)
 PY
+
+# The Octave peer (MATLAB-like): ode45, Dormand-Prince 5(4), events refined by fzero
+# (simulate_octave.m). One run per configuration (each takes minutes).
+if command -v octave > /dev/null; then
+  o=$(octave --no-gui -q bench/simulate/simulate_octave.m 1 "$reference")
+  echo "$o"
+  /usr/bin/python3 - "$m" "$o" <<'PY'
+import sys
+v = {}
+for line in (sys.argv[1] + "\n" + sys.argv[2]).splitlines():
+    k, x = line.split()
+    v[k] = float(x)
+ref = v["reference_mean_height"]
+for config in ("trace", "mean"):
+    print(f"octave {config}: mean height {v[f'octave_{config}_mean_height']:.13f} m (error "
+          f"{abs(v[f'octave_{config}_mean_height'] - ref):.1e} m vs the rtol 1e-13 reference, "
+          f"maglev dop853 {abs(v[f'maglev_dop853_{config}_mean_height'] - ref):.1e} m); speed ratio "
+          f"octave/maglev dop853 {v[f'octave_{config}_seconds'] / v[f'maglev_dop853_{config}_seconds']:.0f}x")
+print(f"octave 5 kHz max error vs rtol 1e-13: i1 {v['octave_trace_i1_max_error']:.2e} A, "
+      f"z {v['octave_trace_z_max_error']:.2e} m (maglev dop853 {v['maglev_dop853_trace_i1_max_error']:.2e} A, "
+      f"{v['maglev_dop853_trace_z_max_error']:.2e} m)")
+PY
+else
+  echo "octave not found: its ode45 peer is skipped (bash scripts/setup.sh --bench installs it)"
+fi
 
 # The well-kept explicit integrators (Boost.Odeint; GSL rk8pd when libgsl-dev is installed).
 "$build/bench/simulate/explicit_candidates" datasets/thomson_ring/maximov2020.toml
