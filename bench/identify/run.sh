@@ -48,7 +48,7 @@ PY
 # The Octave peer (MATLAB-like): lsqnonlin (octave-optim) around ode45 (identify_octave.m), with
 # the SciPy peer's absolute tolerances. A full fit takes far too long on the shared machine: it
 # is stopped after OCTAVE_MAX_ITER iterations (default 1) and its time per iteration extrapolated
-# to maglev's iteration count, a lower bound for a full fit.
+# to maglev's iteration count (an estimate, printed as such; OCTAVE_MAX_ITER=400 runs it to the end).
 if command -v octave > /dev/null; then
   atol=$(/usr/bin/python3 -c "import json, sys; print(','.join(map(repr, json.load(open(sys.argv[1]))['atol'])))" "$out/scipy.json")
   values=$(/usr/bin/python3 -c "import json, sys; p = json.load(open(sys.argv[1]))['parameters']; print(','.join(repr(p[k]['value']) for k in sys.argv[2].split(',')))" "$out/maglev.json" "$free")
@@ -58,7 +58,7 @@ if command -v octave > /dev/null; then
   /usr/bin/python3 - "$out/maglev.json" "$out/scipy.json" "$out/octave.txt" "$maglev_wall" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1])); s = json.load(open(sys.argv[2])); wall = float(sys.argv[4])
-o = dict(line.split(maxsplit=1) for line in open(sys.argv[3]) if line.strip())
+o = dict(line.split() for line in open(sys.argv[3]) if line.strip())
 print("octave model: cost at maglev's optimum %.4f (scipy model %.4f, maglev %.4f)"
       % (float(o["octave_maglev_optimum_cost"]), s["maglev_optimum_cost_here"], m["statistics"]["final_cost"]))
 if "octave_lsqnonlin_seconds" in o:
@@ -72,7 +72,7 @@ if "octave_lsqnonlin_seconds" in o:
         print("speed ratio octave/maglev: %.0fx" % (t / wall))
     else:
         est = t / max(n, 1) * it_m
-        print("extrapolated to maglev's %d iterations: >= %.0f s, speed ratio octave/maglev >= %.0fx"
+        print("extrapolated to maglev's %d iterations: ~%.0f s, speed ratio octave/maglev ~%.0fx (an estimate)"
               % (it_m, est, est / wall))
 PY
 else
