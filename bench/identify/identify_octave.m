@@ -26,7 +26,7 @@ pkg load optim
 
 function tr = read_trace (path)
   fid = fopen (path);
-  if (fid < 0) error ("identify_octave: cannot open %s", path); endif
+  if (fid < 0) fprintf (stderr, "identify_octave: cannot open %s\n", path); exit (2); endif
   skip = 0;
   while (ischar (line = fgetl (fid)) && line(1) == "#") skip += 1; endwhile
   fclose (fid);
@@ -142,12 +142,21 @@ function r = residuals (theta, traces, atol)
 endfunction
 
 args = argv ();
-if (numel (args) != 5) error ("usage: identify_octave.m TRACE_120 TRACE_170 ATOL MAGLEV_THETA MAX_ITER"); endif
+if (numel (args) != 5)
+  fprintf (stderr, "usage: identify_octave.m TRACE_120 TRACE_170 ATOL MAGLEV_THETA MAX_ITER\n");
+  exit (2);
+endif
 global evaluations
 traces = {read_trace(args{1}), read_trace(args{2})};
 atol = str2double (strsplit (args{3}, ","));
-theta_maglev = log (str2double (strsplit (args{4}, ",")));
+values = str2double (strsplit (args{4}, ","));
 max_iter = str2double (args{5});
+if (numel (atol) != 4 || any (! (atol > 0)) || numel (values) != 8 || any (! (values > 0))
+    || ! (max_iter >= 0))
+  fprintf (stderr, "identify_octave: ATOL needs 4 and MAGLEV_THETA 8 positive numbers, MAX_ITER >= 0\n");
+  exit (2);
+endif
+theta_maglev = log (values);
 table1 = [10.2, 36.303e-3, 61.277e-6, 0.404, 464e-6, 88e-6, 4.77562, 22.74612];
 theta0 = log (table1);
 fun = @(theta) residuals (theta, traces, atol);

@@ -116,6 +116,10 @@ function out = simulate (p, duration, t_out)
 endfunction
 
 args = argv ();
+if (numel (args) < 1 || ! (str2double (args{1}) >= 1))
+  fprintf (stderr, "usage: simulate_octave.m REPEATS [REFERENCE.csv [DURATION]]\n");
+  exit (2);
+endif
 repeats = str2double (args{1});
 p = table1 ();
 duration = 10;  rate = 5000;  window = 6 / 60;
