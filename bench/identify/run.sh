@@ -5,13 +5,19 @@
 # peer (identify_scipy.py: least_squares + solve_ivp, same model, data, weights, start and
 # stopping tolerances), then the Octave peer when octave is installed (identify_octave.m).
 # Prints both wall times, both final costs, the cost of maglev's optimum under the SciPy
-# model, and the speed ratio. Usage: bench/identify/run.sh [path/to/maglev]
+# model, and the speed ratio. First, the gradient alone: the ring's forward sensitivities with
+# DOP853 and with CVODES at several rtol (sensitivity_integrators; skipped when a maglev binary
+# is given and the build folder has no such program). Usage: bench/identify/run.sh [path/to/maglev]
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${MAGLEV_BUILD_DIR:-$root/build}"
 maglev="${1:-$build/cli/maglev}"
-[ -n "${1:-}" ] || bash "$root/scripts/build.sh" --target maglev
+[ -n "${1:-}" ] || bash "$root/scripts/build.sh" --target maglev sensitivity_integrators
+if [ -x "$build/bench/identify/sensitivity_integrators" ]; then
+  echo "== the gradient: one 2.5 s switch-on, 8 sensitivity columns, best of 5"
+  "$build/bench/identify/sensitivity_integrators" "$root/datasets/thomson_ring/maximov2020.toml"
+fi
 traces="$here/traces"  # the former synthetic traces, kept for comparable figures (bench/README.md)
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
