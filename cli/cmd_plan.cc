@@ -30,7 +30,7 @@ struct PlanCliOptions {
   std::string model, candidates, search, from, out, json;
   int verify = 0;
   uint64_t seed = 1;
-  std::optional<double> rtol;  // integration relative tolerance; absent: the rig's default (ring 1e-6, tuned-LC 1e-8)
+  std::optional<double> rtol;  // integration relative tolerance; absent: the rig's default (ring 1e-9, tuned-LC 1e-8)
   std::optional<double> profiles;  // relative σ̂ above which the expected profile is computed
 };
 
@@ -268,7 +268,7 @@ void RegisterPlan(CLI::App& app) {
   cmd->add_option("--profiles", o->profiles,
                   "expected 95 % profile interval of parameters above this relative sd (e.g. 0.5)")
       ->check(PositiveUpTo(1e6));
-  cmd->add_option("--rtol", o->rtol, "integration relative tolerance (default: the rig's, ring 1e-6, tuned-LC 1e-8)")
+  cmd->add_option("--rtol", o->rtol, "integration relative tolerance (default: the rig's, ring 1e-9, tuned-LC 1e-8)")
       ->check(Within(1e-12, 1e-3));
   cmd->add_option("--out", o->out, "also write the table to this text file");
   cmd->add_option("--json", o->json, "results JSON (atomic; maglev report --results draws it)");

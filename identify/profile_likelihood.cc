@@ -1,5 +1,6 @@
 #include "identify/profile_likelihood.h"
 
+#include <Eigen/Cholesky>
 #include <ceres/ceres.h>
 
 #include <algorithm>
@@ -29,10 +30,11 @@ std::string Number(double x, int digits = 4) {
   return os.str();
 }
 
-// One point of a profile: θ_j, Δ = 2 (cost − cost(θ̂)) and the whole θ it was solved to.
+// One point of a profile: θ_j, Δ = 2 (cost − cost(θ̂)), the whole θ it was solved to, and the
+// path's tangent dθ/dθ_j there (empty if unknown).
 struct Point {
   double theta_j = 0.0, delta = 0.0;
-  std::vector<double> theta;
+  std::vector<double> theta, tangent;
   double root() const { return std::sqrt(std::max(delta, 0.0)); }  // √Δ: linear in θ_j near θ̂
 };
 
@@ -49,13 +51,14 @@ class SideTracer {
   SideTracer(const ProblemBuilder& build, const ProfileStart& start, size_t j, int direction,
              const ProfileOptions& options, const LeastSquaresOptions& solver)
       : start_(start), boxes_(*start.boxes), j_(j), direction_(direction), options_(options),
-        start_point_{start.theta[j], 0.0, start.theta}, theta_(start.theta) {
+        start_point_{start.theta[j], 0.0, start.theta, {}}, theta_(start.theta) {
     problem_ = build(theta_.data());
     if (theta_.size() > 1)
       problem_->SetManifold(theta_.data(), new ceres::SubsetManifold(static_cast<int>(theta_.size()),
                                                                      {static_cast<int>(j)}));
     so_ = DenseLevenbergMarquardt(solver.max_iterations, solver.function_tolerance, solver.parameter_tolerance,
-                                  solver.gradient_tolerance, 1);
+                                  solver.gradient_tolerance, 1, solver.line_search);
+    start_point_.tangent = PathTangent();
   }
 
   SideRun Run() {
@@ -73,7 +76,7 @@ class SideTracer {
       h = box.coordinate == FitCoordinate::kLog ? 0.05 : (box.ToTheta(box.upper) - box.ToTheta(box.lower)) / 100.0;
     h = std::min(h, (box.ToTheta(box.upper) - box.ToTheta(box.lower)) / 4.0);
     const double min_step = h / 1024.0;
-    Point previous{start_.theta[j_], 0.0, start_.theta};
+    Point previous = start_point_;
     ProfileSide& side = run.side;
     side.termination = "step_limit";
     side.message = "the step limit (" + std::to_string(options_.max_steps) + " points) was reached below the threshold";
@@ -157,23 +160,79 @@ class SideTracer {
       }
       cost = summary.final_cost;
     }
-    *out = {theta_j, 2.0 * (cost - start_.cost), theta_};
+    *out = {theta_j, 2.0 * (cost - start_.cost), theta_, PathTangent()};
     return true;
   }
 
-  // The start of the other parameters at θ_j: the previous point's, extrapolated linearly
-  // along the path through the point before it (order-1 predictor), clamped into the box.
+  // The profile path's tangent dθ/dθ_j at the point the problem was last solved to (theta_):
+  // there the others are optimal, ∇_o cost = 0, so dθ_o/dθ_j = −H_oo⁻¹ H_oj with Gauss–Newton's
+  // H = JᵀJ (the covariance's). J comes from the cost functions, which hold it for that point
+  // (TraceCost's cache: no integration). Empty if a block is not one dense cost of θ, J cannot
+  // be evaluated, or H_oo is not safely positive definite (a non-identifiable direction).
+  std::vector<double> PathTangent() const {
+    const int P = static_cast<int>(theta_.size()), j = static_cast<int>(j_);
+    if (P < 2) return {};
+    std::vector<ceres::ResidualBlockId> blocks;
+    problem_->GetResidualBlocks(&blocks);
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J;
+    std::vector<double> r;
+    const double* parameters[] = {theta_.data()};
+    for (const ceres::ResidualBlockId& b : blocks) {
+      const ceres::CostFunction* f = problem_->GetCostFunctionForResidualBlock(b);
+      if (problem_->GetLossFunctionForResidualBlock(b) != nullptr || f->parameter_block_sizes().size() != 1 ||
+          f->parameter_block_sizes()[0] != P)
+        return {};
+      r.resize(static_cast<size_t>(f->num_residuals()));
+      J.resize(f->num_residuals(), P);
+      double* jacobians[] = {J.data()};
+      if (!f->Evaluate(parameters, r.data(), jacobians)) return {};
+      H.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
+    }
+    H = H.selfadjointView<Eigen::Lower>();
+    std::vector<int> others;
+    for (int i = 0; i < P; ++i)
+      if (i != j) others.push_back(i);
+    Eigen::MatrixXd Hoo(P - 1, P - 1);
+    Eigen::VectorXd Hoj(P - 1);
+    for (int a = 0; a < P - 1; ++a) {
+      Hoj[a] = H(others[a], j);
+      for (int c = 0; c < P - 1; ++c) Hoo(a, c) = H(others[a], others[c]);
+    }
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(Hoo);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.rcond() > 1e-12)) return {};
+    const Eigen::VectorXd t = ldlt.solve(-Hoj);
+    std::vector<double> tangent(theta_.size(), 0.0);
+    tangent[j_] = 1.0;
+    for (int a = 0; a < P - 1; ++a) tangent[static_cast<size_t>(others[a])] = t[a];
+    if (!std::all_of(tangent.begin(), tangent.end(), [](double x) { return std::isfinite(x); })) return {};
+    return tangent;
+  }
+
+  // The start of the other parameters at θ_j, clamped into the box: from the previous point
+  // along its tangent, bent to pass through the point before it (order 2, s = θ_j − θ_j,prev):
+  //   θ(s) = θ_prev + s t_prev + c s²,  c = (θ_before − θ_prev − s_b t_prev) / s_b²;
+  // without a tangent, the secant through the point before it (order 1).
   std::vector<double> Predict(const SideRun& run, const Point& previous, double theta_j) const {
     std::vector<double> from = previous.theta;
     const Point* before = run.points.size() > 1 ? &run.points[run.points.size() - 2]
                                                 : run.points.size() == 1 ? &start_point_ : nullptr;
-    if (before == nullptr || before->theta_j == previous.theta_j) return from;
-    const double ratio = (theta_j - previous.theta_j) / (previous.theta_j - before->theta_j);
+    if (before != nullptr && before->theta_j == previous.theta_j) before = nullptr;
+    const bool tangent = !previous.tangent.empty();
+    if (!tangent && before == nullptr) return from;
+    const double s = theta_j - previous.theta_j;
+    const double s_b = before ? before->theta_j - previous.theta_j : 0.0;
     for (size_t i = 0; i < from.size(); ++i) {
       if (i == j_) continue;
+      double x = previous.theta[i];
+      if (tangent) {
+        x += s * previous.tangent[i];
+        if (before) x += (before->theta[i] - previous.theta[i] - s_b * previous.tangent[i]) / (s_b * s_b) * s * s;
+      } else {
+        x += s / -s_b * (previous.theta[i] - before->theta[i]);
+      }
       const FitBox& b = boxes_[i];
-      from[i] = std::clamp(previous.theta[i] + ratio * (previous.theta[i] - before->theta[i]), b.ToTheta(b.lower),
-                           b.ToTheta(b.upper));
+      from[i] = std::clamp(x, b.ToTheta(b.lower), b.ToTheta(b.upper));
     }
     return from;
   }

@@ -266,10 +266,15 @@ class IntegratorFailures {
 };
 
 // One trace's residuals (y_c(t_k) − y_k)/σ_c, robustified, and their Jacobian from the
-// sensitivities. Every evaluation integrates the sensitivities and caches the result: Ceres
-// evaluates a trial point without the Jacobian and, once the step is accepted, asks for it
-// at the same point (as do Problem::Evaluate and ceres::Covariance at the optimum), so the
-// cache saves a whole forward solve per iteration at the price of a costlier rejected step.
+// sensitivities, cached: Ceres evaluates a trial point without the Jacobian and, once the step
+// is accepted, asks for it at the same point, as do Problem::Evaluate and the covariance at the
+// optimum, which is the last point with a Jacobian (a search that ends on a rejected or too
+// small step keeps the point before it). So the cache keeps two points: the last with the
+// Jacobian and the last trial point without it. Where the rig's forward run is exact
+// (RigDescription::forward_run_is_exact), a trial point costs the forward run alone and the
+// Jacobian a second run with the sensitivities: cheaper when many trial points are rejected or
+// end the search (a fit's last step; most of a profile point's). Otherwise every evaluation
+// integrates the sensitivities, which saves the second run of an accepted step.
 class TraceCost final : public ceres::CostFunction {
  public:
   // `schedule`: MeasuredSchedule of the trace under the fixed sensors (SharedSchedule), one
@@ -286,21 +291,35 @@ class TraceCost final : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    const size_t P = free_.size();
-    std::lock_guard<std::mutex> lock(cache_.mutex);
-    if (!cache_.valid || !std::equal(cache_.theta.begin(), cache_.theta.end(), parameters[0])) {
-      cache_.theta.assign(parameters[0], parameters[0] + P);
-      cache_.valid = Compute(parameters[0]);
+    const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Slot* hit = full_.Holds(parameters[0]) ? &full_ : !want_jacobian && trial_.Holds(parameters[0]) ? &trial_ : nullptr;
+    if (hit == nullptr) {
+      Slot& slot = want_jacobian || !rig_.Description().forward_run_is_exact ? full_ : trial_;
+      slot.theta.assign(parameters[0], parameters[0] + free_.size());
+      slot.valid = Compute(parameters[0], &slot, &slot == &full_);
+      hit = &slot;
     }
-    if (!cache_.valid) return false;
-    std::copy(cache_.residuals.begin(), cache_.residuals.end(), residuals);
-    if (jacobians != nullptr && jacobians[0] != nullptr)
-      std::copy(cache_.jacobian.begin(), cache_.jacobian.end(), jacobians[0]);
+    if (!hit->valid) return false;
+    std::copy(hit->residuals.begin(), hit->residuals.end(), residuals);
+    if (want_jacobian) std::copy(full_.jacobian.begin(), full_.jacobian.end(), jacobians[0]);
     return true;
   }
 
  private:
-  bool Compute(const double* theta) const {
+  // A cached point: θ, whether the model could be simulated there, its residuals (and in full_
+  // its Jacobian).
+  struct Slot {
+    std::vector<double> theta, residuals, jacobian;
+    bool valid = false;
+    bool Holds(const double* at) const {
+      return !theta.empty() && std::equal(theta.begin(), theta.end(), at);
+    }
+  };
+
+  // The residuals at θ into *out, and their Jacobian if `with_jacobian`. False where the model
+  // cannot be simulated or is unphysical.
+  bool Compute(const double* theta, Slot* out, bool with_jacobian) const {
     const size_t P = free_.size();
     const std::vector<double> values = free_.Physical(theta);
     const FreeParameters p = free_.ForTrace(values, trace_index_);
@@ -311,33 +330,28 @@ class TraceCost final : public ceres::CostFunction {
     const TraceSchedule& schedule = moving_times_ ? moved : schedule_;
     OutputRun run;
     try {
-      run = rig_.Simulate(trace_, p, schedule.times, true);
+      run = rig_.Simulate(trace_, p, schedule.times, with_jacobian);
     } catch (const SolverError& e) {
       if (failures_) failures_->Record(trace_.file, FreeNames(free_), values, e.what());
       return false;  // Ceres rejects the step and shrinks it
     }
-    cache_.residuals.resize(schedule_.residuals);
-    cache_.jacobian.assign(schedule_.residuals * P, 0.0);
+    out->residuals.resize(schedule_.residuals);
+    if (with_jacobian) out->jacobian.assign(schedule_.residuals * P, 0.0);
     size_t row = 0;
     for (size_t c = 0; c < trace_.channels.size(); ++c) {
       const MeasuredChannel& ch = trace_.channels[c];
       for (size_t k = 0; k < ch.values.size(); ++k, ++row) {
-        double* jac = &cache_.jacobian[row * P];
+        double* jac = with_jacobian ? &out->jacobian[row * P] : nullptr;
         const double y = Predict(run, schedule.index[c][k], schedule.clamped[c][k], ch, sensors[ch.output],
                                  columns_, jac);
         double slope = 1.0;
-        cache_.residuals[row] = robust_.Apply((y - ch.values[k]) / ch.sigma, &slope);
-        for (size_t j = 0; j < P; ++j) jac[j] = slope * jac[j] / ch.sigma;
+        out->residuals[row] = robust_.Apply((y - ch.values[k]) / ch.sigma, &slope);
+        if (with_jacobian)
+          for (size_t j = 0; j < P; ++j) jac[j] = slope * jac[j] / ch.sigma;
       }
     }
     return true;
   }
-
-  struct Cache {
-    std::mutex mutex;
-    bool valid = false;
-    std::vector<double> theta, residuals, jacobian;
-  };
 
   const Rig& rig_;
   const TraceData& trace_;
@@ -349,7 +363,8 @@ class TraceCost final : public ceres::CostFunction {
   const std::shared_ptr<const TraceSchedule> shared_;
   const TraceSchedule& schedule_;
   const bool moving_times_ = free_.HasDelay();
-  mutable Cache cache_;
+  mutable std::mutex mutex_;
+  mutable Slot full_, trial_;  // the last point with the Jacobian; the last trial point without
 };
 
 // The schedule of trace `trace` that every TraceCost over it shares: its measured samples'
@@ -723,6 +738,7 @@ TraceIdentifyOptions DefaultIdentifyOptions(const RigDescription& rig) {
   o.function_tolerance = rig.function_tolerance;
   o.parameter_tolerance = rig.parameter_tolerance;
   o.gradient_tolerance = rig.gradient_tolerance;
+  o.line_search = !rig.forward_run_is_exact;  // its trial points are cheap without it (LeastSquaresOptions)
   return o;
 }
 

@@ -64,7 +64,7 @@ StartRun RunStart(const ProblemBuilder& build, const std::vector<FitBox>& boxes,
   run.problem = built ? std::move(built) : build(run.theta.data());
   ceres::Solver::Options so =
       DenseLevenbergMarquardt(o.max_iterations, o.function_tolerance, o.parameter_tolerance,
-                              o.gradient_tolerance, ceres_threads);
+                              o.gradient_tolerance, ceres_threads, o.line_search);
   IterationReporter reporter(on_iteration);
   so.callbacks.push_back(&reporter);
   ceres::Solver::Summary summary;

@@ -38,6 +38,14 @@ struct LeastSquaresOptions {
   double function_tolerance = 1e-6;
   double parameter_tolerance = 1e-8;
   double gradient_tolerance = 1e-10;
+  // Ceres' projected line search along each step (on by default). It asks for the Jacobian at
+  // every trial point; off where a trial point alone costs only the forward run
+  // (RigDescription::forward_run_is_exact, DefaultIdentifyOptions): a step that fails to
+  // decrease the cost is then rejected and the trust region shrinks, at the price of a forward
+  // run. On the ring's identify bench this takes 20 % off the profiles with the same fit bit
+  // for bit; on the ball levitator, whose quantised cost is not smooth, the line search's
+  // shorter steps reach a 40 lower cost, so it stays on there.
+  bool line_search = true;
   std::string Validate() const;  // reason, or "" if usable
 };
 

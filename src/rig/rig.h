@@ -83,6 +83,10 @@ struct RigDescription {
   // Defaults of the fit: the integrator's rtol and Ceres' stopping tolerances (trace_least_squares.h).
   double rtol = 1e-6;
   double function_tolerance = 1e-6, parameter_tolerance = 1e-8, gradient_tolerance = 1e-10;
+  // Simulate without sensitivities gives bit for bit the outputs of Simulate with them (the
+  // sensitivities do not steer the integrator): a fit then evaluates a trial point with the
+  // cheaper forward run alone and integrates the sensitivities only where the Jacobian is asked for.
+  bool forward_run_is_exact = false;
 };
 
 // Simulated outputs at the requested times, ∂output/∂θ_j of the free parameters in their fit

@@ -36,6 +36,9 @@ const RigDescription& Describe() {
     // lies within 0.003 of the best cost on the bench and the lab-like traces; at 1e-8 0.024
     // above it on the lab-like ones (a 100 kHz supply), at 1e-6 0.35 (bench/README.md).
     r.rtol = 1e-9;
+    // DOP853 carries S outside its error test and f is computed alike with and without S
+    // (ring_sensitivity.cc; test RingSensitivityDop853.TheForwardRunIsBitForBit...).
+    r.forward_run_is_exact = true;
     return r;
   }();
   return d;

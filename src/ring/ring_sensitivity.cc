@@ -55,18 +55,19 @@ RingSensitivityResult Simulate(const RingModel& model, const std::vector<int>& f
   if (contact == RingContact::kResting)  // on the coil: z = ż = 0 whatever was given
     for (size_t j = 0; j < n / kRingStates; ++j) X[j * kRingStates + kZ] = X[j * kRingStates + kZdot] = 0.0;
 
-  // The right-hand side of the augmented state X = (x, S): f and (∂f/∂x) S + ∂f/∂θ from one
-  // Jet evaluation.
+  // The right-hand side of the augmented state X = (x, S): (∂f/∂x) S + ∂f/∂θ from one Jet
+  // evaluation, and f from the plain double one, whose rounding differs from the Jets' values:
+  // so the states, and with DOP853 the steps, are bit for bit those of the run without S
+  // (RingRig's residual-only evaluations rely on it).
   auto rhs = [&](double t, const double* state, double* rate) {
     const double v = supply.Voltage(t);
-    if (!with_sens) {
-      RingRhs<double>(mz, p, omega, contact, v, state, rate);
-      return;
+    if (with_sens) {
+      Jet xj[kRingStates], fj[kRingStates];
+      LoadAugmented(state, kRingStates, P, xj);
+      RingRhs<Jet>(mz, pj, omega, contact, Jet(v), xj, fj);
+      StoreAugmented(fj, kRingStates, P, rate);
     }
-    Jet xj[kRingStates], fj[kRingStates];
-    LoadAugmented(state, kRingStates, P, xj);
-    RingRhs<Jet>(mz, pj, omega, contact, Jet(v), xj, fj);
-    StoreAugmented(fj, kRingStates, P, rate);
+    RingRhs<double>(mz, p, omega, contact, v, state, rate);
   };
   auto roots = [&](double, const double* state, double* g) {
     RingEventFunctions<double>(mz, p, omega, contact, state, g);

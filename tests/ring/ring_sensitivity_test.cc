@@ -196,6 +196,36 @@ TEST_P(RingSensitivity, RatesMatchCentralDifferencesInTime) {
   }
 }
 
+// The identification evaluates a trial point with the forward run alone and integrates the
+// sensitivities only where Ceres asks for the Jacobian (RigDescription::
+// forward_run_is_exact): that is the same cost function only if, with DOP853, the forward
+// run's states are bit for bit those of the sensitivity run (S is carried outside the error
+// test, so the steps cannot differ; the state rates must be computed alike). Expectation: exact
+// equality, through lift-off, landing and a second lift-off at the fit's own tolerances.
+TEST(RingSensitivityDop853, TheForwardRunIsBitForBitTheSensitivityRunsStates) {
+  for (const double V_rms : {60.0, 120.0}) {
+    RingModel model = testing::Table1Model();
+    model.supply.V_rms = V_rms;
+    RingSensitivityOptions o;
+    o.integrator = RingIntegrator::kDop853;
+    o.ode.rtol = 1e-9;
+    o.ode.atol = {1e-9 * 40.0, 1e-9 * 900.0, 1e-9 * 0.1, 1e-9 * 1.0};
+    o.free_scale = {10.6, 0.035, 1e-4, 1e-6, 0.004, 0.45, 4e-4, 1e-4, 4.8, 20.0};
+    const std::vector<double> times = Times(1.0, 5000);
+    o.sensitivities = true;
+    const RingSensitivityResult with = SimulateRingSensitivities(model, kAllSlots, times, o);
+    o.sensitivities = false;
+    const RingSensitivityResult without = SimulateRingSensitivities(model, kAllSlots, times, o);
+    if (V_rms == 60.0) ASSERT_GE(with.landings, 1);
+    EXPECT_EQ(with.liftoffs, without.liftoffs) << V_rms;
+    EXPECT_EQ(with.statistics.steps, without.statistics.steps) << V_rms;
+    ASSERT_EQ(with.outputs.values.size(), without.outputs.values.size());
+    size_t differing = 0;
+    for (size_t k = 0; k < with.outputs.values.size(); ++k) differing += with.outputs.values[k] != without.outputs.values[k];
+    EXPECT_EQ(differing, 0u) << V_rms << " V: outputs that differ";
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(BothIntegrators, RingSensitivity,
                          ::testing::Values(RingIntegrator::kDop853, RingIntegrator::kCvodes),
                          [](const ::testing::TestParamInfo<RingIntegrator>& param_info) {
