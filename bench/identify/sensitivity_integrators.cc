@@ -3,7 +3,9 @@
 // switch-on at V_rms = 120 V, outputs at 5 kHz, with DOP853 (S carried outside the error test)
 // and CVODES Adams (S in the error test), at several rtol. For each: wall time (best of 5),
 // accepted steps, and the largest error of i1, z and of every sensitivity column against a
-// reference (CVODES Adams at rtol 1e-12), relative to that column's peak.
+// reference (CVODES Adams at rtol 1e-12), relative to that column's peak. Then DOP853's forward
+// run alone, what a fit's trial point costs (RigDescription::forward_run_is_exact): its steps
+// are those of the sensitivity run, its outputs the same bit for bit.
 // Usage: sensitivity_integrators [MODEL.toml]; run by bench/identify/run.sh.
 #include <algorithm>
 #include <chrono>
@@ -95,6 +97,26 @@ int main(int argc, char** argv) {
                   integrator == RingIntegrator::kDop853 ? "dop853" : "adams", rtol, best,
                   run.statistics.steps, e.i1, e.z, e.sens_i1, e.sens_z);
     }
+  }
+  std::printf("DOP853 forward run alone (a trial point), time relative to the same rtol's run with S:\n");
+  for (double rtol : {1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
+    RingSensitivityOptions o = Options(RingIntegrator::kDop853, rtol, peaks);
+    double best_with = INFINITY, best_without = INFINITY;
+    RingSensitivityResult with, without;
+    for (int repeat = 0; repeat < 5; ++repeat) {
+      auto start = std::chrono::steady_clock::now();
+      o.sensitivities = true;
+      with = SimulateRingSensitivities(model, kFree, times, o);
+      best_with = std::min(best_with, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      start = std::chrono::steady_clock::now();
+      o.sensitivities = false;
+      without = SimulateRingSensitivities(model, kFree, times, o);
+      best_without = std::min(best_without, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    const bool same = with.outputs.values == without.outputs.values;
+    std::printf("%-8s %-6.0e %10.4f %8ld  %.3f of %.4f s; outputs %s\n", "dop853", rtol, best_without,
+                without.statistics.steps, best_without / best_with, best_with,
+                same ? "bit for bit those with S" : "DIFFER from those with S");
   }
   return 0;
 }
