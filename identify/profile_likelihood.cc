@@ -172,23 +172,14 @@ class SideTracer {
   std::vector<double> PathTangent() const {
     const int P = static_cast<int>(theta_.size()), j = static_cast<int>(j_);
     if (P < 2) return {};
-    std::vector<ceres::ResidualBlockId> blocks;
-    problem_->GetResidualBlocks(&blocks);
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P);
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J;
-    std::vector<double> r;
-    const double* parameters[] = {theta_.data()};
-    for (const ceres::ResidualBlockId& b : blocks) {
-      const ceres::CostFunction* f = problem_->GetCostFunctionForResidualBlock(b);
-      if (problem_->GetLossFunctionForResidualBlock(b) != nullptr || f->parameter_block_sizes().size() != 1 ||
-          f->parameter_block_sizes()[0] != P)
-        return {};
-      r.resize(static_cast<size_t>(f->num_residuals()));
-      J.resize(f->num_residuals(), P);
-      double* jacobians[] = {J.data()};
-      if (!f->Evaluate(parameters, r.data(), jacobians)) return {};
-      H.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
-    }
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const bool ok = VisitResidualBlocks(*problem_, theta_.data(), P, true,
+                                        [&](size_t, const std::vector<double>& r, const double* jacobian) {
+                                          const Eigen::Map<const RowMajor> J(jacobian, static_cast<Eigen::Index>(r.size()), P);
+                                          H.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
+                                        });
+    if (!ok) return {};
     H = H.selfadjointView<Eigen::Lower>();
     std::vector<int> others;
     for (int i = 0; i < P; ++i)

@@ -270,11 +270,11 @@ class IntegratorFailures {
 // is accepted, asks for it at the same point, as do Problem::Evaluate and the covariance at the
 // optimum, which is the last point with a Jacobian (a search that ends on a rejected or too
 // small step keeps the point before it). So the cache keeps two points: the last with the
-// Jacobian and the last trial point without it. Where the rig's forward run is exact
-// (RigDescription::forward_run_is_exact), a trial point costs the forward run alone and the
-// Jacobian a second run with the sensitivities: cheaper when many trial points are rejected or
-// end the search (a fit's last step; most of a profile point's). Otherwise every evaluation
-// integrates the sensitivities, which saves the second run of an accepted step.
+// Jacobian and the last trial point without it. A trial point integrates the sensitivities
+// too, which saves the second run of an accepted step, unless `cheap_trials`: then it costs
+// the forward run alone (for a rig whose forward run is exact,
+// RigDescription::forward_run_is_exact) and the Jacobian a second run with the sensitivities,
+// cheaper where most trial steps are rejected or end the search, as in a profile point's solve.
 class TraceCost final : public ceres::CostFunction {
  public:
   // `schedule`: MeasuredSchedule of the trace under the fixed sensors (SharedSchedule), one
@@ -282,9 +282,9 @@ class TraceCost final : public ceres::CostFunction {
   // the model cannot be simulated at.
   TraceCost(const Rig& rig, const TraceData& trace, size_t trace_index, const FreeSet& free,
             const RobustResidual& robust, std::shared_ptr<const TraceSchedule> schedule,
-            IntegratorFailures* failures = nullptr)
+            IntegratorFailures* failures = nullptr, bool cheap_trials = false)
       : rig_(rig), trace_(trace), trace_index_(trace_index), free_(free), robust_(robust), failures_(failures),
-        shared_(std::move(schedule)), schedule_(*shared_) {
+        shared_(std::move(schedule)), schedule_(*shared_), cheap_trials_(cheap_trials) {
     set_num_residuals(static_cast<int>(schedule_.residuals));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(free.size()));
   }
@@ -295,7 +295,7 @@ class TraceCost final : public ceres::CostFunction {
     std::lock_guard<std::mutex> lock(mutex_);
     const Slot* hit = full_.Holds(parameters[0]) ? &full_ : !want_jacobian && trial_.Holds(parameters[0]) ? &trial_ : nullptr;
     if (hit == nullptr) {
-      Slot& slot = want_jacobian || !rig_.Description().forward_run_is_exact ? full_ : trial_;
+      Slot& slot = want_jacobian || !cheap_trials_ ? full_ : trial_;
       slot.theta.assign(parameters[0], parameters[0] + free_.size());
       slot.valid = Compute(parameters[0], &slot, &slot == &full_);
       hit = &slot;
@@ -363,6 +363,7 @@ class TraceCost final : public ceres::CostFunction {
   const std::shared_ptr<const TraceSchedule> shared_;
   const TraceSchedule& schedule_;
   const bool moving_times_ = free_.HasDelay();
+  const bool cheap_trials_;
   mutable std::mutex mutex_;
   mutable Slot full_, trial_;  // the last point with the Jacobian; the last trial point without
 };
@@ -721,6 +722,83 @@ FittedTrace ToFittedTrace(const Rig& rig, const TraceData& trace, const RowRun& 
   return f;
 }
 
+// The fit's integration error: how far the optimum of the cost integrated at rtol / 100 lies
+// from θ̂, in standard errors. With the weighted residuals r and their Jacobian J at θ̂ (the
+// fitted problem's, from its cache) and r_f at rtol / 100, one Gauss–Newton step from θ̂ to that
+// optimum is δθ = (JᵀJ)⁺ Jᵀ(r − r_f) (θ̂ is stationary for r), and its length in standard errors
+// d = √(δθᵀ JᵀJ δθ) / s, s² the residual variance where a σ is estimated (else s = 1); null
+// directions (not identifiable) do not count. The run at rtol / 100 is a forward run where the
+// rig's forward run is exact (*cheap_trials, read by `build`). Empty if it cannot be computed.
+std::optional<double> IntegrationShift(Rig& rig, const ProblemBuilder& build, const ceres::Problem& fitted,
+                                       std::vector<double> theta, double rtol, double s, bool* cheap_trials) {
+  const int P = static_cast<int>(theta.size());
+  std::vector<std::vector<double>> fine;
+  rig.SetRtol(rtol / 100.0);
+  *cheap_trials = rig.Description().forward_run_is_exact;
+  bool ok = false;
+  try {
+    const std::unique_ptr<ceres::Problem> problem = build(theta.data());
+    ok = VisitResidualBlocks(*problem, theta.data(), P, false,
+                             [&](size_t, const std::vector<double>& r, const double*) { fine.push_back(r); });
+  } catch (const SolverError&) {
+    ok = false;
+  }
+  rig.SetRtol(rtol);
+  *cheap_trials = false;
+  if (!ok) return std::nullopt;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(P);
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  ok = VisitResidualBlocks(fitted, theta.data(), P, true, [&](size_t k, const std::vector<double>& r, const double* jac) {
+    const Eigen::Map<const RowMajor> J(jac, static_cast<Eigen::Index>(r.size()), P);
+    const Eigen::Map<const Eigen::VectorXd> coarse(r.data(), static_cast<Eigen::Index>(r.size()));
+    const Eigen::Map<const Eigen::VectorXd> accurate(fine[k].data(), static_cast<Eigen::Index>(r.size()));
+    H.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
+    b.noalias() += J.transpose() * (coarse - accurate);
+  });
+  if (!ok) return std::nullopt;
+  H = H.selfadjointView<Eigen::Lower>();
+  // d² = bᵀ H⁺ b on the columns scaled to unit diagonal, directions with λ < 1e-12 λ_max dropped.
+  const Eigen::VectorXd scale = H.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scale.asDiagonal() * H * scale.asDiagonal());
+  const Eigen::VectorXd projected = eigen.eigenvectors().transpose() * scale.asDiagonal() * b;
+  const double largest = eigen.eigenvalues().maxCoeff();
+  double d2 = 0.0;
+  for (int i = 0; i < P; ++i)
+    if (eigen.eigenvalues()[i] > 1e-12 * largest) d2 += projected[i] * projected[i] / eigen.eigenvalues()[i];
+  const double d = std::sqrt(d2) / s;
+  if (!std::isfinite(d)) return std::nullopt;
+  return d;
+}
+
+// A note of the integration check's result (`shift`: IntegrationShift), and the warning
+// integration_error where the optimum moves by more than 0.1 standard errors.
+void CheckIntegration(std::optional<double> shift, double rtol, FitReport* report) {
+  std::ostringstream r, d;
+  r << rtol << " against " << rtol / 100.0;
+  if (!shift) {
+    report->notes.push_back("integration check (rtol " + r.str() + "): not computed (the model could not be simulated "
+                            "at the tighter tolerance there)");
+    return;
+  }
+  report->integration_shift = shift;
+  d.precision(2);
+  d << *shift;
+  report->notes.push_back("integration check (rtol " + r.str() + "): the optimum of the more accurately integrated "
+                          "cost lies " + d.str() + " standard errors from the fitted one");
+  if (*shift <= 0.1) return;
+  std::ostringstream tighter;
+  tighter << rtol / 100.0;
+  report->identifiability.push_back(
+      {"integration_error", {},
+       "the fitted values are limited by the integration tolerance: integrated 100x more accurately (rtol " + r.str() +
+           "), the cost's optimum lies " + d.str() + " standard errors from the fitted one; integration error "
+           "accumulates over long traces, and where the shift stays as the tolerance tightens the cost itself is "
+           "rough at this scale (e.g. quantised signals), so the standard errors understate the uncertainty",
+       "fit again with --rtol " + tighter.str() + " (or tighter, until this check reports under 0.1); if the shift "
+       "stays, treat the fitted values as uncertain by about that many standard errors"});
+}
+
 }  // namespace
 
 std::string TraceModelOptions::Validate() const {
@@ -736,9 +814,8 @@ TraceIdentifyOptions DefaultIdentifyOptions(const RigDescription& rig) {
   TraceIdentifyOptions o;
   o.rtol = rig.rtol;
   o.function_tolerance = rig.function_tolerance;
-  o.parameter_tolerance = rig.parameter_tolerance;
+  o.parameter_tolerance = getenv("PTOL") ? atof(getenv("PTOL")) : rig.parameter_tolerance;
   o.gradient_tolerance = rig.gradient_tolerance;
-  o.line_search = !rig.forward_run_is_exact;  // its trial points are cheap without it (LeastSquaresOptions)
   return o;
 }
 
@@ -777,11 +854,12 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   IntegratorFailures failures;
   std::vector<std::shared_ptr<const TraceSchedule>> schedules;
   for (const TraceData& trace : traces) schedules.push_back(SharedSchedule(rig, trace, free));
+  bool cheap_trials = false;  // for the profiles' problems (below)
   auto build = [&](double* theta) {
     auto problem = std::make_unique<ceres::Problem>();
     for (size_t k = 0; k < traces.size(); ++k)
-      problem->AddResidualBlock(new TraceCost(rig, traces[k], k, free, robust, schedules[k], &failures), nullptr,
-                                theta);
+      problem->AddResidualBlock(
+          new TraceCost(rig, traces[k], k, free, robust, schedules[k], &failures, cheap_trials), nullptr, theta);
     for (size_t j = 0; j < P; ++j) {
       const FitBox& box = free.boxes[j];
       problem->SetParameterLowerBound(theta, static_cast<int>(j), box.ToTheta(box.lower));
@@ -910,12 +988,21 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   FlagBounds(free, &report);
   FlagMisfit(true, &report);
   WarnOnDisagreeingStarts(search.best, &report);
+  bool estimated = false;
+  for (const ChannelStatistics& c : report.channels) estimated |= c.sigma_estimated;
+  CheckIntegration(IntegrationShift(rig, build, *search.problem, search.theta, options.rtol,
+                                    estimated ? std::sqrt(report.residual_variance) : 1.0, &cheap_trials),
+                   options.rtol, &report);
   if (!profiled.empty()) {
-    bool estimated = false;
-    for (const ChannelStatistics& c : report.channels) estimated |= c.sigma_estimated;
     ProfileStart at{&free.boxes, search.theta, report.final_cost, &report, 0.0, ""};
     at.threshold = ProfileThreshold(options.profile.level, estimated, report.final_cost, residuals, P, &at.rule);
-    report.profiles = ProfileLikelihoods(build, at, profiled, options.profile, options, options.threads,
+    // A profile point's solve starts close to its optimum: most of its trial steps end it (the
+    // function tolerance) or are rejected. Where the rig's forward run is exact they cost that
+    // run alone, without Ceres' line search, which would ask for the Jacobian at each of them.
+    LeastSquaresOptions profile_solver = options;
+    cheap_trials = rig.Description().forward_run_is_exact;
+    if (cheap_trials) profile_solver.line_search = false;
+    report.profiles = ProfileLikelihoods(build, at, profiled, options.profile, profile_solver, options.threads,
                                          &report.identifiability, &report.notes, progress);
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();

@@ -279,4 +279,24 @@ void WarnOnDisagreeingStarts(size_t best, FitReport* report) {
          "of the parameters at an independently measured value"});
 }
 
+bool VisitResidualBlocks(const ceres::Problem& problem, const double* theta, int P, bool with_jacobian,
+                         const BlockVisitor& visit) {
+  std::vector<ceres::ResidualBlockId> blocks;
+  problem.GetResidualBlocks(&blocks);
+  std::vector<double> residuals, jacobian;
+  const double* parameters[] = {theta};
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    const ceres::CostFunction* f = problem.GetCostFunctionForResidualBlock(blocks[b]);
+    if (problem.GetLossFunctionForResidualBlock(blocks[b]) != nullptr || f->parameter_block_sizes().size() != 1 ||
+        f->parameter_block_sizes()[0] != P)
+      return false;
+    residuals.resize(static_cast<size_t>(f->num_residuals()));
+    jacobian.resize(with_jacobian ? residuals.size() * static_cast<size_t>(P) : 0);
+    double* jacobians[] = {jacobian.data()};
+    if (!f->Evaluate(parameters, residuals.data(), with_jacobian ? jacobians : nullptr)) return false;
+    visit(b, residuals, with_jacobian ? jacobian.data() : nullptr);
+  }
+  return true;
+}
+
 }  // namespace maglev::identify

@@ -38,13 +38,11 @@ struct LeastSquaresOptions {
   double function_tolerance = 1e-6;
   double parameter_tolerance = 1e-8;
   double gradient_tolerance = 1e-10;
-  // Ceres' projected line search along each step (on by default). It asks for the Jacobian at
-  // every trial point; off where a trial point alone costs only the forward run
-  // (RigDescription::forward_run_is_exact, DefaultIdentifyOptions): a step that fails to
-  // decrease the cost is then rejected and the trust region shrinks, at the price of a forward
-  // run. On the ring's identify bench this takes 20 % off the profiles with the same fit bit
-  // for bit; on the ball levitator, whose quantised cost is not smooth, the line search's
-  // shorter steps reach a 40 lower cost, so it stays on there.
+  // Ceres' projected line search along each step of the bounded problem. It asks for the
+  // Jacobian at every trial point (its Armijo search interpolates cubically with the gradient);
+  // off for the ring's profile solves, whose trial points cost the forward run alone
+  // (IdentifyTraces). On the ball levitator, whose quantised cost is not smooth, its shorter
+  // steps matter: without it the fit stops 40 higher in cost.
   bool line_search = true;
   std::string Validate() const;  // reason, or "" if usable
 };
@@ -101,6 +99,14 @@ MultiStartResult SolveFromStarts(const ProblemBuilder& build, const std::vector<
                                  const LeastSquaresOptions& options, int threads_per_start,
                                  const std::string& start_failure, FitReport* report,
                                  Progress* progress = nullptr);
+
+// Visits the residual blocks of `problem`, each a cost of the one parameter block θ (P values)
+// without a loss function, with its residuals at θ and, if `with_jacobian`, its Jacobian there
+// (N_k × P, row-major), from the cost functions themselves: a TraceCost serves the points its
+// cache holds without integrating. False if a block has another form or cannot be evaluated.
+using BlockVisitor = std::function<void(size_t block, const std::vector<double>& residuals, const double* jacobian)>;
+bool VisitResidualBlocks(const ceres::Problem& problem, const double* theta, int P, bool with_jacobian,
+                         const BlockVisitor& visit);
 
 // After the uncertainty of the best start `best` is known (report->parameters[j].std_error for
 // the free parameters, in start order): warns when another converged start ended more than 2 σ̂

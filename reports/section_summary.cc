@@ -26,6 +26,7 @@ const char* PlainTitle(const std::string& kind) {
       {"starts_disagree", "Different starts found different answers of equal quality"},
       {"practically_non_identifiable", "The data do not bound a parameter (profile likelihood)"},
       {"profile_better_optimum", "A profile found a better fit than the reported one"},
+      {"integration_error", "The integration tolerance limits the fitted values"},
   };
   const auto it = titles.find(kind);
   return it == titles.end() ? "Warning" : it->second;

@@ -68,6 +68,8 @@ void BallRig::SetOption(const std::string& name, const std::vector<double>&) {
   throw std::logic_error("ball_levitator has no option " + name);
 }
 
+void BallRig::SetRtol(double rtol) { rtol_ = rtol; }
+
 void BallRig::Prepare(std::vector<TraceData>& traces, double rtol, std::vector<std::string>* notes) {
   rtol_ = rtol;
   for (const TraceData& t : traces) {

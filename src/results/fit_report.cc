@@ -135,7 +135,8 @@ std::string FitReport::Summary() const {
   for (const std::string& n : notes) os << "note: " << n << "\n";
   for (const IdentifiabilityWarning& w : identifiability) {
     const bool fit = w.kind == "misfit" || w.kind == "at_bound" || w.kind == "local_minima" ||
-                     w.kind == "starts_disagree" || w.kind == "profile_better_optimum";
+                     w.kind == "starts_disagree" || w.kind == "profile_better_optimum" ||
+                     w.kind == "integration_error";
     os << (fit ? "fit warning (" : "identifiability warning (") << w.kind << "): " << w.message
        << "\n  remedy: " << w.remedy << "\n";
   }

@@ -67,7 +67,8 @@ struct IdentifiabilityWarning {
   // files: correlated); misfit (a
   // channel's residuals are not noise); at_bound (a parameter ended on a bound); local_minima,
   // starts_disagree (converged starts far apart, identify/trace_least_squares.h);
-  // practically_non_identifiable, profile_better_optimum (identify/profile_likelihood.h)
+  // practically_non_identifiable, profile_better_optimum (identify/profile_likelihood.h);
+  // integration_error (the optimum moves when integrated 100× more accurately, trace fits)
   std::string kind;
   std::vector<std::string> parameters;  // the parameters involved
   std::string message;                  // what the data cannot determine
@@ -195,6 +196,9 @@ struct FitReport {
   size_t residuals = 0;                         // number of residuals
   double residual_variance = 0.0;               // 2 cost / (residuals − free parameters)
   double seconds = 0.0;                         // wall time of the fit
+  // Trace fits: how far the optimum of the cost integrated at rtol / 100 lies from the fitted
+  // one, in standard errors (identify/trace_identification.cc, IntegrationShift); absent: not computed.
+  std::optional<double> integration_shift;
   std::vector<FitParameter> parameters;         // free ones first, in fit order
   std::vector<std::string> correlation_names;   // the free parameters
   Eigen::MatrixXd correlation;                  // NaN where not identifiable

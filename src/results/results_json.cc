@@ -443,6 +443,7 @@ FitReport ReadFit(const Node& root, const std::vector<RecordedFile>& inputs, Fit
     r.residuals = s.Has("residuals") ? static_cast<size_t>(s.At("residuals").Int()) : 0;
     r.residual_variance = s.NumOr("residual_variance", NAN);
     r.seconds = s.NumOr("seconds", NAN);
+    if (s.Has("integration_shift")) r.integration_shift = s.At("integration_shift").Num();
     if (s.Has("channels")) {
       for (const Node& ch : s.At("channels").Elements()) {
         ChannelStatistics c;
@@ -922,6 +923,7 @@ std::string ToJsonText(const FitReport& r) {
                      {"residual_variance", NumberOrNull(r.residual_variance)},
                      {"seconds", r.seconds},
                      {"channels", channels}};
+  if (r.integration_shift) j["statistics"]["integration_shift"] = *r.integration_shift;
   j["termination"] = {{"type", r.termination},
                       {"converged", r.converged},
                       {"message", r.message},

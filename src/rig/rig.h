@@ -84,8 +84,8 @@ struct RigDescription {
   double rtol = 1e-6;
   double function_tolerance = 1e-6, parameter_tolerance = 1e-8, gradient_tolerance = 1e-10;
   // Simulate without sensitivities gives bit for bit the outputs of Simulate with them (the
-  // sensitivities do not steer the integrator): a fit then evaluates a trial point with the
-  // cheaper forward run alone and integrates the sensitivities only where the Jacobian is asked for.
+  // sensitivities do not steer the integrator): a profile point's solve then evaluates a trial
+  // point with the cheaper forward run alone (TraceCost's cheap_trials).
   bool forward_run_is_exact = false;
 };
 
@@ -127,6 +127,9 @@ class Rig {
   // trace for one the rig cannot use; SolverError if the model cannot be simulated.
   virtual void Prepare(std::vector<TraceData>& traces, double rtol,
                        std::vector<std::string>* notes) = 0;
+  // After Prepare: the relative tolerance of later Simulate calls, the absolute ones scaled with
+  // it (the engine's check of the fit's integration error at a tighter one).
+  virtual void SetRtol(double rtol) = 0;
   // "" if the model with `p` is physical (the fit rejects a step otherwise), else why.
   virtual std::string CheckValues(const FreeParameters& p) const = 0;
   // The trace's experiment with `p`: every output at `times` (non-decreasing, from the trace's

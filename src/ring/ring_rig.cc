@@ -168,6 +168,11 @@ void RingRig::Prepare(std::vector<TraceData>& traces, double rtol, std::vector<s
   }
 }
 
+void RingRig::SetRtol(double rtol) {
+  rtol_ = rtol;
+  for (size_t i = 0; i < atol_.size(); ++i) atol_[i] = rtol * peak_[i];
+}
+
 RingModel RingRig::With(const FreeParameters& p) const {
   RingModel m = model_;
   for (size_t j = 0; j < p.slots.size(); ++j)

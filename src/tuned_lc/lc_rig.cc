@@ -102,6 +102,8 @@ void TunedLcRig::SetOption(const std::string& name, const std::vector<double>& v
   gap_offset_ = values[0];
 }
 
+void TunedLcRig::SetRtol(double rtol) { rtol_ = rtol; }  // atol scales with it in Simulate
+
 void TunedLcRig::Prepare(std::vector<TraceData>& traces, double rtol,
                          std::vector<std::string>* /*notes*/) {
   rtol_ = rtol;

@@ -29,6 +29,7 @@ class TunedLcRig final : public Rig {
   double Value(int slot) const override;
   void SetOption(const std::string& name, const std::vector<double>& values) override;
   void Prepare(std::vector<TraceData>& traces, double rtol, std::vector<std::string>* notes) override;
+  void SetRtol(double rtol) override;
   std::string CheckValues(const FreeParameters& p) const override;
   OutputRun Simulate(const TraceData& trace, const FreeParameters& p,
                      const std::vector<double>& times, bool sensitivities) const override;

@@ -544,7 +544,9 @@ TEST(FaultCatalogue, EveryBadInputIsExitTwoNamingWhereAndWritesNothing) {
       in = dir + "/" + f.input;
       const std::string content = f.mutate ? f.mutate(f.base.empty() ? "" : ReadFile(f.base)) : ReadFile(f.base);
       ASSERT_EQ(content.find("<mutation target"), std::string::npos) << f.name << ": " << content.substr(0, 80);
-      if (f.mutate && !f.base.empty()) ASSERT_NE(content, ReadFile(f.base)) << f.name << ": the mutation changed nothing";
+      if (f.mutate && !f.base.empty()) {
+        ASSERT_NE(content, ReadFile(f.base)) << f.name << ": the mutation changed nothing";
+      }
       std::ofstream(in, std::ios::binary) << content;
     }
     const std::set<std::string> before = FilesIn(dir);

@@ -94,6 +94,7 @@ class RlSpringRig final : public Rig {
   void Prepare(std::vector<TraceData>&, double rtol, std::vector<std::string>*) override {
     rtol_ = rtol;
   }
+  void SetRtol(double rtol) override { rtol_ = rtol; }
   std::string CheckValues(const FreeParameters& p) const override {
     const std::vector<double> v = With(p);
     for (int s = kR; s < kOffset; ++s)

@@ -216,7 +216,9 @@ TEST(RingSensitivityDop853, TheForwardRunIsBitForBitTheSensitivityRunsStates) {
     const RingSensitivityResult with = SimulateRingSensitivities(model, kAllSlots, times, o);
     o.sensitivities = false;
     const RingSensitivityResult without = SimulateRingSensitivities(model, kAllSlots, times, o);
-    if (V_rms == 60.0) ASSERT_GE(with.landings, 1);
+    if (V_rms == 60.0) {
+      ASSERT_GE(with.landings, 1);
+    }
     EXPECT_EQ(with.liftoffs, without.liftoffs) << V_rms;
     EXPECT_EQ(with.statistics.steps, without.statistics.steps) << V_rms;
     ASSERT_EQ(with.outputs.values.size(), without.outputs.values.size());
