@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -733,7 +735,7 @@ std::optional<double> IntegrationShift(Rig& rig, const ProblemBuilder& build, co
                                        std::vector<double> theta, double rtol, double s, bool* cheap_trials) {
   const int P = static_cast<int>(theta.size());
   std::vector<std::vector<double>> fine;
-  rig.SetRtol(rtol / 100.0);
+  rig.SetRtol(HundredfoldTighter(rtol));
   *cheap_trials = rig.Description().forward_run_is_exact;
   bool ok = false;
   try {
@@ -772,10 +774,10 @@ std::optional<double> IntegrationShift(Rig& rig, const ProblemBuilder& build, co
 }
 
 // A note of the integration check's result (`shift`: IntegrationShift), and the warning
-// integration_error where the optimum moves by more than 0.1 standard errors.
+// integration_error where the optimum moves by more than kIntegrationShiftLimit standard errors.
 void CheckIntegration(std::optional<double> shift, double rtol, FitReport* report) {
   std::ostringstream r, d;
-  r << rtol << " against " << rtol / 100.0;
+  r << rtol << " against " << HundredfoldTighter(rtol);
   if (!shift) {
     report->notes.push_back("integration check (rtol " + r.str() + "): not computed (the model could not be simulated "
                             "at the tighter tolerance there)");
@@ -786,23 +788,32 @@ void CheckIntegration(std::optional<double> shift, double rtol, FitReport* repor
   d << *shift;
   report->notes.push_back("integration check (rtol " + r.str() + "): the optimum of the more accurately integrated "
                           "cost lies " + d.str() + " standard errors from the fitted one");
-  if (*shift <= 0.1) return;
+  if (*shift <= kIntegrationShiftLimit) return;
   std::ostringstream tighter;
-  tighter << rtol / 100.0;
+  tighter << std::max(HundredfoldTighter(rtol), 1e-12);  // the tightest --rtol accepts
   report->identifiability.push_back(
       {"integration_error", {},
        "the fitted values are limited by the integration tolerance: integrated 100x more accurately (rtol " + r.str() +
            "), the cost's optimum lies " + d.str() + " standard errors from the fitted one; integration error "
            "accumulates over long traces, and where the shift stays as the tolerance tightens the cost itself is "
            "rough at this scale (e.g. quantised signals), so the standard errors understate the uncertainty",
-       "fit again with --rtol " + tighter.str() + " (or tighter, until this check reports under 0.1); if the shift "
-       "stays, treat the fitted values as uncertain by about that many standard errors"});
+       rtol > 1e-12 * (1.0 + 1e-9)
+           ? "fit again with --rtol " + tighter.str() + " (or tighter, down to 1e-12, until this check reports under "
+             "0.1); if the shift stays, treat the fitted values as uncertain by about that many standard errors"
+           : "the integration cannot be made tighter (--rtol >= 1e-12): treat the fitted values as uncertain by "
+             "about that many standard errors"});
 }
 
 }  // namespace
 
 std::string TraceModelOptions::Validate() const {
   return rtol > 0.0 && rtol <= 1e-3 ? "" : "rtol must be in (0, 1e-3]";
+}
+
+double HundredfoldTighter(double rtol) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.15g", rtol / 100.0);
+  return std::strtod(text, nullptr);
 }
 
 std::string TraceIdentifyOptions::Validate() const {
