@@ -27,9 +27,7 @@ void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model
     rtols += (rtols.empty() ? "" : ", ") + os.str();
   }
   cmd->add_option("--rtol", o->rtol, "relative tolerance of the rig's integrator (thomson_ring, ball_levitator: DOP853; tuned_lc:\n"
-                  "CVODES, on states and sensitivities); default " + rtols + ". identify without --rtol: where the\n"
-                  "default limits the fitted values (its integration check, the optimum's shift at a 100x tighter\n"
-                  "rtol above 0.1 standard errors), the fit is run again 100x tighter (down to 1e-12)")
+                  "CVODES, on states and sensitivities); default " + rtols)
       ->check(Within(1e-12, 1e-3));
   for (const RigEntry& e : RegisteredRigs()) {
     for (const RigOptionInfo& info : e.description.options) {

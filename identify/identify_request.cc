@@ -95,58 +95,6 @@ std::string IdentifyCommandLine(const IdentifyRequest& r, double rtol) {
   return os.str();
 }
 
-namespace {
-
-// Where the rig's default rtol limits the fitted values (the integration check,
-// docs/identification.md) and no --rtol was given: fits again at rtol / 100, from the same
-// starts, while the optimum's shift stays above the limit and rtol / 100 >= 1e-12. A refit is
-// kept only if its shift fell at least threefold (the integration error was what limited the
-// fit); else, or if it fails, the fit before it is reported: the cost is then rough at that
-// scale, as the warning says. A note says what was done. A given --rtol is kept, with the warning.
-void TightenWhileIntegrationLimited(const IdentifyRequest& r, Rig& rig, const std::vector<TraceData>& raw,
-                                    TraceIdentifyOptions* io, TraceIdentifyResult* result, Progress* progress) {
-  if (r.in.rtol) return;
-  auto shift = [](const TraceIdentifyResult& f) { return f.report.integration_shift.value_or(0.0); };
-  std::ostringstream steps;
-  steps.precision(2);
-  steps << "rtol " << io->rtol << ": " << shift(*result);
-  const double first = io->rtol;
-  std::string outcome;
-  while (shift(*result) > kIntegrationShiftLimit && HundredfoldTighter(io->rtol) >= 1e-12) {
-    TraceIdentifyOptions tighter = *io;
-    tighter.rtol = HundredfoldTighter(io->rtol);
-    TraceIdentifyResult again;
-    try {
-      again = IdentifyTraces(rig, raw, tighter, progress);
-    } catch (const SolverError& e) {
-      outcome = "; the fit at rtol " + Exact(tighter.rtol) + " failed (" + e.what() + "), so the fit at rtol " +
-                Exact(io->rtol) + " is reported";
-      break;
-    }
-    steps << ", rtol " << tighter.rtol << ": " << shift(again);
-    if (!(3.0 * shift(again) <= shift(*result))) {
-      outcome = "; the shift did not fall with the tolerance, so the cost is rough at that scale and the fit at rtol " +
-                Exact(io->rtol) + " is reported";
-      for (IdentifiabilityWarning& w : result->report.identifiability)
-        if (w.kind == "integration_error")
-          w.remedy = "a fit at rtol " + Exact(tighter.rtol) + " moved as far (see the note): treat the fitted values "
-                     "as uncertain by about that many standard errors beyond their standard errors";
-      break;
-    }
-    *io = tighter;
-    *result = std::move(again);
-  }
-  if (io->rtol == first && outcome.empty()) return;
-  rig.SetRtol(io->rtol);  // the reported fit's, for what the caller simulates next
-  result->report.notes.push_back("the rig's default rtol " + Exact(first) +
-                                 " may limit the fitted values (the integration check's shift of the optimum, in "
-                                 "standard errors: " + steps.str() + "), so the traces were fitted again at a "
-                                 "tighter rtol" + (outcome.empty() ? "; the fit at rtol " + Exact(io->rtol) +
-                                 " is reported" : outcome));
-}
-
-}  // namespace
-
 IdentifyOutcome RunIdentify(const IdentifyRequest& r, const std::vector<std::string>& fitted_paths,
                             Progress* progress) {
   IdentifyOutcome out;
@@ -159,10 +107,8 @@ IdentifyOutcome RunIdentify(const IdentifyRequest& r, const std::vector<std::str
   std::vector<TraceData> validation_traces =
       r.validate_on.empty() ? std::vector<TraceData>{} : ReadTraces(held_out, d);
 
-  TraceIdentifyOptions io = IdentifyOptions(r, d);
-  const std::vector<TraceData> raw = traces;  // for a refit at a tighter rtol
+  const TraceIdentifyOptions io = IdentifyOptions(r, d);
   out.result = IdentifyTraces(*out.rig, std::move(traces), io, progress);
-  TightenWhileIntegrationLimited(r, *out.rig, raw, &io, &out.result, progress);
   FitReport& report = out.result.report;
   report.command = IdentifyCommandLine(r, io.rtol);
   report.inputs.push_back(r.in.model);

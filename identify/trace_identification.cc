@@ -9,8 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -735,7 +733,7 @@ std::optional<double> IntegrationShift(Rig& rig, const ProblemBuilder& build, co
                                        std::vector<double> theta, double rtol, double s, bool* cheap_trials) {
   const int P = static_cast<int>(theta.size());
   std::vector<std::vector<double>> fine;
-  rig.SetRtol(HundredfoldTighter(rtol));
+  rig.SetRtol(rtol / 100.0);
   *cheap_trials = rig.Description().forward_run_is_exact;
   bool ok = false;
   try {
@@ -774,10 +772,10 @@ std::optional<double> IntegrationShift(Rig& rig, const ProblemBuilder& build, co
 }
 
 // A note of the integration check's result (`shift`: IntegrationShift), and the warning
-// integration_error where the optimum moves by more than kIntegrationShiftLimit standard errors.
+// integration_error where the optimum moves by more than 0.1 standard errors.
 void CheckIntegration(std::optional<double> shift, double rtol, FitReport* report) {
   std::ostringstream r, d;
-  r << rtol << " against " << HundredfoldTighter(rtol);
+  r << rtol << " against " << rtol / 100.0;
   if (!shift) {
     report->notes.push_back("integration check (rtol " + r.str() + "): not computed (the model could not be simulated "
                             "at the tighter tolerance there)");
@@ -788,32 +786,23 @@ void CheckIntegration(std::optional<double> shift, double rtol, FitReport* repor
   d << *shift;
   report->notes.push_back("integration check (rtol " + r.str() + "): the optimum of the more accurately integrated "
                           "cost lies " + d.str() + " standard errors from the fitted one");
-  if (*shift <= kIntegrationShiftLimit) return;
+  if (*shift <= 0.1) return;
   std::ostringstream tighter;
-  tighter << std::max(HundredfoldTighter(rtol), 1e-12);  // the tightest --rtol accepts
+  tighter << rtol / 100.0;
   report->identifiability.push_back(
       {"integration_error", {},
        "the fitted values are limited by the integration tolerance: integrated 100x more accurately (rtol " + r.str() +
            "), the cost's optimum lies " + d.str() + " standard errors from the fitted one; integration error "
            "accumulates over long traces, and where the shift stays as the tolerance tightens the cost itself is "
            "rough at this scale (e.g. quantised signals), so the standard errors understate the uncertainty",
-       rtol > 1e-12 * (1.0 + 1e-9)
-           ? "fit again with --rtol " + tighter.str() + " (or tighter, down to 1e-12, until this check reports under "
-             "0.1); if the shift stays, treat the fitted values as uncertain by about that many standard errors"
-           : "the integration cannot be made tighter (--rtol >= 1e-12): treat the fitted values as uncertain by "
-             "about that many standard errors"});
+       "fit again with --rtol " + tighter.str() + " (or tighter, until this check reports under 0.1); if the shift "
+       "stays, treat the fitted values as uncertain by about that many standard errors"});
 }
 
 }  // namespace
 
 std::string TraceModelOptions::Validate() const {
   return rtol > 0.0 && rtol <= 1e-3 ? "" : "rtol must be in (0, 1e-3]";
-}
-
-double HundredfoldTighter(double rtol) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.15g", rtol / 100.0);
-  return std::strtod(text, nullptr);
 }
 
 std::string TraceIdentifyOptions::Validate() const {

@@ -25,13 +25,6 @@ class Progress;
 
 namespace maglev::identify {
 
-// The integration check's limit: a trace fit whose optimum moves by more than this many standard
-// errors when integrated at rtol / 100 gets the warning integration_error (FitReport::integration_shift).
-inline constexpr double kIntegrationShiftLimit = 0.1;
-// The check's tighter tolerance: rtol / 100 to 15 significant digits, so that 1e-9 gives the
-// 1e-11 a user would type (the quotient itself is 1.0000000000000001e-11).
-double HundredfoldTighter(double rtol);
-
 // What identification and validation share: the channels' noise and the integration tolerance.
 struct TraceModelOptions {
   // Noise standard deviation per channel (in its unit); absent: estimated per trace.

@@ -190,46 +190,6 @@ TEST(IdentifyCli, ProfilesAreWrittenToTheJsonAndTheCommand) {
   }
 }
 
-TEST(IdentifyCli, TheDefaultToleranceIsTightenedWhereItLimitsTheFit) {
-  // A 2.5 s switch-on at 120 V from Table 1 with only R1, l1, R2, beta free: the parameters are
-  // so well determined that at the ring's default rtol 1e-9 the integration check puts the
-  // optimum of the 100x more accurately integrated cost about 0.6 standard errors away. Without
-  // --rtol the fit is therefore run again at 1e-11, and must then be bit for bit the fit a user
-  // gets with --rtol 1e-11 (the independent run), with a note; with --rtol 1e-9 given, that
-  // tolerance is kept and the warning integration_error says what to do.
-  TempDir dir;
-  const std::string trace = dir.File("t.csv");
-  const auto sim = RunMaglev("simulate --model " + kModel + " --V-rms 120 --duration 2.5 --noise i1=0.05,z=0.001 "
-                             "--seed 1 --z-rate 120 --out " + trace);
-  ASSERT_EQ(sim.status, 0) << sim.output;
-  auto identify = [&](const std::string& extra, const std::string& name) {
-    const auto r = RunMaglev("identify --model " + kModel + " --trace " + trace +
-                             " --free R1,l1,R2,beta --noise i1=0.05,z=0.001" + extra + " --json " + dir.File(name));
-    EXPECT_EQ(r.status, 0) << r.output;
-    return nlohmann::json::parse(ReadFile(dir.File(name)));
-  };
-  auto noted = [](const nlohmann::json& j, const std::string& needle) {
-    for (const nlohmann::json& n : j["notes"])
-      if (n.get<std::string>().find(needle) != std::string::npos) return true;
-    return false;
-  };
-  auto warned = [](const nlohmann::json& j) {
-    for (const nlohmann::json& w : j["identifiability"])
-      if (w["kind"] == "integration_error") return true;
-    return false;
-  };
-  const nlohmann::json automatic = identify("", "auto.json"), tight = identify(" --rtol 1e-11", "tight.json"),
-                       given = identify(" --rtol 1e-9", "given.json");
-  EXPECT_EQ(automatic["parameters"], tight["parameters"]);
-  EXPECT_NE(automatic["command"].get<std::string>().find("--rtol 1e-11"), std::string::npos) << automatic["command"];
-  EXPECT_TRUE(noted(automatic, "fitted again at a tighter rtol; the fit at rtol 1e-11 is reported")) << automatic["notes"];
-  EXPECT_GT(given["statistics"]["integration_shift"].get<double>(), 0.3);
-  EXPECT_LT(automatic["statistics"]["integration_shift"].get<double>(), 0.3);
-  EXPECT_TRUE(warned(given)) << given["identifiability"];
-  EXPECT_FALSE(noted(given, "fitted again"));
-  EXPECT_NE(given["command"].get<std::string>().find("--rtol 1e-09"), std::string::npos) << given["command"];
-}
-
 TEST(IdentifyCli, NonConvergenceExitsWith1AndWritesNothing) {
   TempDir dir;
   const std::string trace = MakeTrace(dir, "a.csv", 0.2);
