@@ -58,7 +58,7 @@ RingSensitivityResult Simulate(const RingModel& model, const std::vector<int>& f
   // The right-hand side of the augmented state X = (x, S): (∂f/∂x) S + ∂f/∂θ from one Jet
   // evaluation, and f from the plain double one, whose rounding differs from the Jets' values:
   // so the states, and with DOP853 the steps, are bit for bit those of the run without S
-  // (RingRig's residual-only evaluations rely on it).
+  // (a profile solve's residual-only trial points rely on it: RigDescription::forward_run_is_exact).
   auto rhs = [&](double t, const double* state, double* rate) {
     const double v = supply.Voltage(t);
     if (with_sens) {
