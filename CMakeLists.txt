@@ -34,7 +34,15 @@ if(MAGLEV_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 # All six named dependencies come from Debian 12 packages with CMake configs.
+# BLAS and LAPACK through their Debian alternatives (libblas.so.3, liblapack.so.3), whichever
+# implementation provides them. Debian's Ceres package (and FindBLAS, which its SuiteSparse search
+# calls, when ATLAS is installed) names ATLAS's internal libraries libf77blas and libatlas too;
+# linked, they would pin the Debian package's Depends to libatlas3-base.
+set(BLA_VENDOR Generic)
 find_package(Ceres 2.1 REQUIRED)
+get_target_property(MAGLEV_CERES_LIBS Ceres::ceres INTERFACE_LINK_LIBRARIES)
+list(FILTER MAGLEV_CERES_LIBS EXCLUDE REGEX "/lib(f77blas|atlas)\\.so$")
+set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${MAGLEV_CERES_LIBS}")
 find_package(NLopt REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

@@ -12,10 +12,11 @@ int main(int argc, char** argv) {
   CLI::App app{
       "maglev " MAGLEV_VERSION
       " — identify magnetic-levitation rigs from lab data and design their controllers.\n"
-      "Rigs: Thomson's jumping ring (system = \"thomson_ring\") and the tuned-LC suspension\n"
-      "(system = \"tuned_lc\"). All quantities are SI. Exit status: 0 success; 1 the job ran\n"
-      "but failed (solver, fit, design or regression); 2 bad usage or bad input; 3 internal\n"
-      "error (a bug in maglev: please report it).",
+      "Rigs: Thomson's jumping ring (system = \"thomson_ring\"), the tuned-LC suspension\n"
+      "(system = \"tuned_lc\") and the electromagnet-ball levitator (system = \"ball_levitator\").\n"
+      "All quantities are SI. Exit status: 0 success; 1 the job ran but failed (solver, fit,\n"
+      "design or regression); 2 bad usage or bad input; 3 internal error (a bug in maglev:\n"
+      "please report it).",
       "maglev"};
   app.set_version_flag("--version", "maglev " MAGLEV_VERSION);
   app.require_subcommand(1);

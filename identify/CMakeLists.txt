@@ -4,7 +4,7 @@
 add_library(maglev_identify STATIC)
 add_library(maglev::identify ALIAS maglev_identify)
 target_include_directories(maglev_identify PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/maglev>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(maglev_identify PUBLIC maglev::core PRIVATE $<BUILD_INTERFACE:maglev_warnings> Ceres::ceres)
 target_sources(maglev_identify PRIVATE
   uncertainty.cc curve_fits.cc measurement_noise.cc

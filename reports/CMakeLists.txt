@@ -3,7 +3,7 @@
 add_library(maglev_reports STATIC)
 add_library(maglev::reports ALIAS maglev_reports)
 target_include_directories(maglev_reports PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/maglev>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(maglev_reports PUBLIC maglev::core PRIVATE $<BUILD_INTERFACE:maglev_warnings> tomlplusplus::tomlplusplus)
 target_sources(maglev_reports PRIVATE
   result_file.cc quantities.cc tolerances.cc regression.cc

@@ -13,6 +13,7 @@ packages=(
   python3 python3-numpy python3-scipy   # peer baselines in bench/
   gnuplot-nox                           # maglev report draws its plots with gnuplot
   parallel                              # GNU parallel runs the jobs of `maglev batch plan`
+  help2man                              # the man pages, made from each command's --help
   zlib1g-dev                            # PNG decoding in the report render test
   pybind11-dev python3-pybind11 python3-dev  # the Python module maglev (docs/python.md)
   python3-pytest                        # its tests (tests/python)

@@ -3,7 +3,7 @@
 add_library(maglev_core STATIC)
 add_library(maglev::core ALIAS maglev_core)
 target_include_directories(maglev_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/maglev>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(maglev_core PUBLIC MAGLEV_VERSION="${PROJECT_VERSION}")
 # nlohmann_json is private: only the results layer (results/results_json.cc) reads and writes
 # JSON. Of Ceres the core needs only the header ceres/jet.h (no glog, gflags or libceres).

@@ -5,3 +5,10 @@ set(CMAKE_CXX_STANDARD 17)
 find_package(maglev 0.1 REQUIRED)
 add_executable(consumer consumer.cc)
 target_link_libraries(consumer PRIVATE maglev::core maglev::identify maglev::design maglev::reports)
+# Every installed header compiles alone (consumer_test.sh writes one file per header that
+# includes only it, as <maglev/...>).
+if(MAGLEV_HEADER_TUS)
+  add_library(each_header_alone OBJECT ${MAGLEV_HEADER_TUS})
+  target_link_libraries(each_header_alone PRIVATE maglev::core maglev::identify maglev::design maglev::reports)
+  target_compile_options(each_header_alone PRIVATE -O0)  # only whether it compiles
+endif()

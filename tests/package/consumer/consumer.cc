@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <utility>
 
-#include "common/command_line.h"
-#include "identify/identify_request.h"
-#include "inductance/filament.h"
+#include <maglev/common/command_line.h>
+#include <maglev/identify/identify_request.h>
+#include <maglev/inductance/filament.h>
 
 int main() {
   struct Case {
