@@ -21,3 +21,7 @@ set_tests_properties(package.ConsumerBuildsAgainstInstall PROPERTIES RESOURCE_LO
 if(MAGLEV_DPKG_DEB)
   set_tests_properties(package.DebianPackageRunsVersion PROPERTIES RESOURCE_LOCK maglev_install)
 endif()
+# The bash completion generated from the CLI's --help (cmake/make_completion.sh).
+add_test(NAME package.BashCompletion
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/completion_test.sh ${PROJECT_BINARY_DIR} $<TARGET_FILE:maglev>)
+set_tests_properties(package.BashCompletion PROPERTIES PASS_REGULAR_EXPRESSION "completion_test: OK")
