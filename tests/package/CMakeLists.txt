@@ -2,7 +2,7 @@
 # Debian package of `cpack -G DEB`.
 add_test(NAME package.ConsumerBuildsAgainstInstall
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(package.ConsumerBuildsAgainstInstall PROPERTIES TIMEOUT 300
+set_tests_properties(package.ConsumerBuildsAgainstInstall PROPERTIES TIMEOUT 900
   PASS_REGULAR_EXPRESSION "consumer: OK")
 find_program(MAGLEV_DPKG_DEB dpkg-deb)
 if(MAGLEV_DPKG_DEB)

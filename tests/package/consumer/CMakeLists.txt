@@ -10,5 +10,6 @@ target_link_libraries(consumer PRIVATE maglev::core maglev::identify maglev::des
 if(MAGLEV_HEADER_TUS)
   add_library(each_header_alone OBJECT ${MAGLEV_HEADER_TUS})
   target_link_libraries(each_header_alone PRIVATE maglev::core maglev::identify maglev::design maglev::reports)
-  target_compile_options(each_header_alone PRIVATE -O0)  # only whether it compiles
+  # Only whether each compiles: no object code (make does not ask for the .o of an OBJECT library).
+  target_compile_options(each_header_alone PRIVATE -fsyntax-only)
 endif()
