@@ -42,6 +42,9 @@ find_package(SUNDIALS 6.4 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+# MATLAB .mat traces (src/io/mat_file.cc): libmatio (v4, v5 and v7.3 through HDF5), by pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)
 
 include(GNUInstallDirs)
 

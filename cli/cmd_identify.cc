@@ -18,6 +18,7 @@
 #include "identify/identify_request.h"
 #include "io/output_set.h"
 #include "io/csv.h"
+#include "io/model_sensors.h"
 #include "rig/registry.h"
 #include "results/results_json.h"
 
@@ -46,7 +47,7 @@ void WriteOutputs(const IdentifyCliOptions& o, const std::vector<std::string>& f
   if (!o.json.empty()) outputs->Add(o.json, ToJsonText(r.report));
   if (validation && !o.validation_json.empty()) outputs->Add(o.validation_json, ToJsonText(*validation));
   if (!o.out_model.empty())
-    outputs->Add(o.out_model, rig.FormatModel(r.fitted, {"fitted by " + r.report.command}));
+    outputs->Add(o.out_model, rig.FormatModel(r.fitted, {"fitted by " + r.report.command}) + FormatSensorsTable(r.sensors));
   for (size_t k = 0; k < fitted.size(); ++k) {
     const identify::FittedTrace& f = r.fitted_traces[k];
     outputs->Add(fitted[k], FormatCsv(f.names, f.columns,
@@ -59,10 +60,12 @@ void WriteOutputs(const IdentifyCliOptions& o, const std::vector<std::string>& f
   for (const std::string& path : fitted) std::cout << "fitted trace written to " << path << "\n";
 }
 
-void RunIdentifyCommand(const IdentifyCliOptions& o) {
-  std::vector<std::string> inputs = o.in.traces;
+void RunIdentifyCommand(IdentifyCliOptions& o) {
+  identify::ExpandTraces(o.in);  // before the per-trace outputs are named
+  std::vector<std::string> inputs = identify::TraceInputFiles(o.in.traces);
   inputs.push_back(o.in.model);
-  inputs.insert(inputs.end(), o.validate_on.begin(), o.validate_on.end());
+  const std::vector<std::string> held_out = identify::TraceInputFiles(o.validate_on);
+  inputs.insert(inputs.end(), held_out.begin(), held_out.end());
   if (!o.validation_json.empty() && o.validate_on.empty())
     throw InputError("--validation-json: give the held-out traces with --validate-on");
   OutputSet outputs(inputs);
@@ -152,7 +155,7 @@ void RegisterIdentify(CLI::App& app) {
   cmd->add_option("--validate-on", o->validate_on,
                   "held-out trace CSV (repeat for several): after the fit, the fitted model (with its\n"
                   "sensors) predicts it with nothing refitted, as `maglev validate` does")
-      ->check(CLI::ExistingFile);
+      ->check(TraceFilesExist());
   cmd->add_option("--validation-json", o->validation_json, "write the --validate-on results JSON here");
   cmd->callback([o] { RunIdentifyCommand(*o); });
 }

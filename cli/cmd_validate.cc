@@ -23,9 +23,11 @@ struct ValidateCliOptions {
   std::string json, predicted;
 };
 
-void RunValidate(const ValidateCliOptions& o) {
+void RunValidate(ValidateCliOptions& o) {
+  identify::ExpandTraces(o.in);  // before the per-trace outputs are named
   std::vector<std::string> inputs = {o.in.model};  // as the results record them: the model first
-  inputs.insert(inputs.end(), o.in.traces.begin(), o.in.traces.end());
+  const std::vector<std::string> trace_files = identify::TraceInputFiles(o.in.traces);
+  inputs.insert(inputs.end(), trace_files.begin(), trace_files.end());
   OutputSet outputs(inputs);
   if (!o.json.empty()) outputs.Expect("--json", o.json);
   const std::vector<std::string> predicted = PerTracePaths(o.predicted, o.in.traces, "_predicted");

@@ -1,9 +1,11 @@
 #include "cli/trace_options.h"
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <sstream>
 
 #include "cli/validators.h"
+#include "io/trace_reader.h"
 #include "rig/registry.h"
 
 namespace maglev::cli {
@@ -11,8 +13,12 @@ namespace maglev::cli {
 void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model_help,
                      const std::string& trace_help) {
   cmd->add_option("--model", o->model, model_help)->required()->check(CLI::ExistingFile);
-  cmd->add_option("--trace", o->traces, trace_help + " Columns:" + RigColumnsHelp())
-      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--trace", o->traces,
+                  trace_help + "\nA CSV, LabVIEW .lvm (run.lvm: a trace per segment; run.lvm#2: the second)\n"
+                  "or MATLAB .mat file (v4, v5, v7.3); one experiment from several files, each on its own\n"
+                  "clock: daq.csv+camera.csv (the clock offset of camera.csv is camera.clock, s, for\n"
+                  "--sensors or --free). Columns:" + RigColumnsHelp())
+      ->required()->check(TraceFilesExist());
   cmd->add_option("--noise", o->noise,
                   "noise sd per channel, e.g. i1=0.05,z=0.001 (A, m); unlisted channels are\n"
                   "estimated from 4th differences of the data and reported");
@@ -44,8 +50,25 @@ void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model
       ->check(CLI::IsMember({"auto", "comma", "semicolon", "tab"}))->capture_default_str();
   cmd->add_flag("--decimal-comma", o->decimal_comma, "numbers in the trace files are written 3,14");
   cmd->add_option("--columns", o->columns,
-                  "read a column from another header, with its unit: t=Time:ms,i1=I_coil,z=height:mm\n"
-                  "(headers may also carry units themselves: 't [ms]', 'i1 (mA)')");
+                  "read a column from another header, with its unit: t=Time:ms,i1=I_coil,z=height:mm;\n"
+                  "by 1-based position in a file without a header: t=1,i1=3:mA,z=4:mm; a .mat variable,\n"
+                  "matrix column or struct field: z=result[1]:mm,v=data.u. The header runs to the last ':'\n"
+                  "that a unit follows (\"t=Time (ms):ms\"); quote one with ',' or such a ':' (t=\"a:b\":s).\n"
+                  "Headers may also carry units themselves ('t [ms]', 'i1 (mA)'), or a units row under them");
+  cmd->add_flag("--no-header", o->no_header,
+                "the trace files have no header row (detected when the first row is numbers): map\n"
+                "their columns by position with --columns t=1,...");
+  cmd->add_option("--sample-time", o->sample_time,
+                  "s: the files have no time column; row k (from 0) is at t = k * T")
+      ->check(PositiveUpTo(1e6));
+  cmd->add_option("--encoding", o->encoding,
+                  "text encoding of the trace files (auto: UTF-8, UTF-16 with a byte-order mark, else\n"
+                  "Latin-1 with a note)")
+      ->check(CLI::IsMember({"auto", "utf-8", "latin-1"}))->capture_default_str();
+  cmd->add_option("--thousands-separator", o->thousands,
+                  "digit grouping in the numbers (auto: only where unambiguous, 1,234.5 and with\n"
+                  "--decimal-comma 1.234,5; 1'234 and 1 234 always)")
+      ->check(CLI::IsMember({"auto", "comma", "point", "apostrophe", "space"}))->capture_default_str();
   cmd->add_flag("--bridge-gaps", o->bridge_gaps,
                 "interpolate the measured input across gaps in t (missing rows) instead of\n"
                 "refusing the trace; residuals are only where measured");
@@ -56,6 +79,17 @@ void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model
                   "without one the first measured channel, exceeds max(5 sigma, 2 % of its peak));\n"
                   "earlier rows are not fitted and t is counted from it")
       ->delimiter(',');
+}
+
+CLI::Validator TraceFilesExist() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        for (const std::string& file : TraceFiles(value))
+          if (!std::filesystem::is_regular_file(file))
+            return "File does not exist: " + file + (file == value ? "" : " (of --trace " + value + ")");
+        return "";
+      },
+      "FILE[+FILE...]");
 }
 
 void ExpectPerTraceOutputs(OutputSet* outputs, const std::string& option, const std::string& dir,

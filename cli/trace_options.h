@@ -13,6 +13,7 @@
 
 namespace CLI {
 class App;
+class Validator;
 }
 
 namespace maglev::cli {
@@ -29,6 +30,9 @@ using identify::TraceCommandLine;
 // and the trace-format options to `cmd`.
 void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model_help,
                      const std::string& trace_help);
+
+// A --trace value: each file of "daq.csv+camera.csv" exists ("run.lvm#2": run.lvm).
+CLI::Validator TraceFilesExist();
 
 // Expects `dir` (given by `option`) as a folder of outputs and each of `paths` in it.
 void ExpectPerTraceOutputs(OutputSet* outputs, const std::string& option, const std::string& dir,

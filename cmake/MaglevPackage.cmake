@@ -28,7 +28,7 @@ experiments and writes self-contained HTML reports.")
 
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME libmaglev-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
-set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "libeigen3-dev, libboost-dev, libceres-dev, libnlopt-cxx-dev, libsundials-dev, libtomlplusplus-dev, nlohmann-json3-dev")
+set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "libeigen3-dev, libboost-dev, libceres-dev, libnlopt-cxx-dev, libsundials-dev, libtomlplusplus-dev, nlohmann-json3-dev, libmatio-dev")
 set(CPACK_COMPONENT_DEV_DESCRIPTION "Development files of maglev: the static libraries maglev::core,
 ::identify, ::design and ::reports, their public headers and the CMake
 package for find_package(maglev).")

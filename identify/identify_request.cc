@@ -95,8 +95,10 @@ std::string IdentifyCommandLine(const IdentifyRequest& r, double rtol) {
   return os.str();
 }
 
-IdentifyOutcome RunIdentify(const IdentifyRequest& r, const std::vector<std::string>& fitted_paths,
+IdentifyOutcome RunIdentify(const IdentifyRequest& request, const std::vector<std::string>& fitted_paths,
                             Progress* progress) {
+  IdentifyRequest r = request;
+  ExpandTraces(r.in);  // a LabVIEW file of several segments: one trace per segment
   IdentifyOutcome out;
   out.rig = LoadRigWithOptions(r.in);
   const RigDescription& d = out.rig->Description();
@@ -112,7 +114,8 @@ IdentifyOutcome RunIdentify(const IdentifyRequest& r, const std::vector<std::str
   FitReport& report = out.result.report;
   report.command = IdentifyCommandLine(r, io.rtol);
   report.inputs.push_back(r.in.model);
-  report.inputs.insert(report.inputs.end(), r.in.traces.begin(), r.in.traces.end());
+  const std::vector<std::string> trace_files = TraceInputFiles(r.in.traces);
+  report.inputs.insert(report.inputs.end(), trace_files.begin(), trace_files.end());
   for (size_t k = 0; k < fitted_paths.size(); ++k) report.fitted_traces.emplace_back(r.in.traces[k], fitted_paths[k]);
   if (!validation_traces.empty()) {
     TraceModelOptions vo = io;
@@ -120,12 +123,15 @@ IdentifyOutcome RunIdentify(const IdentifyRequest& r, const std::vector<std::str
     out.validation = ValidateTraces(*out.rig, std::move(validation_traces), vo, out.result.fitted).report;
     out.validation->command = report.command + " (the fitted model validated on the --validate-on traces)";
     out.validation->inputs = report.inputs;
-    out.validation->inputs.insert(out.validation->inputs.end(), r.validate_on.begin(), r.validate_on.end());
+    const std::vector<std::string> held_out_files = TraceInputFiles(r.validate_on);
+    out.validation->inputs.insert(out.validation->inputs.end(), held_out_files.begin(), held_out_files.end());
   }
   return out;
 }
 
-ValidateOutcome RunValidate(const TraceInputs& in, const std::vector<std::string>& predicted_paths) {
+ValidateOutcome RunValidate(const TraceInputs& given, const std::vector<std::string>& predicted_paths) {
+  TraceInputs in = given;
+  ExpandTraces(in);  // a LabVIEW file of several segments: one trace per segment
   ValidateOutcome out;
   out.rig = LoadRigWithOptions(in);
   std::vector<TraceData> traces = ReadTraces(in, out.rig->Description());
@@ -134,7 +140,8 @@ ValidateOutcome RunValidate(const TraceInputs& in, const std::vector<std::string
   FitReport& report = out.result.report;
   report.command = "maglev validate --model " + in.model + TraceCommandLine(in, vo.rtol);
   report.inputs = {in.model};
-  report.inputs.insert(report.inputs.end(), in.traces.begin(), in.traces.end());
+  const std::vector<std::string> trace_files = TraceInputFiles(in.traces);
+  report.inputs.insert(report.inputs.end(), trace_files.begin(), trace_files.end());
   for (size_t k = 0; k < predicted_paths.size(); ++k) report.fitted_traces.emplace_back(in.traces[k], predicted_paths[k]);
   return out;
 }

@@ -77,10 +77,19 @@ TraceSchedule MakeSchedule(const std::vector<double>& t, const std::vector<std::
 enum class SensorKind { kGain, kOffset, kDelay };
 
 struct SensorParameter {
-  std::string name;   // "z.offset", "i1.gain", "z.delay"
+  std::string name;   // "z.offset", "i1.gain", "z.delay"; "camera.clock" (a file's clock, a delay)
   size_t output = 0;  // the rig output it applies to
   SensorKind kind = SensorKind::kOffset;
   std::string unit;   // the channel's (offset), "1" (gain) or "s" (delay)
+  // A file's clock offset (TraceData::clocks): the delay of every channel that file gave, one
+  // parameter; `also` the outputs beside `output`.
+  bool clock = false;
+  std::vector<size_t> also;
+  std::vector<size_t> Outputs() const {
+    std::vector<size_t> all = {output};
+    all.insert(all.end(), also.begin(), also.end());
+    return all;
+  }
 };
 
 // Each output's sensor at one point: its gain, offset and delay and where they sit in θ
@@ -94,10 +103,11 @@ struct Sensor {
 // defaults (gain 1, offset 0, delay 0).
 std::vector<Sensor> SensorsAt(const std::vector<std::pair<SensorParameter, double>>& values, size_t num_outputs) {
   std::vector<Sensor> out(num_outputs);
-  for (const auto& [sp, value] : values) {
-    Sensor& s = out[sp.output];
-    (sp.kind == SensorKind::kGain ? s.gain : sp.kind == SensorKind::kOffset ? s.offset : s.delay) = value;
-  }
+  for (const auto& [sp, value] : values)
+    for (size_t output : sp.Outputs()) {
+      Sensor& s = out[output];
+      (sp.kind == SensorKind::kGain ? s.gain : sp.kind == SensorKind::kOffset ? s.offset : s.delay) = value;
+    }
   return out;
 }
 
@@ -156,12 +166,14 @@ struct FreeSet {
     std::vector<Sensor> out = FixedOnly(num_outputs);
     for (size_t k = 0; k < sensors.size(); ++k) {
       const size_t j = slots.size() + k;
-      Sensor& s = out[sensors[k].output];
       const int index = static_cast<int>(j);
-      switch (sensors[k].kind) {
-        case SensorKind::kGain: s.gain = p[j], s.gain_index = index; break;
-        case SensorKind::kOffset: s.offset = p[j], s.offset_index = index; break;
-        case SensorKind::kDelay: s.delay = p[j], s.delay_index = index; break;
+      for (size_t output : sensors[k].Outputs()) {
+        Sensor& s = out[output];
+        switch (sensors[k].kind) {
+          case SensorKind::kGain: s.gain = p[j], s.gain_index = index; break;
+          case SensorKind::kOffset: s.offset = p[j], s.offset_index = index; break;
+          case SensorKind::kDelay: s.delay = p[j], s.delay_index = index; break;
+        }
       }
     }
     return out;
@@ -385,7 +397,45 @@ std::optional<SensorParameter> ParseSensor(const Rig& rig, const std::string& na
   if (it == outputs.end() || (suffix != "gain" && suffix != "offset" && suffix != "delay")) return std::nullopt;
   const SensorKind kind = suffix == "gain" ? SensorKind::kGain : suffix == "offset" ? SensorKind::kOffset : SensorKind::kDelay;
   return SensorParameter{name, static_cast<size_t>(it - outputs.begin()), kind,
-                         kind == SensorKind::kGain ? "1" : kind == SensorKind::kDelay ? "s" : it->unit};
+                         kind == SensorKind::kGain ? "1" : kind == SensorKind::kDelay ? "s" : it->unit, false, {}};
+}
+
+// "camera.clock": the clock offset of file `camera` of the traces read from several files
+// (TraceData::clocks): y_file(t) = y_model(t − offset) for every channel the file gave, so the
+// delay of each, one parameter (exact derivative −ẏ, as a delay's). Its channels must come from
+// that clock in every trace that measures them (the engine's sensors are shared by the traces).
+std::optional<SensorParameter> ParseClock(const Rig& rig, const std::string& name, const std::vector<TraceData>& traces) {
+  const size_t dot = name.rfind('.');
+  if (dot == std::string::npos || name.substr(dot + 1) != "clock") return std::nullopt;
+  const std::string file = name.substr(0, dot);
+  std::set<std::string> channels;
+  for (const TraceData& t : traces)
+    if (const auto it = t.clocks.find(file); it != t.clocks.end()) channels.insert(it->second.begin(), it->second.end());
+  if (channels.empty()) return std::nullopt;
+  for (const TraceData& t : traces)
+    for (const MeasuredChannel& ch : t.channels) {
+      const auto it = t.clocks.find(file);
+      const bool on_clock = it != t.clocks.end() && std::count(it->second.begin(), it->second.end(), ch.name);
+      if (channels.count(ch.name) && !on_clock)
+        throw InputError(name + ": " + t.file + " measures " + ch.name + " on another clock than " + file +
+                         "'s; a clock moves a channel in every trace: fit such traces separately");
+    }
+  const std::vector<OutputInfo>& outputs = rig.Description().outputs;
+  SensorParameter sp{name, 0, SensorKind::kDelay, "s", true, {}};
+  bool first = true;
+  for (size_t c = 0; c < outputs.size(); ++c)
+    if (channels.count(outputs[c].name)) {
+      if (first) sp.output = c, first = false;
+      else sp.also.push_back(c);
+    }
+  return sp;
+}
+
+// A sensor parameter of `rig` (ParseSensor) or a file's clock of `traces` (ParseClock).
+std::optional<SensorParameter> ParseSensorOrClock(const Rig& rig, const std::string& name,
+                                                  const std::vector<TraceData>& traces) {
+  if (auto sp = ParseSensor(rig, name)) return sp;
+  return ParseClock(rig, name, traces);
 }
 
 // "i1.gain, i1.offset, i1.delay, z.gain, ...": the sensor parameters of `rig`, for messages.
@@ -399,10 +449,11 @@ std::string SensorNames(const Rig& rig) {
 
 // The fixed sensor values of options.sensors (InputError naming --sensors for an unknown name
 // or a gain that is not > 0), each checked to be finite.
-std::vector<std::pair<SensorParameter, double>> FixedSensors(const Rig& rig, const std::map<std::string, double>& given) {
+std::vector<std::pair<SensorParameter, double>> FixedSensors(const Rig& rig, const std::map<std::string, double>& given,
+                                                             const std::vector<TraceData>& traces) {
   std::vector<std::pair<SensorParameter, double>> out;
   for (const auto& [name, value] : given) {
-    const std::optional<SensorParameter> sp = ParseSensor(rig, name);
+    const std::optional<SensorParameter> sp = ParseSensorOrClock(rig, name, traces);
     if (!sp) throw InputError("--sensors: '" + name + "' is no sensor parameter of the " + rig.Description().system +
                               " model (its sensors: " + SensorNames(rig) + ")");
     if (!std::isfinite(value) || (sp->kind == SensorKind::kGain && !(value > 0.0)))
@@ -426,13 +477,15 @@ FitBox SensorBox(const SensorParameter& sp, std::optional<double> given, const s
   }
   if (largest == 0.0)
     throw InputError("--free " + sp.name + ": no trace measures its channel, so its sensor cannot be fitted");
-  const double reach = std::min(0.1, 0.1 * shortest);
+  // A file's clock may be off by far more than a sensor's delay: half the shortest trace.
+  const double reach = sp.clock ? 0.5 * shortest : std::min(0.1, 0.1 * shortest);
   const SensorKind kind = sp.kind;
+  const double start = given.value_or(kind == SensorKind::kGain ? 1.0 : 0.0);
+  const double centre = sp.clock ? start : 0.0;  // a clock's box is about its start
   const ParameterSlot as_slot(-1, sp.name, sp.unit, kind == SensorKind::kGain ? FitCoordinate::kLog : FitCoordinate::kLinear,
                               kind == SensorKind::kGain    ? std::pair(0.5, 2.0)
-                              : kind == SensorKind::kDelay ? std::pair(-reach, reach)
+                              : kind == SensorKind::kDelay ? std::pair(centre - reach, centre + reach)
                                                            : std::pair(-largest, largest));
-  const double start = given.value_or(kind == SensorKind::kGain ? 1.0 : 0.0);
   const ParameterBox box = FreeParameterBox(as_slot, start, bounds, "--free " + sp.name);
   return FitBox{start, box.lower, box.upper, as_slot.coordinate};
 }
@@ -448,7 +501,7 @@ FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o, const std::ve
   std::set<std::string> seen;
   for (const std::string& name : o.free) {
     if (!seen.insert(name).second) throw InputError("--free: '" + name + "' is given twice");
-    if (const std::optional<SensorParameter> sensor = ParseSensor(rig, name)) {
+    if (const std::optional<SensorParameter> sensor = ParseSensorOrClock(rig, name, traces)) {
       const auto given = o.sensors.find(name);
       sensor_parameters.emplace_back(*sensor, SensorBox(*sensor, given == o.sensors.end() ? std::nullopt
                                                                                           : std::optional(given->second),
@@ -472,8 +525,19 @@ FreeSet ResolveFree(const Rig& rig, const TraceIdentifyOptions& o, const std::ve
     out.sensors.push_back(sensor);
     out.boxes.push_back(box);
   }
-  for (const auto& fixed : FixedSensors(rig, o.sensors))
+  for (const auto& fixed : FixedSensors(rig, o.sensors, traces))
     if (!seen.count(fixed.first.name)) out.fixed_sensors.push_back(fixed);
+  // One delay per channel: a file's clock and the delay of one of its channels cannot both be set.
+  std::map<size_t, std::string> delayed;
+  auto claim = [&](const SensorParameter& sp) {
+    if (sp.kind != SensorKind::kDelay) return;
+    for (size_t output : sp.Outputs())
+      if (const auto [it, fresh] = delayed.emplace(output, sp.name); !fresh)
+        throw InputError(sp.name + " and " + it->second + " both delay " + rig.Description().outputs[output].name +
+                         ": give one of them");
+  };
+  for (const SensorParameter& sp : out.sensors) claim(sp);
+  for (const auto& fixed : out.fixed_sensors) claim(fixed.first);
   for (const auto& [name, range] : o.bounds)  // the initial states' come later (AddInitialStates)
     if (name.rfind("x0.", 0) == 0 && !o.initial_state.empty()) seen.insert(name);
   RequireBoundsOnFreeParameters(o.bounds, seen);
@@ -968,7 +1032,7 @@ TraceIdentifyResult IdentifyTraces(Rig& rig, std::vector<TraceData> traces,
   }
   if (!free.sensors.empty() || !free.fixed_sensors.empty())
     report.notes.push_back("the fitted traces and channel statistics include the fitted sensor gains, "
-                           "offsets and delays; --out-model writes the rig's parameters only");
+                           "offsets, delays and clock offsets; --out-model writes them in its [sensors] table");
 
   // Which unmeasured channel would resolve the null directions (a simulated check).
   const UncertaintyOptions uopt;
@@ -1098,7 +1162,7 @@ TraceIdentifyResult ValidateTraces(Rig& rig, std::vector<TraceData> traces, cons
   FitReport& report = result.report;
   for (const TraceData& trace : traces)
     report.notes.insert(report.notes.end(), trace.notes.begin(), trace.notes.end());
-  const std::vector<std::pair<SensorParameter, double>> fixed = FixedSensors(rig, options.sensors);
+  const std::vector<std::pair<SensorParameter, double>> fixed = FixedSensors(rig, options.sensors, traces);
   const std::vector<Sensor> sensors = SensorsAt(fixed, rig.Description().outputs.size());
   AssignNoise(rig, traces, options.noise, &report.notes);
   rig.Prepare(traces, options.rtol, &report.notes);

@@ -1,6 +1,7 @@
 #include "identify/trace_inputs.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -8,6 +9,7 @@
 #include "common/command_line.h"
 #include "common/errors.h"
 #include "identify/measurement_noise.h"
+#include "io/model_sensors.h"
 #include "io/trace_reader.h"
 #include "rig/registry.h"
 
@@ -26,6 +28,17 @@ double ParseFiniteNumber(const std::string& text, const std::string& option) {
   if (used == 0 || used != text.size() || !std::isfinite(v))
     throw InputError(option + ": '" + text + "' is neither 'auto' nor a time in s");
   return v;
+}
+
+// `text` as one shell word: itself if it needs no quoting, else in single quotes.
+std::string ShellQuoted(const std::string& text) {
+  const bool plain = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::string("_=:,.[]/+-#").find(c) != std::string::npos;
+  });
+  if (plain) return text;
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
 }
 
 }  // namespace
@@ -50,7 +63,9 @@ std::unique_ptr<Rig> LoadRigWithOptions(const TraceInputs& o) {
   return rig;
 }
 
-std::vector<TraceData> ReadTraces(const TraceInputs& o, const RigDescription& rig) {
+std::vector<TraceData> ReadTraces(const TraceInputs& inputs, const RigDescription& rig) {
+  TraceInputs o = inputs;
+  ExpandTraces(o);
   TraceFormat format;
   const std::map<std::string, char> delimiters = {{"auto", '\0'}, {"comma", ','}, {"semicolon", ';'}, {"tab", '\t'}};
   const auto delimiter = delimiters.find(o.delimiter);
@@ -58,6 +73,27 @@ std::vector<TraceData> ReadTraces(const TraceInputs& o, const RigDescription& ri
     throw InputError("--delimiter: expected auto, comma, semicolon or tab, got '" + o.delimiter + "'");
   format.dialect.delimiter = delimiter->second;
   format.dialect.decimal_comma = o.decimal_comma;
+  format.dialect.no_header = o.no_header;
+  const std::map<std::string, TextEncoding> encodings = {
+      {"auto", TextEncoding::kAuto}, {"utf-8", TextEncoding::kUtf8}, {"latin-1", TextEncoding::kLatin1}};
+  const auto encoding = encodings.find(o.encoding);
+  if (encoding == encodings.end())
+    throw InputError("--encoding: expected auto, utf-8 or latin-1, got '" + o.encoding + "'");
+  format.dialect.encoding = encoding->second;
+  const std::map<std::string, char> separators = {
+      {"auto", '\0'}, {"comma", ','}, {"point", '.'}, {"apostrophe", '\''}, {"space", ' '}};
+  const auto thousands = separators.find(o.thousands);
+  if (thousands == separators.end())
+    throw InputError("--thousands-separator: expected auto, comma, point, apostrophe or space, got '" + o.thousands + "'");
+  format.dialect.thousands = thousands->second;
+  if ((format.dialect.thousands == ',' && o.decimal_comma) || (format.dialect.thousands == '.' && !o.decimal_comma))
+    throw InputError("--thousands-separator " + o.thousands + ": that is the decimal mark" +
+                     (o.decimal_comma ? " (--decimal-comma)" : " (give --decimal-comma for 1.234,5)"));
+  if (o.sample_time && !(*o.sample_time > 0.0 && std::isfinite(*o.sample_time)))
+    throw InputError("--sample-time: expected a time step > 0 in s");
+  format.sample_time = o.sample_time;
+  for (const auto& [name, value] : ModelOptions(o, rig).sensors)  // the clock offsets given (or to start from)
+    if (name.size() > 6 && name.compare(name.size() - 6, 6, ".clock") == 0) format.clocks[name.substr(0, name.size() - 6)] = value;
   if (!o.columns.empty()) format.columns = ParseColumnSources(o.columns);
   format.bridge_gaps = o.bridge_gaps;
   format.force = o.force;
@@ -78,7 +114,9 @@ std::vector<TraceData> ReadTraces(const TraceInputs& o, const RigDescription& ri
 TraceModelOptions ModelOptions(const TraceInputs& o, const RigDescription& rig) {
   TraceModelOptions m;
   if (!o.noise.empty()) m.noise = ParseChannelValues(o.noise, "--noise");
-  if (!o.sensors.empty()) m.sensors = ParseChannelValues(o.sensors, "--sensors");
+  if (!o.model.empty()) m.sensors = ReadModelSensors(o.model);
+  if (!o.sensors.empty())
+    for (const auto& [name, value] : ParseChannelValues(o.sensors, "--sensors")) m.sensors[name] = value;
   m.rtol = o.rtol.value_or(rig.rtol);
   return m;
 }
@@ -96,7 +134,11 @@ std::string TraceCommandLine(const TraceInputs& o, double rtol) {
   }
   if (o.delimiter != "auto") os << " --delimiter " << o.delimiter;
   if (o.decimal_comma) os << " --decimal-comma";
-  if (!o.columns.empty()) os << " --columns " << o.columns;
+  if (!o.columns.empty()) os << " --columns " << ShellQuoted(o.columns);
+  if (o.no_header) os << " --no-header";
+  if (o.sample_time) os << " --sample-time " << Exact(*o.sample_time);
+  if (o.encoding != "auto") os << " --encoding " << o.encoding;
+  if (o.thousands != "auto") os << " --thousands-separator " << o.thousands;
   if (o.bridge_gaps) os << " --bridge-gaps";
   if (o.force) os << " --force";
   for (size_t k = 0; k < o.switch_on.size(); ++k) os << (k ? "," : " --switch-on ") << o.switch_on[k];
@@ -108,8 +150,23 @@ std::vector<std::string> PerTracePaths(const std::string& dir, const std::vector
   std::vector<std::string> paths;
   if (dir.empty()) return paths;
   for (const std::string& t : traces)
-    paths.push_back((std::filesystem::path(dir) / (std::filesystem::path(t).stem().string() + suffix + ".csv")).string());
+    paths.push_back((std::filesystem::path(dir) / (TraceStem(t) + suffix + ".csv")).string());
   return paths;
+}
+
+void ExpandTraces(TraceInputs& o) {
+  std::vector<std::string> expanded;
+  for (const std::string& t : o.traces)
+    for (const std::string& e : ExpandTrace(t)) expanded.push_back(e);
+  o.traces = expanded;
+}
+
+std::vector<std::string> TraceInputFiles(const std::vector<std::string>& traces) {
+  std::vector<std::string> files;
+  for (const std::string& t : traces)
+    for (const std::string& f : TraceFiles(t))
+      if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
+  return files;
 }
 
 }  // namespace maglev::identify

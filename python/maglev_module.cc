@@ -41,6 +41,7 @@
 #include "inductance/z_grid.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
+#include "io/model_sensors.h"
 #include "io/model_system.h"
 #include "io/trace_reader.h"
 #include "reports/report.h"
@@ -232,7 +233,8 @@ class IdentifyResult : public Result {
  public:
   IdentifyResult(const identify::IdentifyOutcome& o, const std::vector<std::string>& traces)
       : Result("identify", ToJsonText(o.result.report), o.result.report.Summary()),
-        fitted_model_(o.rig->FormatModel(o.result.fitted, {"fitted by " + o.result.report.command})) {
+        fitted_model_(o.rig->FormatModel(o.result.fitted, {"fitted by " + o.result.report.command}) +
+                      FormatSensorsTable(o.result.sensors)) {
     for (size_t k = 0; k < o.result.fitted_traces.size(); ++k) {
       const identify::FittedTrace& f = o.result.fitted_traces[k];
       fitted_csv_.push_back(FormatCsv(f.names, f.columns, {"fitted model at the rows of " + traces[k], o.result.report.command}));
@@ -585,6 +587,10 @@ bool SetTraceInput(identify::TraceInputs& in, const std::string& key, const py::
   else if (key == "delimiter") in.delimiter = v.cast<std::string>();
   else if (key == "columns") in.columns = v.cast<std::string>();
   else if (key == "decimal_comma") in.decimal_comma = v.cast<bool>();
+  else if (key == "no_header") in.no_header = v.cast<bool>();
+  else if (key == "sample_time") in.sample_time = v.cast<double>();
+  else if (key == "encoding") in.encoding = v.cast<std::string>();
+  else if (key == "thousands_separator") in.thousands = v.cast<std::string>();
   else if (key == "bridge_gaps") in.bridge_gaps = v.cast<bool>();
   else if (key == "force") in.force = v.cast<bool>();
   else if (key == "switch_on")

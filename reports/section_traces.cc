@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "common/errors.h"
+#include "io/csv.h"
 #include "reports/report_context.h"
 #include "reports/series_data.h"
 
@@ -46,7 +48,15 @@ void TraceFigures(ReportContext& ctx, const ResultFile& r, const RecordedInput& 
                   "--fitted-traces DIR, DIR beside the results file or its fitted/ folder).");
     return;
   }
-  const CsvTable measured = ReadCsv(in.resolved), fitted = ReadCsv(fitted_path);
+  CsvTable measured;
+  try {
+    measured = ReadCsv(in.resolved);
+  } catch (const InputError& e) {  // a .lvm or .mat trace, or one read with --columns
+    ctx.html.Note("The measured trace " + in.recorded + " is not a plain CSV with t and the channels by name (" +
+                  e.what() + "); its figures are not drawn.");
+    return;
+  }
+  const CsvTable fitted = ReadCsv(fitted_path);
   for (const std::string channel : {"i1", "i2", "z", "i", "x"}) {  // thomson_ring, tuned_lc
     if (!measured.Find(channel) || !fitted.Find(channel)) continue;
     const std::string unit = ChannelUnit(channel);

@@ -10,6 +10,7 @@ packages=(
   build-essential cmake pkg-config
   libceres-dev libnlopt-cxx-dev libeigen3-dev libboost-dev libsundials-dev libcli11-dev
   libtomlplusplus-dev nlohmann-json3-dev libgtest-dev
+  libmatio-dev                          # MATLAB .mat traces (v4, v5, v7.3 through HDF5)
   python3 python3-numpy python3-scipy   # peer baselines in bench/
   gnuplot-nox                           # maglev report draws its plots with gnuplot
   parallel                              # GNU parallel runs the jobs of `maglev batch plan`

@@ -9,7 +9,7 @@ target_compile_definitions(maglev_core PUBLIC MAGLEV_VERSION="${PROJECT_VERSION}
 # JSON. Of Ceres the core needs only the header ceres/jet.h (no glog, gflags or libceres).
 target_link_libraries(maglev_core
   PUBLIC Eigen3::Eigen Boost::headers
-  PRIVATE $<BUILD_INTERFACE:maglev_warnings> tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PRIVATE $<BUILD_INTERFACE:maglev_warnings> tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PkgConfig::MATIO
           SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 target_include_directories(maglev_core SYSTEM PRIVATE
   $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)

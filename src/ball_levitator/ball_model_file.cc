@@ -4,6 +4,7 @@
 
 #include "ball_levitator/ball_model.h"
 #include "common/errors.h"
+#include "io/model_sensors.h"
 #include "io/model_system.h"
 #include "io/toml_reader.h"
 
@@ -140,6 +141,7 @@ BallModel LoadBallModel(const std::string& path) {
     e.duration = s->OptionalInRange("duration", 1e-3, 1e3, "s").value_or(2.0);
     s->Finish();
   }
+  AcceptSensorsTable(root);  // [sensors]: io/model_sensors.h
   root.Finish();
   return m;
 }

@@ -18,7 +18,11 @@ const RigDescription& Describe() {
     r.input_unit = "m";
     r.input_required = true;
     r.max_span = 600.0;
-    r.outputs = {{"r", "m", false}, {"y", "V", true}, {"u", "V", true}, {"i", "A", true}, {"x", "m", true}};
+    // Ranges (OutputInfo::range): the ball hangs ~6 mm below the magnet, sensor and control
+    // voltages are a few volts, the coil current under 1 A: each bound far above, and under
+    // 1/1000 of the value of a channel written in the next smaller unit (mm, mV, mA).
+    r.outputs = {{"r", "m", false, {-0.5, 0.5}}, {"y", "V", true, {-100.0, 100.0}}, {"u", "V", true, {-100.0, 100.0}},
+                 {"i", "A", true, {-100.0, 100.0}}, {"x", "m", true, {-0.5, 0.5}}};
     r.parameters_help =
         "k_F,x0,m,K_a,sensor_gain,sensor_offset,sensor_delay; R,L_inf with a voltage-source amplifier; tau_a, "
         "tau_e and i_sat where the model file gives them (> 0)";

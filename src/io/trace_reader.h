@@ -1,7 +1,9 @@
 // The one reader of measured traces for every rig and command: the CSV of docs/file_formats.md
 // (column t; the rig's measured input; any of the rig's measurable outputs; a missing value =
-// not sampled) in any of io/csv.h's dialects, with units converted to SI, split into the input
-// waveform and the measured channels, its time base checked.
+// not sampled) in any of io/csv.h's dialects, a LabVIEW .lvm file (io/lvm_file.h) or a MATLAB
+// .mat file (io/mat_file.h), or one experiment from several files each on its own clock
+// ("daq.csv+camera.csv"); units converted to SI, split into the input waveform and the
+// measured channels, its time base and the channels' physical ranges checked.
 #pragma once
 
 #include <map>
@@ -18,7 +20,9 @@ namespace maglev {
 // Minimum samples per measured channel (a noise estimate needs a few dozen).
 constexpr size_t kMinChannelSamples = 20;
 
-// Where a column of the rig is read from: a header of the file, with the unit of its values.
+// Where a column of the rig is read from: a header of the file as written or without its unit
+// ("Time (ms)", "Time"), a 1-based position ("3"), or a .mat variable, matrix column or struct
+// field ("z", "result[2]", "data.z"); with the unit of its values.
 struct ColumnSource {
   std::string header;
   std::string unit;  // "" = SI (or the unit in the header)
@@ -27,6 +31,12 @@ struct ColumnSource {
 struct TraceFormat {
   CsvDialect dialect;
   std::map<std::string, ColumnSource> columns;  // rig column ("t", "i1") → its source
+  // [s] A file without a time column: row k (from 0) is at t = k T.
+  std::optional<double> sample_time;
+  // One experiment from several files: the clock offsets known or to start a fit from, by file
+  // stem ("camera" → 0.3 s: camera.csv's t = the input file's t + 0.3 s); absent: 0. A sample of
+  // another file is kept where its time less the offset lies within the input file's span.
+  std::map<std::string, double> clocks;
   // A gap in t (an interval > 10× the median) is an error when the trace has the input, which is
   // unknown across it; true: the input is interpolated across, residuals only where measured.
   bool bridge_gaps = false;
@@ -51,17 +61,38 @@ double SwitchOnTime(const TraceData& trace, std::string* from);
 void StartAtSwitchOn(TraceData& trace, double t_on);
 
 // "t=Time:ms,i1=I_coil,z=height:mm" → {t: (Time, ms), i1: (I_coil, ""), z: (height, mm)}.
-// InputError naming --columns for a malformed or repeated entry or an unknown unit.
+// The grammar: entries `column=source[:unit]` separated by ','; the source runs to the last ':'
+// whose remainder is a unit (so "t=Time (ms):ms" and "t=Zeit: Messung" both read); a source
+// with ',' or ending in ':<unit>' is quoted: t="a,b":ms. InputError naming --columns for a
+// malformed or repeated entry or an unknown unit.
 std::map<std::string, ColumnSource> ParseColumnSources(const std::string& spec);
 
-// Reads `path` for `rig`. InputError (naming the file, and the line and column where there is
-// one, and listing the columns found) for: no t column or t not strictly increasing, a gap in t
-// (unless bridged), a span implausible for the rig (unless forced), a column of another
-// registered rig, a unit that does not fit its column, no measured channel, fewer than
-// kMinChannelSamples samples in a channel, fewer than 2 samples of the input, a channel sampled
-// outside the span of the input, no input column where the rig requires one. Other columns are
+// The files of one --trace: "daq.csv+camera.csv" → {daq.csv, camera.csv} (a path that exists
+// as it is is one file), "run.lvm#2" → {run.lvm}.
+std::vector<std::string> TraceFiles(const std::string& trace);
+
+// One --trace as traces: a LabVIEW file with several segments and none named gives one trace
+// per segment ("run.lvm#1", "run.lvm#2", ...); anything else is itself.
+std::vector<std::string> ExpandTrace(const std::string& trace);
+
+// A file-name stem for outputs of `trace`: "daq" for "daq.csv+camera.csv", "run_2" for
+// "run.lvm#2".
+std::string TraceStem(const std::string& trace);
+
+// Reads `path` (one file, a LabVIEW segment "run.lvm#2", or "a.csv+b.csv": one experiment from
+// several files) for `rig`. InputError (naming the file, and the line and column where there is
+// one, listing the columns found, and naming the option or mapping that reads the file) for: no
+// t column (nor --sample-time) or t not strictly increasing, a gap in t (unless bridged), a span
+// implausible for the rig (unless forced), a column of another registered rig, a unit that does
+// not fit its column, a value outside the channel's physical range (OutputInfo::range), no
+// measured channel, fewer than kMinChannelSamples samples in a channel, fewer than 2 samples of
+// the input, a channel sampled outside the span of the input (in the input's file), no input
+// column where the rig requires one, a channel given by two of the files. Other columns are
 // ignored with a note. The input is a natural cubic spline (sim/waveform.h: linear
-// interpolation would bias the fitted impedances).
+// interpolation would bias the fitted impedances). Several files: t is the union of the files'
+// times (date-time columns aligned on their clocks, others each from its own zero); every file
+// but the one with the input (else the first) is a clock of its own (TraceData::clocks), whose
+// offset the fit gives as a delay of its channels ("camera.clock").
 TraceData ReadTrace(const std::string& path, const RigDescription& rig,
                     const TraceFormat& format = {});
 

@@ -51,6 +51,10 @@ struct FreeParameters {
 struct OutputInfo {
   std::string name, unit;
   bool measurable = true;  // a channel a trace can measure and a fit can use (not the input)
+  // The physical range of the channel on any rig of this kind, in `unit`, generous but under a
+  // thousandth of its next prefix: a value outside is a wrong unit (mm read as m, mA as A) or a
+  // corrupt cell, and the trace reader refuses it with the unit that fits.
+  std::pair<double, double> range{-1e9, 1e9};
 };
 
 // A state of the rig's model, for an initial state fitted per trace (--initial-state fit).

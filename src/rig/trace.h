@@ -28,6 +28,9 @@ struct TraceData {
   std::shared_ptr<const Waveform> input;  // the measured input column; null if absent
   std::vector<MeasuredChannel> channels;  // at least one
   std::map<std::string, double> settings;  // per-trace settings of the rig ("V_rms")
+  // One experiment from several files (io/trace_reader.h): each file but the reference one is
+  // a clock of its own, by name (its file stem: "camera"), with the channels it gave ({"z"}).
+  std::map<std::string, std::vector<std::string>> clocks;
   std::vector<std::string> notes;         // e.g. ignored columns
 };
 

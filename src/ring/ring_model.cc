@@ -8,6 +8,7 @@
 #include "inductance/geometry.h"
 #include "inductance/geometry_curve.h"
 #include "io/csv.h"
+#include "io/model_sensors.h"
 #include "io/model_system.h"
 #include "io/toml_reader.h"
 
@@ -114,6 +115,7 @@ RingModel LoadRingModel(const std::string& path) {
     model.mutual_inductance = ReadMutualInductance(s, p);
     s.Finish();
   }
+  AcceptSensorsTable(root);  // [sensors]: io/model_sensors.h
   root.Finish();
   if (const std::string why = CheckRingModel(model); !why.empty())
     throw InputError(path + ": " + why);

@@ -19,8 +19,12 @@ const RigDescription& Describe() {
     r.system = "thomson_ring";
     r.input = "v";
     r.input_unit = "V";
-    r.outputs = {{"v", "V", false}, {"i1", "A", true}, {"i2", "A", true}, {"z", "m", true},
-                 {"zdot", "m/s", false}};
+    // Ranges (OutputInfo::range): a 120 V rms supply peaks at 170 V, the coil carries ~11 A,
+    // the ring ~100 A (i1 M/l2), and it jumps ~0.2 m at ~2 m/s: each bound far above, and
+    // under 1/1000 of the value of a channel written in the next smaller unit (mV, mA, mm).
+    r.outputs = {{"v", "V", false, {-2000.0, 2000.0}}, {"i1", "A", true, {-200.0, 200.0}},
+                 {"i2", "A", true, {-5000.0, 5000.0}}, {"z", "m", true, {-2.0, 2.0}},
+                 {"zdot", "m/s", false, {-100.0, 100.0}}};
     r.states = {{"i1", "A", kOutI1, -1}, {"i2", "A", kOutI2, -1}, {"z", "m", kOutZ, -1}, {"zdot", "m/s", -1, kOutZ}};
     r.options = {
         {"V-rms-per-trace", "V",
@@ -132,7 +136,10 @@ void RingRig::Prepare(std::vector<TraceData>& traces, double rtol, std::vector<s
       else trace.settings["V_rms"] = V_rms_per_trace_[k];
     }
     if (!trace.input && !trace.settings.count("V_rms"))
-      throw InputError(trace.file + ": the trace has no supply column 'v'; give its V_rms "
+      throw InputError(trace.file + ": the trace has no supply column 'v'. If v was measured in another file "
+                       "of the same experiment (a camera beside the DAQ, each on its own clock), read them as one "
+                       "trace: --trace daq.csv+" + trace.file + " (docs/file_formats.md); only if the model's "
+                       "sine supply drove this trace from its first row (switch-on at t = 0), give its V_rms "
                        "(--V-rms-per-trace)");
     if (trace.input) RequireResolvedSupply(trace, model_.supply.f);
   }

@@ -57,7 +57,10 @@ const RigDescription& Describe() {
     r.input = "e";
     r.input_unit = "V";
     r.input_required = true;
-    r.outputs = {{"e", "V", false}, {"i", "A", true}, {"x", "m", true}};
+    // Ranges (OutputInfo::range): a supply of tens of volts, a coil current of amps and an air
+    // gap of millimetres, each bound far above and under 1/1000 of the next smaller unit's value.
+    r.outputs = {{"e", "V", false, {-2000.0, 2000.0}}, {"i", "A", true, {-200.0, 200.0}},
+                 {"x", "m", true, {-0.1, 0.1}}};
     r.states = {{"q", "C", -1, -1}, {"lambda", "Wb", -1, -1}, {"x", "m", kOutX, -1}, {"xdot", "m/s", -1, kOutX}};
     r.options = {{"gap-offset", "m",
                   "initial gap x - x_e at the trace's first row, m (default 1e-6, as\n"

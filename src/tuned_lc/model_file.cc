@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "io/model_sensors.h"
 #include "io/model_system.h"
 #include "io/toml_reader.h"
 #include "tuned_lc/model.h"
@@ -184,6 +185,7 @@ TunedLcModel LoadTunedLcModel(const std::string& path) {
     sets.Finish();  // a gap in the numbering (1, 2, 4) leaves "4" unread: reported here
     robust->Finish();
   }
+  AcceptSensorsTable(root);  // [sensors]: io/model_sensors.h
   root.Finish();
   return model;
 }

@@ -12,11 +12,14 @@
 
 #include "common/errors.h"
 #include "ring/ring_rig.h"
+#include "common/trace_expectations.h"
 #include "test_support.h"
 
 namespace maglev {
 namespace {
 
+using testing::ExpectInputError;
+using testing::ExpectSameTrace;
 using testing::TempDir;
 
 const RigDescription& Ring() {
@@ -57,23 +60,6 @@ std::string Num(double x, double scale = 1.0, bool comma = false) {
     for (char& c : s)
       if (c == '.') c = ',';
   return s;
-}
-
-void ExpectSameTrace(const TraceData& a, const TraceData& b) {
-  auto near = [](double x, double y) { return std::fabs(x - y) <= 1e-12 * std::max(std::fabs(x), 1e-300); };
-  ASSERT_EQ(a.t.size(), b.t.size());
-  for (size_t k = 0; k < a.t.size(); ++k) EXPECT_TRUE(near(a.t[k], b.t[k])) << k;
-  ASSERT_TRUE(a.input && b.input);
-  ASSERT_EQ(a.input->v.size(), b.input->v.size());
-  for (size_t k = 0; k < a.input->v.size(); ++k) EXPECT_TRUE(near(a.input->v[k], b.input->v[k])) << k;
-  ASSERT_EQ(a.channels.size(), b.channels.size());
-  for (size_t c = 0; c < a.channels.size(); ++c) {
-    EXPECT_EQ(a.channels[c].name, b.channels[c].name);
-    EXPECT_EQ(a.channels[c].rows, b.channels[c].rows);
-    ASSERT_EQ(a.channels[c].values.size(), b.channels[c].values.size());
-    for (size_t k = 0; k < a.channels[c].values.size(); ++k)
-      EXPECT_TRUE(near(a.channels[c].values[k], b.channels[c].values[k])) << a.channels[c].name << k;
-  }
 }
 
 TEST(TraceReader, EveryAcceptedDialectGivesTheCanonicalTrace) {
@@ -172,17 +158,6 @@ TEST(TraceReader, PreTriggerRowsAreDroppedAtTheSwitchOn) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("pre_trigger.csv"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("switch-on"), std::string::npos) << e.what();
-  }
-}
-
-// InputError whose message holds every fragment.
-void ExpectInputError(const std::function<void()>& f, std::initializer_list<std::string> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError thrown";
-  } catch (const InputError& e) {
-    for (const auto& frag : fragments)
-      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << "'" << e.what() << "' lacks '" << frag << "'";
   }
 }
 

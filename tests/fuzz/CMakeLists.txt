@@ -12,7 +12,7 @@ add_dependencies(test_fuzz maglev)
 # libFuzzer drives them (the libraries are instrumented by the top-level MAGLEV_BUILD_FUZZERS);
 # otherwise the coverage-blind standalone driver.
 if(MAGLEV_BUILD_FUZZERS)
-  foreach(format toml csv json)
+  foreach(format toml csv json lvm mat)
     set(fuzzer maglev_fuzz_${format})
     add_executable(${fuzzer} reader_fuzzer.cc)
     target_link_libraries(${fuzzer} PRIVATE maglev_fuzz_support maglev_warnings)

@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "fuzz/non_finite.h"
 #include "inductance/geometry.h"
 #include "io/csv.h"
+#include "io/mat_file.h"
 #include "io/trace_reader.h"
 #include "reports/quantities.h"
 #include "reports/result_file.h"
@@ -78,6 +80,38 @@ std::string ReadRingTrace(const std::string& path) {
 
 std::string ReadLcTrace(const std::string& path) {
   return FiniteTrace(ReadTrace(path, FindRig("tuned_lc").description));
+}
+
+namespace {
+
+TraceFormat WithColumns(const std::string& spec, std::optional<double> sample_time = std::nullopt) {
+  TraceFormat f;
+  f.columns = ParseColumnSources(spec);
+  f.sample_time = sample_time;
+  return f;
+}
+
+}  // namespace
+
+std::string ReadHeaderlessTrace(const std::string& path) {
+  return FiniteTrace(ReadTrace(path, FindRig("ball_levitator").description, WithColumns("t=1,r=2,y=3,u=4,i=5")));
+}
+
+std::string ReadLvmTrace(const std::string& path) {
+  const RigDescription& ball = FindRig("ball_levitator").description;
+  std::string problem;
+  for (const std::string& trace : ExpandTrace(path))
+    if (problem.empty()) problem = FiniteTrace(ReadTrace(trace, ball, WithColumns("r=Reference,y=Sensor,u=Control,i=Current")));
+  return problem;
+}
+
+std::string ReadMatTrace(const std::string& path) {
+  const RigDescription& ball = FindRig("ball_levitator").description;
+  const CsvTable table = ReadMatTable(path, {"t"});
+  if (table.Find("data.t")) return FiniteTrace(ReadTrace(path, ball, WithColumns("t=data.t,r=data.r,y=data.y,u=data.u,i=data.i")));
+  if (table.Find("result[1]"))
+    return FiniteTrace(ReadTrace(path, ball, WithColumns("r=result[1]:mm,y=result[2],u=result[3],i=result[4]:mA", 0.01)));
+  return FiniteTrace(ReadTrace(path, ball));
 }
 
 Reader CurveReader(const std::string& x, const std::string& y) {

@@ -1,7 +1,8 @@
 // Fuzz harness of the readers of one file format (docs/fuzzing.md), built as maglev_fuzz_toml,
-// maglev_fuzz_csv and maglev_fuzz_json (MAGLEV_FUZZ_FORMAT): libFuzzer's entry point, driven
-// by libFuzzer under Clang or by standalone_fuzz_driver.cc otherwise. Each input is written to
-// a file and given to every reader of the format; a finding aborts with what was wrong:
+// maglev_fuzz_csv, maglev_fuzz_json, maglev_fuzz_lvm and maglev_fuzz_mat (MAGLEV_FUZZ_FORMAT):
+// libFuzzer's entry point, driven by libFuzzer under Clang or by standalone_fuzz_driver.cc
+// otherwise. Each input is written to a file and given to every reader of the format; a
+// finding aborts with what was wrong:
 // an exception other than InputError/SolverError (the exit-3 "internal error"), or a file
 // accepted with a non-finite number. Crashes and sanitizer reports abort by themselves.
 #include <unistd.h>
@@ -40,7 +41,10 @@ const std::vector<NamedReader>& Readers() {
                                       {"tolerances", f::ReadTolerances}};
     if (format == "csv")
       return std::vector<NamedReader>{{"ring trace", f::ReadRingTrace}, {"tuned-LC trace", f::ReadLcTrace},
-                                      {"heights", f::CurveReader("V_rms", "z")}, {"M(z) curve", f::CurveReader("z", "M")}};
+                                      {"heights", f::CurveReader("V_rms", "z")}, {"M(z) curve", f::CurveReader("z", "M")},
+                                      {"headerless trace", f::ReadHeaderlessTrace}};
+    if (format == "lvm") return std::vector<NamedReader>{{"LabVIEW trace", f::ReadLvmTrace}};
+    if (format == "mat") return std::vector<NamedReader>{{"MATLAB trace", f::ReadMatTrace}};
     return std::vector<NamedReader>{{"results", f::ReadResultsJson}, {"baseline", f::ReadBaselineJson}};
   }();
   return readers;

@@ -102,6 +102,23 @@ TEST(ReaderMutation, TraceCsv) {
              ".csv", fuzz::ReadRingTrace, 4000000);
 }
 
+// The dialects of datasets/dialects (docs/file_formats.md): a headerless Latin-1 log read by
+// position, LabVIEW files (one and two segments) and the MAT v4 and v5 files (binary: libmatio
+// must refuse what it cannot read; v7.3's HDF5 is left to the libFuzzer harness).
+TEST(ReaderMutation, HeaderlessLatin1Trace) {
+  FuzzReader({SourcePath("datasets/dialects/headerless_latin1_100hz.txt")}, ".txt", fuzz::ReadHeaderlessTrace, 4100000);
+}
+
+TEST(ReaderMutation, LabviewTrace) {
+  FuzzReader({SourcePath("datasets/dialects/labview.lvm"), SourcePath("datasets/dialects/labview_segments.lvm")}, ".lvm",
+             fuzz::ReadLvmTrace, 4200000);
+}
+
+TEST(ReaderMutation, MatTrace) {
+  FuzzReader({SourcePath("datasets/dialects/ball_vectors_v4.mat"), SourcePath("datasets/dialects/ball_matrix_v5.mat")},
+             ".mat", fuzz::ReadMatTrace, 4300000);
+}
+
 TEST(ReaderMutation, HeightsCsv) {
   FuzzReader({SourcePath("datasets/thomson_ring/heights_synthetic.csv")}, ".csv", fuzz::CurveReader("V_rms", "z"),
              5000000);

@@ -270,9 +270,9 @@ TEST(ValidateCli, HeldOutTracesOfTheTruthPassAndAWrongModelIsAMisfit) {
 TEST(IdentifyCli, ValidateOnCarriesTheFittedSensorsToHeldOutTraces) {
   // Both traces (170 V to fit, 120 V held out) come from a camera whose zero sits 2 mm below
   // the coil's top (z read 2 mm high). Fitted with z.offset free, the offset is recovered
-  // within 4 sigma and --validate-on predicts the held-out trace with that sensor: no misfit. The
-  // fitted model file alone (no sensors) is a misfit in z on the same trace, and
-  // `validate --sensors z.offset=<fitted>` is not.
+  // within 4 sigma and --validate-on predicts the held-out trace with that sensor: no misfit. So
+  // does the fitted model file alone (its [sensors] table) and `validate --sensors
+  // z.offset=<fitted>`; the model file without its [sensors] table is a misfit in z.
   TempDir dir;
   auto shifted = [&](const std::string& name, const std::string& volts, const std::string& seed) {
     const std::string raw = dir.File("raw_" + name);
@@ -298,7 +298,14 @@ TEST(IdentifyCli, ValidateOnCarriesTheFittedSensorsToHeldOutTraces) {
   EXPECT_TRUE(v["parameters"]["z.offset"]["fixed"].get<bool>());
   EXPECT_NEAR(offset, 2e-3, 4.0 * 1e-3 / std::sqrt(36.0)) << v.dump();  // 36 frames of sd 1 mm
   for (const auto& ch : v["statistics"]["channels"]) EXPECT_FALSE(ch["goodness"]["misfit"].get<bool>()) << ch.dump();
-  const auto plain = RunMaglev("validate --model " + model + " --trace " + held + " --noise i1=0.05,z=0.001");
+  // The fitted model file carries the fitted z.offset in its [sensors] table (issue 28): alone it
+  // predicts the held-out trace as --validate-on did; without that table it is a misfit in z.
+  const auto alone = RunMaglev("validate --model " + model + " --trace " + held + " --noise i1=0.05,z=0.001");
+  EXPECT_EQ(alone.status, 0) << alone.output;
+  EXPECT_EQ(alone.output.find("misfit"), std::string::npos) << alone.output;
+  const std::string fitted_text = ReadFile(model);
+  const std::string bare = dir.File("bare.toml", fitted_text.substr(0, fitted_text.find("\n[sensors]")) + "\n");
+  const auto plain = RunMaglev("validate --model " + bare + " --trace " + held + " --noise i1=0.05,z=0.001");
   EXPECT_NE(plain.output.find("misfit"), std::string::npos) << plain.output;
   std::ostringstream known;
   known.precision(17);

@@ -409,6 +409,29 @@ def test_validate_input_error_has_the_clis_message(tmp_path):
         maglev.validate(RING, HELD_OUT, free="R1")
 
 
+def test_validate_reads_the_new_trace_dialects_as_the_cli_does(tmp_path):
+    # The headerless Latin-1 log of datasets/dialects mapped by position, and its MAT v5 matrix
+    # with --sample-time: the keywords are the CLI's options; the results equal the CLI's.
+    ball = os.path.join(SOURCE, "datasets/ball_levitator/quanser_maglev.toml")
+    log = os.path.join(SOURCE, "datasets/dialects/headerless_latin1_100hz.txt")
+    mat = os.path.join(SOURCE, "datasets/dialects/ball_matrix_v5.mat")
+    out = tmp_path / "validate.json"
+    cli = run_cli("validate", "--model", ball, "--trace", log, "--columns", "t=1,r=2,y=3,u=4,i=5", "--no-header",
+                  "--encoding", "latin-1", "--json", str(out))
+    assert cli.returncode == 0, cli.stderr
+    result = maglev.validate(ball, log, columns="t=1,r=2,y=3,u=4,i=5", no_header=True, encoding="latin-1")
+    assert without(result.to_json(), "seconds") == without(out.read_text(), "seconds")
+    from_mat = maglev.validate(ball, mat, columns="r=result[1]:mm,y=result[2],u=result[3],i=result[4]:mA",
+                               sample_time=0.01)
+    # The same samples (t from --sample-time to within 1e-12): the same prediction statistics.
+    for a, b in zip(from_mat.statistics["channels"], result.statistics["channels"]):
+        assert a["channel"] == b["channel"]
+        assert a["fit_percent"] == pytest.approx(b["fit_percent"], rel=1e-9)
+        assert a["chi2_per_sample"] == pytest.approx(b["chi2_per_sample"], rel=1e-9)
+    with pytest.raises(maglev.InputError, match="--thousands-separator"):
+        maglev.validate(ball, log, columns="t=1,r=2,y=3,u=4,i=5", thousands_separator="dot")
+
+
 # --- Ctrl-C of the calls without progress reports -------------------------------------------
 
 def interrupted_after(seconds, call):
