@@ -14,10 +14,10 @@ void AddTraceOptions(CLI::App* cmd, TraceCliOptions* o, const std::string& model
                      const std::string& trace_help) {
   cmd->add_option("--model", o->model, model_help)->required()->check(CLI::ExistingFile);
   cmd->add_option("--trace", o->traces,
-                  trace_help + "\nA CSV, LabVIEW .lvm (run.lvm: a trace per segment; run.lvm#2: the second)\n"
-                  "or MATLAB .mat file (v4, v5, v7.3); one experiment from several files, each on its own\n"
-                  "clock: daq.csv+camera.csv (the clock offset of camera.csv is camera.clock, s, for\n"
-                  "--sensors or --free). Columns:" + RigColumnsHelp())
+                  trace_help + "\nA CSV, LabVIEW .lvm (run.lvm: a trace per segment; run.lvm#2: the\n"
+                  "second) or MATLAB .mat file (v4, v5, v7.3); one experiment from several files,\n"
+                  "each on its own clock: daq.csv+camera.csv (the clock offset of camera.csv is\n"
+                  "camera.clock, s, for --sensors or --free). Columns:" + RigColumnsHelp())
       ->required()->check(TraceFilesExist());
   cmd->add_option("--noise", o->noise,
                   "noise sd per channel, e.g. i1=0.05,z=0.001 (A, m); unlisted channels are\n"

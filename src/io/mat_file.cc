@@ -24,7 +24,11 @@ struct MatColumn {
 // error that names the file instead.
 thread_local std::string mat_log;
 void KeepMatMessage(int /*level*/, char* message) {
-  if (message && mat_log.size() < 1000) mat_log += (mat_log.empty() ? "" : "; ") + std::string(message);
+  if (message == nullptr || !mat_log.empty()) return;  // the first says what went wrong
+  mat_log = message;
+  for (char& c : mat_log)
+    if (c == '\n') c = ' ';
+  if (mat_log.size() > 200) mat_log = mat_log.substr(0, 200) + "...";
 }
 
 struct MatCloser {
