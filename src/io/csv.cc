@@ -324,6 +324,7 @@ std::string CsvTable::Where(size_t r) const {
 
 std::optional<size_t> CsvTable::Find(std::string_view name) const {
   if (AllDigits(name)) {  // a 1-based position
+    if (name.size() > 9) return std::nullopt;
     const size_t at = static_cast<size_t>(std::stoul(std::string(name)));
     if (at >= 1 && at <= names.size()) return at - 1;
     return std::nullopt;

@@ -260,6 +260,9 @@ TEST(Dialects, ColumnGrammar) {
   EXPECT_EQ(s.at("v").header, "3");
   EXPECT_EQ(s.at("y").header, "result[2]");
   ExpectInputError([] { ParseColumnSources("t=\"Time:ms"); }, {"not closed"});
+  // A position past the columns (or past any count) is a missing column, not a crash.
+  ExpectInputError([] { ReadTrace(Dialect("canonical.csv"), Ball(), Columns("t=99999999999999999999999")); },
+                   {"no column '99999999999999999999999'"});
   ExpectInputError([] { ParseColumnSources("t=Time:msec"); }, {"unknown unit 'msec'", "quoted"});
 }
 
