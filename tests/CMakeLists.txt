@@ -58,6 +58,11 @@ set_tests_properties(datasets.LabTraces PROPERTIES TIMEOUT ${MAGLEV_SCALED_TIMEO
 add_test(NAME datasets.BallLevitatorReproduced
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/datasets/ball_levitator_test.py $<TARGET_FILE:maglev>)
 
+# The lab-like ball-levitator logs (datasets/ball_levitator/lab_logs): reproduced by their
+# generator, what they hold, and the generator's plant against maglev simulate.
+add_test(NAME datasets.BallLabLogs
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/datasets/ball_lab_logs_test.py $<TARGET_FILE:maglev>)
+
 # The bundled fleet (datasets/fleet): reproduced by its generator, and run end to end on GNU
 # parallel (plan, parallel -j2, fleet report: the drifting rig and only it is flagged).
 add_test(NAME datasets.FleetReproduced
