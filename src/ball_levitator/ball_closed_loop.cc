@@ -95,8 +95,9 @@ OperatingPointT<T> SolveOperatingPoint(const BallModel& model, const T* p, doubl
   return op;
 }
 
-// A quantiser with `bits` over [lo, hi] (rounding to the nearest level, clamped): the value is
-// rounded; the derivative is passed on (the mean quantiser's), or zeroed when clamped.
+// A converter with `bits` over [lo, hi] (rounding to the nearest level, clamped). `on`: the value
+// is rounded and its derivative passed on (the expectation's); off: its expectation under a
+// ±½ LSB uniform error, clamp(v, lo, hi) (docs/ball_levitator.md §8). Clamped: no derivative.
 Jet Quantise(const Jet& v, int bits, double lo, double hi, bool on) {
   if (v.a <= lo) return Jet(lo);
   if (v.a >= hi) return Jet(hi);
@@ -121,6 +122,16 @@ BallOperatingPoint OperatingPoint(const BallModel& model, const std::array<doubl
   out.error = op.error;
   out.problem = op.problem;
   return out;
+}
+
+double BallConverterVariance(const BallController& c, int output) {
+  auto variance = [](int bits, double lo, double hi) {
+    const double q = bits > 0 ? (hi - lo) / std::ldexp(1.0, bits) : 0.0;
+    return q * q / 12.0;
+  };
+  if (output == kBallOutY) return variance(c.adc_bits, c.adc_min, c.adc_max);
+  if (output == kBallOutU) return variance(c.dac_bits, c.dac_min, c.dac_max);
+  return 0.0;
 }
 
 OutputRun SimulateBallLoop(const BallModel& model, const BallLoopRequest& request,

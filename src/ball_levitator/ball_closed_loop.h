@@ -3,9 +3,11 @@
 // at t_k − d (sensor delay d), ADC and DAC quantisation, output saturation, the one-sample
 // computation delay and the zero-order hold, as discrete events between continuous segments.
 // Forward sensitivities of every output are carried through the events by ceres::Jet
-// (docs/ball_levitator.md §4): exact through the plant, the hold, the delays and the controller;
-// a quantiser passes its input's derivative on (the derivative of the mean quantiser under
-// noise of at least one step, §4.3), a saturated output has none.
+// (docs/ball_levitator.md §4): exact through the plant, the hold, the delays and the controller.
+// The converters are either rounded as the hardware rounds (`quantise`: maglev simulate, the
+// design's verification) or replaced by their expectation under a ±½ LSB uniform error, which is
+// clamp(v, lo, hi) exactly (§8: the fit's default, a smooth function of the parameters); a
+// rounded converter passes its input's derivative on (the expectation's), a clamped one none.
 #pragma once
 
 #include <array>
@@ -42,7 +44,9 @@ struct BallLoopRequest {
   std::function<double(double)> reference_rate;  // dr/dt (null: 0)
   double rtol = 1e-7;
   bool sensitivities = false;
-  bool quantise = true;              // false: the ADC and DAC pass values unrounded
+  // true: the ADC and DAC round to their levels (the truth: simulate, verification); false (the
+  // fit's default): each is its expectation E[q(v + n)] = clamp(v, lo, hi) (§8).
+  bool quantise = false;
   std::vector<double> adc_noise;     // [V] added to the sensor at sample k before the ADC (generators)
   double initial_gap_offset = 0.0;   // [m] x(t0) − x_e (a perturbed start, for tests)
 };
@@ -54,6 +58,11 @@ inline constexpr int kBallOutU = 2;  // the DAC output [V] (held)
 inline constexpr int kBallOutI = 3;  // coil current [A]
 inline constexpr int kBallOutX = 4;  // gap [m]
 inline constexpr int kBallOutputs = 5;
+
+// The variance a converter adds to the channel read through it, q²/12 with q = (hi − lo)/2^bits
+// its step (docs/ball_levitator.md §8.3): the ADC's for y [V²], the DAC's for u [V²]; 0 for
+// the other outputs and for a converter without quantisation (bits = 0).
+double BallConverterVariance(const BallController& controller, int output);
 
 // SolverError if the operating point does not exist, the integrator fails, or the ball reaches
 // the magnet (x <= 0) or its post (x >= gap_max): the model does not hold there.

@@ -30,6 +30,7 @@ BallTrace SimulateBallExperiment(const BallModel& model, const BallExperimentOpt
   const BallExperiment& e = model.experiment;
   request.reference = [&e](double t) { return e.Reference(t); };
   request.rtol = o.rtol;
+  request.quantise = true;  // the converters as the hardware rounds them
   if (sd("y") > 0.0) {
     std::normal_distribution<double> n(0.0, sd("y"));
     for (size_t k = 0; k <= rows; ++k) request.adc_noise.push_back(n(rng));
