@@ -158,7 +158,7 @@ BASE = {
                    "calibration_gain": 339.2857142857143, "calibration_offset": 0.0, "u_min": 0.0, "u_max": 8.0,
                    "delay_samples": 1},
     "experiment": {"r0": 0.006, "step_times": [0.1], "step_levels": [0.0063], "multisine_amplitude": 2e-5,
-                   "multisine_count": 4, "multisine_f_min": 2.0, "multisine_f_max": 30.0, "duration": 0.6},
+                   "multisine_count": 4, "multisine_f_min": 2.0, "multisine_f_max": 30.0, "duration": 0.4},
 }
 
 

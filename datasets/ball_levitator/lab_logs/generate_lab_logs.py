@@ -159,6 +159,7 @@ class Plant:
             self.sensor["curvature"] = 0.0
         if "delay" in without:
             self.sensor["delay"] = 0.0
+        self._f = self.derivative()
 
     def magnetic(self, i):
         """g(i), g'(i), g''(i): i^2, or i_sat^2 ln(1 + i^2/i_sat^2) for saturating iron."""
@@ -184,56 +185,72 @@ class Plant:
         _, dphi = self.shape(x)
         return -self.p["k_F"] * g * dphi
 
-    def voltage(self, t, hold):
-        a_c, a_0, t_0 = hold
-        tau, lim = self.amp["tau"], self.amp["limit"]
-        a = a_c + (a_0 - a_c) * math.exp(-(t - t_0) / tau) if tau > 0.0 else a_c
-        return min(max(a, -lim), lim)
-
-    def rhs(self, t, s, hold):
+    def derivative(self):
+        """The right-hand side f(t, x, xdot, i, i_m, hold) -> (xdot, xddot, di/dt, di_m/dt, v) as a
+        closure over the parameters (the integrator's inner loop; the same arithmetic as the
+        methods above)."""
         p = self.p
-        x, v, i, im = s[0], s[1], s[2], s[3]
-        vc = self.voltage(t, hold)
-        eddy = p["tau_e"] > 0.0
-        if not eddy:
-            im = i
-        g, g1, g2 = self.magnetic(im)
-        phi, dphi = self.shape(x)
-        kF = p["k_F"]
-        acc = p["g0"] + kF * g * dphi / p["m"]       # m xddot = m g0 - F, F = -k_F g phi'
-        dx = v
-        if x >= p["x_post"] and v >= 0.0 and acc >= 0.0:
-            dx, acc = 0.0, 0.0                       # resting on the post
-        emf = vc - p["R"] * i - kF * g1 * dphi * v   # v - R i - (d lambda/dx) xdot
-        if eddy:
-            dim = (i - im) / p["tau_e"]
-            di = (emf - kF * g2 * phi * dim) / p["L_inf"]
-        else:
-            dim = 0.0
-            di = emf / (p["L_inf"] + kF * g2 * phi)
-        return (dx, acc, di, dim if eddy else di, vc)
+        i_sat = p["i_sat"]
+        m, g0, R, L, kF, x0, n = p["m"], p["g0"], p["R"], p["L_inf"], p["k_F"], p["x0"], p["n"]
+        tau_e, x_post = p["tau_e"], p["x_post"]
+        eddy = tau_e > 0.0
+        c = p["D_ref"] ** (n - 2.0)
+        tau, lim = self.amp["tau"], self.amp["limit"]
+        exp, log = math.exp, math.log
+
+        def f(t, x, v, i, im, hold):
+            a_c, a_0, t_0 = hold
+            a = a_c + (a_0 - a_c) * exp(-(t - t_0) / tau) if tau > 0.0 else a_c
+            vc = min(max(a, -lim), lim)
+            if not eddy:
+                im = i
+            if i_sat:  # magnetic(im), inlined
+                qs = im * im / (i_sat * i_sat)
+                d = 1.0 + qs
+                g, g1, g2 = i_sat * i_sat * log(d), 2.0 * im / d, 2.0 * (1.0 - qs) / (d * d)
+            else:
+                g, g1, g2 = im * im, 2.0 * im, 2.0
+            D = max(x + x0, 1e-6)
+            phi, dphi = c * D ** (1.0 - n) / (n - 1.0), -c * D ** (-n)
+            acc = g0 + kF * g * dphi / m       # m xddot = m g0 - F, F = -k_F g phi'
+            dx = v
+            if x >= x_post and v >= 0.0 and acc >= 0.0:
+                dx, acc = 0.0, 0.0             # resting on the post
+            emf = vc - R * i - kF * g1 * dphi * v   # v - R i - (d lambda/dx) xdot   (L2)
+            if eddy:
+                dim = (i - im) / tau_e
+                di = (emf - kF * g2 * phi * dim) / L
+            else:
+                di = dim = emf / (L + kF * g2 * phi)
+            return dx, acc, di, dim, vc
+        return f
 
     def advance(self, s, t0, t1, hold, steps):
         """RK4 from t0 to t1 in `steps` equal steps; the post stops the ball (inelastic)."""
         h = (t1 - t0) / steps
         t = t0
-        rhs = self.rhs
+        f = self._f
         x_post = self.p["x_post"]
+        x, v, i, im, q = s
+        isfinite = math.isfinite
         for _ in range(steps):
-            k1 = rhs(t, s, hold)
-            s2 = [a + 0.5 * h * b for a, b in zip(s, k1)]
-            k2 = rhs(t + 0.5 * h, s2, hold)
-            s3 = [a + 0.5 * h * b for a, b in zip(s, k2)]
-            k3 = rhs(t + 0.5 * h, s3, hold)
-            s4 = [a + h * b for a, b in zip(s, k3)]
-            k4 = rhs(t + h, s4, hold)
-            s = [a + h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4)]
+            hh = 0.5 * h
+            a1, b1, c1, d1, e1 = f(t, x, v, i, im, hold)
+            a2, b2, c2, d2, e2 = f(t + hh, x + hh * a1, v + hh * b1, i + hh * c1, im + hh * d1, hold)
+            a3, b3, c3, d3, e3 = f(t + hh, x + hh * a2, v + hh * b2, i + hh * c2, im + hh * d2, hold)
+            a4, b4, c4, d4, e4 = f(t + h, x + h * a3, v + h * b3, i + h * c3, im + h * d3, hold)
+            w = h / 6.0
+            x = x + w * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+            v = v + w * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
+            i = i + w * (c1 + 2.0 * c2 + 2.0 * c3 + c4)
+            im = im + w * (d1 + 2.0 * d2 + 2.0 * d3 + d4)
+            q = q + w * (e1 + 2.0 * e2 + 2.0 * e3 + e4)
             t += h
-            if s[0] > x_post:
-                s[0], s[1] = x_post, 0.0
-            if not (s[0] > 0.0) or not all(math.isfinite(c) for c in s):
+            if x > x_post:
+                x, v = x_post, 0.0
+            if not (x > 0.0) or not (isfinite(v) and isfinite(i) and isfinite(im) and isfinite(q)):
                 raise RuntimeError("the ball reached the magnet's face (or the state diverged) at t = %.6f s" % t)
-        return s
+        return [x, v, i, im, q]
 
     def amplifier_at(self, t, hold):
         """The amplifier's state a(t) (before its limit)."""
