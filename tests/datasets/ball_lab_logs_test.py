@@ -4,7 +4,8 @@
      seconds (the simulation is causal and its noise is drawn for the whole log first, so a
      prefix is the log's own; the whole logs take ~15 s and are left to the generator);
   2. the logs hold what the README says: rows, rate, columns, the ball on its post before the
-     loop engages, the drive saturated at lift-off, the converters' levels, the probe;
+     loop engages, the drive saturated at lift-off, the converters' levels, the coil's equation
+     in the logged u and i (R recovered: u's timing convention), the probe;
   3. the generator's plant agrees with `maglev simulate` where the two models overlap: the
      single loop of a ball_levitator model file (voltage source, no converters, no noise), once
      with linear iron and once with everything both have (saturation, eddy lag, x0, amplifier
@@ -107,6 +108,19 @@ def contents():
             late = t > log["t_off"] + 0.2
             check(np.all(np.abs(c["y"][late] - post) < 4 * 2e-3 + 5.0 / 4096),
                   "%s: back on its post after the loop stops at %g s" % (log["file"], log["t_off"]))
+        # The coil's equation in the logged u and i (README: u is the mean coil voltage over
+        # [t_k, t_k + 1 ms)): over 20 ms blocks of the levitation, sum(u) Ts = R int(i) dt
+        # + L_eff (i_end - i_start) + the motional and eddy terms (millivolts against R i = 7 V).
+        # Least squares recovers R = 11.6 Ohm (README) to its sd of 0.3 %; 0.5 %. The current's
+        # noise biases L_eff (errors in variables), so only R is held.
+        B = 20
+        k0 = np.arange(int((log["t_on"] + 2.0) * 1000), int(((log["t_off"] or log["duration"]) - 0.5) * 1000) - B, B)
+        U = np.array([c["u"][k:k + B].sum() * 1e-3 for k in k0])
+        I = np.array([(c["i"][k:k + B + 1].sum() - 0.5 * (c["i"][k] + c["i"][k + B])) * 1e-3 for k in k0])
+        dI = np.array([c["i"][k + B] - c["i"][k] for k in k0])
+        (R, L), *_ = np.linalg.lstsq(np.c_[I, dI], U, rcond=None)
+        check(abs(R / 11.6 - 1) < 0.005, "%s: the coil's equation in u and i gives R = %.4f Ohm (truth 11.6), L_eff %.3f H" %
+              (log["file"], R, L))
         # The probe, from the README's formula computed here: a multisine shows as lines at its
         # frequencies (u's DFT over whole periods of the probe window, each line above 5x the
         # median of the bins between the lines); a reference probe is r minus the set points.
