@@ -6,10 +6,11 @@
 //   2. the fits of the bundled logs at rtol 1e-7, 1e-9 and 1e-10;
 //   3. a seeded Monte Carlo: N closed-loop logs of a known truth with 12-bit converters and
 //      noise in the log, σ_emp/σ̂, coverage and bias of each free parameter;
-//   4. the same with 1 mV of sensor noise in the loop (the converters dithered).
+//   4. the same with 1 mV of sensor noise in the loop (the converters dithered);
+//   5, 6. the controls: 3 and 4 without converters in the truth and the fit.
 // Prints Markdown (bench/calibration/ball_quantisation.md).
 //   ball_quantisation_calibration [N [SECTIONS]]   N replicates (default 100); SECTIONS a comma
-//   list of line,tolerance,log-noise,dither (default all)
+//   list of line,tolerance,log-noise,dither,control,dither-control (default all)
 #include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <Eigen/Dense>
@@ -224,8 +225,9 @@ void Tolerances() {
 // values, k_F, K_a, tau_a, sensor_offset free, 2 starts. Noise without dither given: the log's
 // (rounded: the simulation reproduces the rounding), and with q²/12 added to y and u
 // (expected: the rounding is part of the residual, §8.3); with dither estimated by identify.
-void MonteCarlo(int n, double dither) {
-  const BallModel start = LoadBallModel(kBundled);
+void MonteCarlo(int n, double dither, bool converters) {
+  BallModel start = LoadBallModel(kBundled);
+  if (!converters) start.controller.adc_bits = start.controller.dac_bits = 0;
   BallModel truth = start;
   truth.values[kBallForce] *= 1.03;
   truth.values[kBallAmpGain] *= 0.97;
@@ -241,7 +243,12 @@ void MonteCarlo(int n, double dither) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ball_quantisation_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const double sd_y = 0.002, sd_u = 0.005, sd_i = 0.003;
-  if (dither == 0.0) {
+  if (!converters) {
+    std::printf("## %d. Control: the Monte Carlo of %d without converters\n\n", dither > 0.0 ? 6 : 5,
+                dither > 0.0 ? 4 : 3);
+    std::printf("As %d (%d seeds), with neither the truth nor the fit quantising (adc_bits = dac_bits = 0): what "
+                "the fit's σ̂ does without converters.\n\n", dither > 0.0 ? 4 : 3, n);
+  } else if (dither == 0.0) {
     std::printf("## 3. Monte Carlo: %d closed-loop logs, 12-bit converters, noise in the log only\n\n", n);
     std::printf("Truth: the bundled model with k_F +3 %%, K_a −3 %%, τ_a = 0.7 ms, sensor offset 20 mV, 1.5 s "
                 "of its reference steps, the loop's converters rounded, no noise in the loop; log noise y 2 mV, "
@@ -265,11 +272,12 @@ void MonteCarlo(int n, double dither) {
   const double b_band = 1.96 / std::sqrt(static_cast<double>(n));
   std::printf("| treatment | parameter | ratio [%.2f, %.2f] | coverage [%.3f, %.3f] | bias [±%.2f] | failed fits |\n"
               "|---|---|---|---|---|---|\n", r_lo, r_hi, c_lo, c_hi, b_band);
-  for (int treatment = 0; treatment < 2; ++treatment) {
+  for (int treatment = converters ? 0 : 1; treatment < 2; ++treatment) {
     const bool rounded = treatment == 0;
+    const char* label = converters ? Name(rounded) : "none";
     std::map<std::string, double> noise = {{"y", sd_y}, {"u", sd_u}, {"i", sd_i}};
     if (dither > 0.0) noise.clear();
-    if (!rounded && dither == 0.0) {
+    if (!rounded && dither == 0.0 && converters) {
       noise["y"] = std::sqrt(sd_y * sd_y + BallConverterVariance(start.controller, kBallOutY));
       noise["u"] = std::sqrt(sd_u * sd_u + BallConverterVariance(start.controller, kBallOutU));
     }
@@ -316,7 +324,7 @@ void MonteCarlo(int n, double dither) {
         covered += std::fabs(est[j][k] - truths[j]) <= 1.96 * sig[j][k];
       }
       const double ratio = std::sqrt(var / s2), coverage = covered / m, bias = (mean - truths[j]) / std::sqrt(s2);
-      std::printf("| %s | %s | %.3f%s | %.3f%s | %+.2f%s | %d |\n", Name(rounded), names[j].c_str(), ratio,
+      std::printf("| %s | %s | %.3f%s | %.3f%s | %+.2f%s | %d |\n", label, names[j].c_str(), ratio,
                   ratio < r_lo || ratio > r_hi ? " *" : "", coverage, coverage < c_lo || coverage > c_hi ? " *" : "",
                   bias, std::fabs(bias) > b_band ? " *" : "", failed);
     }
@@ -337,11 +345,13 @@ int main(int argc, char** argv) {
   }
   std::printf("# The ball levitator's converters in the closed-loop fit: rounded against expected\n\n"
               "`bench/calibration/run.sh %d ball_quantisation` (docs/ball_levitator.md §8).\n\n", n);
-  const std::string sections = argc > 2 ? argv[2] : "line,tolerance,log-noise,dither";
+  const std::string sections = argc > 2 ? argv[2] : "line,tolerance,log-noise,dither,control,dither-control";
   auto wanted = [&](const char* s) { return ("," + sections + ",").find(std::string(",") + s + ",") != std::string::npos; };
   if (wanted("line")) maglev::CostAlongALine();
   if (wanted("tolerance")) maglev::Tolerances();
-  if (wanted("log-noise")) maglev::MonteCarlo(n, 0.0);
-  if (wanted("dither")) maglev::MonteCarlo(n, 1e-3);
+  if (wanted("log-noise")) maglev::MonteCarlo(n, 0.0, true);
+  if (wanted("dither")) maglev::MonteCarlo(n, 1e-3, true);
+  if (wanted("control")) maglev::MonteCarlo(n, 0.0, false);
+  if (wanted("dither-control")) maglev::MonteCarlo(n, 1e-3, false);
   return 0;
 }

@@ -135,7 +135,8 @@ TEST(BallQuantisation, RoundingAddsQSquaredOverTwelveToTheEstimatedNoise) {
 // Every estimate within 4 σ̂ (a normal miss has probability 6e-5 per estimate); the spread of
 // the six over the rms σ̂ within [0.3, 2.2] (the 99 % range of √(χ²₅/5) is [0.25, 1.9], widened
 // for σ̂'s own scatter) for k_F, τ_a and the offset; for K_a, whose σ̂ is conservative here
-// (σ_emp/σ̂ 0.3 at N = 100 in the bench, as with the converters rounded), only the upper bound.
+// (σ_emp/σ̂ 0.36 at N = 100 in the bench, 0.39 in its control without converters: the noise
+// inside the loop), only the upper bound.
 TEST(BallQuantisation, DitheredLogsAreCoveredByTheExpectedFit) {
   testing::TempDir dir;
   const BallModel start = LoadBallModel(kBundled);
