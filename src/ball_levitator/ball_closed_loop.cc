@@ -228,6 +228,7 @@ OutputRun SimulateBallLoop(const BallModel& model, const BallLoopRequest& reques
       w = u;
     }
     w_now = w;
+    if (k < request.input_injection.size()) w_now.a += request.input_injection[k];
     const Jet reading_now = reading;
     StoreAugmented(state, kStates, P, X.data());
     integrator.Reset(tk, X.data());
@@ -252,7 +253,7 @@ OutputRun SimulateBallLoop(const BallModel& model, const BallLoopRequest& reques
       }
       if (request.sensitivities) {
         Jet f[kStates];
-        plant.Rhs(w, s, f);
+        plant.Rhs(w_now, s, f);
         run.rates.push_back(request.reference_rate ? request.reference_rate(time) : 0.0);
         run.rates.push_back(0.0);  // held
         run.rates.push_back(0.0);  // held

@@ -44,6 +44,7 @@ struct BallLoopRequest {
   bool sensitivities = false;
   bool quantise = true;              // false: the ADC and DAC pass values unrounded
   std::vector<double> adc_noise;     // [V] added to the sensor at sample k before the ADC (generators)
+  std::vector<double> input_injection;  // [V] added to the held output over sample k (after the DAC; margins)
   double initial_gap_offset = 0.0;   // [m] x(t0) − x_e (a perturbed start, for tests)
 };
 

@@ -3,6 +3,7 @@
 #include <ceres/jet.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "ball_levitator/ball_dynamics.h"
@@ -54,16 +55,39 @@ BallPlantLinearisation LinearisePlant(const BallModel& model, const std::array<d
   return lin;
 }
 
-Eigen::MatrixXd ClosedLoopMatrix(const BallModel& model, const std::array<double, kBallNumSlots>& values,
-                                 const BallController& c, double r) {
+BallDiscretePlant DiscretisePlant(const BallModel& model, const std::array<double, kBallNumSlots>& values,
+                                  const BallController& c, double r) {
   BallModel with = model;
   with.controller = c;
-  const BallPlantLinearisation lin = LinearisePlant(with, values, r);
+  BallDiscretePlant d;
+  d.lin = LinearisePlant(with, values, r);
+  d.Ts = c.Ts;
+  Hold(d.lin.A, d.lin.B, c.Ts, &d.Phi, &d.Gamma);
+  Hold(d.lin.A, d.lin.B, c.Ts - values[kBallSensorDelay], &d.PhiRead, &d.GammaRead);
+  return d;
+}
+
+std::complex<double> PlantResponse(const BallDiscretePlant& d, double theta) {
+  using cd = std::complex<double>;
+  const cd z = std::polar(1.0, theta);
+  const Eigen::Index n = d.Phi.rows();
+  const Eigen::MatrixXcd M = z * Eigen::MatrixXcd::Identity(n, n) - d.Phi.cast<cd>();
+  const Eigen::VectorXcd s = M.partialPivLu().solve(d.Gamma.cast<cd>());
+  const cd y = (d.lin.C.cast<cd>() * d.PhiRead.cast<cd>() * s)(0) + (d.lin.C * d.GammaRead)(0);
+  return y / z;
+}
+
+std::complex<double> ControllerResponse(const BallController& c, double theta) {
+  using cd = std::complex<double>;
+  const cd z = std::polar(1.0, theta);
+  const bool filtered = c.Tf > 0.0 || c.Kd != 0.0;
+  const double alpha = filtered ? c.Tf / (c.Tf + c.Ts) : 0.0, beta = filtered ? c.Kd / (c.Tf + c.Ts) : 0.0;
+  return (c.Kp + c.Ki * c.Ts / (z - 1.0) + beta * (z - 1.0) / (z - alpha)) / c.calibration_gain;
+}
+
+BallClosedLoop ClosedLoopSystem(const BallDiscretePlant& d, const BallController& c) {
+  const BallPlantLinearisation& lin = d.lin;
   const Eigen::Index n = lin.A.rows();
-  Eigen::MatrixXd Phi, PhiRead;
-  Eigen::VectorXd Gamma, GammaRead;
-  Hold(lin.A, lin.B, c.Ts, &Phi, &Gamma);
-  Hold(lin.A, lin.B, c.Ts - values[kBallSensorDelay], &PhiRead, &GammaRead);
   const bool delayed = c.delay_samples == 1;
   // ξ = (s [n], y, I, D_prev, x̂_prev[, pending]); r is constant, so δe = δx̂ = δy / g_c
   const Eigen::Index iy = n, iI = n + 1, iD = n + 2, ie = n + 3, ip = n + 4, N = n + (delayed ? 5 : 4);
@@ -78,11 +102,13 @@ Eigen::MatrixXd ClosedLoopMatrix(const BallModel& model, const std::array<double
   Eigen::RowVectorXd w = Eigen::RowVectorXd::Zero(N);  // the output held over [t_k, t_{k+1})
   if (delayed) w(ip) = 1.0;
   else w = u;
-  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(N, N);
-  F.topLeftCorner(n, n) = Phi;
-  F.topRows(n) += Gamma * w;
-  F.block(iy, 0, 1, n) = lin.C * PhiRead;
-  F.row(iy) += (lin.C * GammaRead)(0) * w;
+  BallClosedLoop out;
+  Eigen::MatrixXd& F = out.F;
+  F = Eigen::MatrixXd::Zero(N, N);
+  F.topLeftCorner(n, n) = d.Phi;
+  F.topRows(n) += d.Gamma * w;
+  F.block(iy, 0, 1, n) = lin.C * d.PhiRead;
+  F.row(iy) += (lin.C * d.GammaRead)(0) * w;
   F(iI, iI) = 1.0;
   F(iI, iy) = c.Ki * c.Ts / c.calibration_gain;
   F(iD, iD) = alpha;
@@ -90,13 +116,36 @@ Eigen::MatrixXd ClosedLoopMatrix(const BallModel& model, const std::array<double
   F(iD, ie) = -beta;
   F(ie, iy) = 1.0 / c.calibration_gain;
   if (delayed) F.row(ip) = u;
-  return F;
+  // The reference enters through e = x̂ − r: u_k gains −Kp r_k, I_{k+1} gains −Ki Ts r_k.
+  out.u_r = -c.Kp;
+  out.G_r = Eigen::VectorXd::Zero(N);
+  out.G_r(iI) = -c.Ki * c.Ts;
+  if (delayed) {
+    out.G_r(ip) = out.u_r;
+  } else {
+    out.G_r.head(n) = d.Gamma * out.u_r;
+    out.G_r(iy) = (lin.C * d.GammaRead)(0) * out.u_r;
+  }
+  out.G_n = Eigen::VectorXd::Zero(N);
+  out.G_n(iy) = 1.0;
+  out.u = u;
+  out.x = Eigen::RowVectorXd::Zero(N);
+  out.x(0) = 1.0;  // lin.states starts with the gap
+  return out;
+}
+
+Eigen::MatrixXd ClosedLoopMatrix(const BallModel& model, const std::array<double, kBallNumSlots>& values,
+                                 const BallController& c, double r) {
+  return ClosedLoopSystem(DiscretisePlant(model, values, c, r), c).F;
 }
 
 std::vector<std::complex<double>> ClosedLoopPoles(const BallModel& model,
                                                   const std::array<double, kBallNumSlots>& values,
                                                   const BallController& controller, double r) {
-  const Eigen::MatrixXd F = ClosedLoopMatrix(model, values, controller, r);
+  return ClosedLoopPoles(ClosedLoopMatrix(model, values, controller, r));
+}
+
+std::vector<std::complex<double>> ClosedLoopPoles(const Eigen::MatrixXd& F) {
   const Eigen::VectorXcd z = Eigen::EigenSolver<Eigen::MatrixXd>(F, false).eigenvalues();
   return {z.data(), z.data() + z.size()};
 }

@@ -1,3 +1,3 @@
 maglev_add_test(test_ball_levitator
-  model_test.cc identify_test.cc design_test.cc
+  model_test.cc identify_test.cc design_test.cc loop_margins_test.cc
   LIBS maglev::design)

@@ -1,0 +1,36 @@
+// The classical margins of a feedback loop broken at one point (design/loop_margins.h computes
+// them; docs/ball_levitator_design.md "Margins" defines them): what a control engineer reads
+// first beside the poles. Defaults are pessimistic: margins never computed say so.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+namespace maglev {
+
+struct LoopMargins {
+  // Gain margins [dB]: the loop gain may rise by gain_margin_up_db or fall by
+  // gain_margin_down_db before a closed-loop pole reaches the stability boundary (+inf: no such
+  // gain in that direction; an open-loop unstable plant always has a finite downward margin).
+  double gain_margin_db = -HUGE_VAL;  // the smaller of the two
+  double gain_margin_up_db = -HUGE_VAL, gain_margin_down_db = -HUGE_VAL;
+  double gain_margin_up_rad_s = NAN, gain_margin_down_rad_s = NAN;  // their phase crossovers [rad/s]
+  // Phase margin [deg]: the smallest |∠L − (−180°)| over the gain crossovers |L| = 1.
+  double phase_margin_deg = -HUGE_VAL;
+  double crossover_rad_s = NAN;  // that crossover [rad/s]
+  // Delay margin: the smallest extra loop delay τ (phase −ωτ) that puts a crossover on −1 [s],
+  // and in samples of the controller (NaN for a continuous loop).
+  double delay_margin_s = -HUGE_VAL, delay_margin_samples = NAN;
+  double delay_crossover_rad_s = NAN;
+  // Sensitivity peak Ms = max |1/(1 + L)| and where.
+  double Ms = HUGE_VAL, Ms_rad_s = NAN;
+  // Sensor noise to the drive: the peak of |K S| (K the controller from the sensor to the drive),
+  // and where; rms: the rms drive per unit rms of white sensor noise (discrete loops only, else NaN).
+  double noise_peak = HUGE_VAL, noise_peak_rad_s = NAN, noise_rms = NAN;
+  std::string noise_unit;     // of noise_peak and noise_rms
+  std::string break_point;    // where the loop is broken
+  double max_rad_s = NAN;     // the frequencies searched: (0, max_rad_s]
+  std::string problem = "not computed";  // "" when computed
+};
+
+}  // namespace maglev
