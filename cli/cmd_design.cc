@@ -30,9 +30,10 @@ namespace {
 struct DesignCliOptions {
   std::string model;
   std::string Kp, T, n;  // "LO:HI"
-  std::string Ki, Kd;    // "LO:HI", ball_levitator
+  std::string Ki, Kd, Tr;  // "LO:HI", ball_levitator
   std::optional<double> min_damping, max_gain;
   std::optional<double> max_overshoot;  // ball_levitator: fraction of the step
+  std::optional<double> max_Ms, min_gain_margin, min_phase_margin, max_noise_gain;  // the loop's goals
   std::optional<double> bandwidth;  // ball_levitator: dominant |s| <= bandwidth x pi/Ts
   std::string sign;  // "-1", "1" or "both"; default the model file's
   uint64_t seed = 1;
@@ -167,10 +168,19 @@ void RunDesignBall(const DesignCliOptions& o) {
   range(o.Kp, "--Kp", model.controller.Kp, b.Kp_min, b.Kp_max);
   range(o.Ki, "--Ki", model.controller.Ki, b.Ki_min, b.Ki_max);
   range(o.Kd, "--Kd", model.controller.Kd, b.Kd_min, b.Kd_max);
+  if (!o.Tr.empty()) {
+    std::tie(b.Tr_min, b.Tr_max) = ParseRange("--Tr", o.Tr);
+    if (!(b.Tr_min >= 0.0)) throw InputError("--Tr: need LO >= 0 (got '" + o.Tr + "')");
+  }
   if (!(b.Kp_max > 0.0)) throw InputError("--Kp: need HI > 0 (the levitator is open-loop unstable)");
-  if (o.min_damping) opt.min_damping = *o.min_damping;
-  if (o.bandwidth) opt.bandwidth_fraction = *o.bandwidth;
-  if (o.max_overshoot) opt.max_overshoot = *o.max_overshoot;
+  BallGoals& goals = opt.goals;
+  if (o.min_damping) goals.min_damping = *o.min_damping;
+  if (o.bandwidth) goals.bandwidth_fraction = *o.bandwidth;
+  if (o.max_overshoot) goals.max_overshoot = *o.max_overshoot;
+  if (o.max_Ms) goals.max_Ms = *o.max_Ms;
+  if (o.min_gain_margin) goals.min_gain_margin_db = *o.min_gain_margin;
+  if (o.min_phase_margin) goals.min_phase_margin_deg = *o.min_phase_margin;
+  if (o.max_noise_gain) goals.max_noise_gain = *o.max_noise_gain;
   opt.seed = o.seed;
   if (const std::string why = opt.Validate(); !why.empty()) throw InputError("design: " + why);
 
@@ -192,17 +202,27 @@ void RunDesignBall(const DesignCliOptions& o) {
   r = design::DesignBallGains(model, sets, opt, &progress);
   if (o.verify && r.feasible) {
     r.verify = design::VerifyBallGains(model, r.gains, opt);
-    if (!r.verify->passes)
-      r.failure = r.verify->step.within_limits
-                      ? "the nonlinear run's measured decay per sample differs from the predicted dominant |z|"
-                      : "the controller output saturates in the verification run";
+    if (!r.verify->passes) {
+      std::string failing;
+      for (const GoalCheck& g : r.verify->checks)
+        if (!g.passes) failing += (failing.empty() ? "" : ", ") + g.name;
+      for (const BallStepCheck& k : r.verify->steps)
+        if (!k.within_limits) failing += (failing.empty() ? "" : ", ") + std::string("the drive's limits");
+      if (!r.verify->measured_margins.problem.empty())
+        failing += (failing.empty() ? "" : ", ") + r.verify->measured_margins.problem;
+      r.failure = "the nonlinear verification misses a goal (" + failing + ")";
+    }
   }
   std::ostringstream cmd;
   cmd << "maglev design --model " << o.model << " --Kp " << Exact(b.Kp_min) << ":" << Exact(b.Kp_max) << " --Ki "
       << Exact(b.Ki_min) << ":" << Exact(b.Ki_max) << " --Kd " << Exact(b.Kd_min) << ":" << Exact(b.Kd_max)
-      << " --min-damping " << Exact(opt.min_damping) << " --bandwidth " << Exact(opt.bandwidth_fraction) << " --seed "
-      << o.seed;
-  if (o.max_overshoot) cmd << " --max-overshoot " << Exact(*o.max_overshoot);
+      << " --Tr " << Exact(b.Tr_min) << ":" << Exact(b.Tr_max) << " --max-overshoot " << Exact(goals.max_overshoot) << " --max-Ms " << Exact(goals.max_Ms)
+      << " --min-gain-margin " << Exact(goals.min_gain_margin_db) << " --min-phase-margin "
+      << Exact(goals.min_phase_margin_deg);
+  if (std::isfinite(goals.max_noise_gain)) cmd << " --max-noise-gain " << Exact(goals.max_noise_gain);
+  if (goals.min_damping > 0.0) cmd << " --min-damping " << Exact(goals.min_damping);
+  if (std::isfinite(goals.bandwidth_fraction)) cmd << " --bandwidth " << Exact(goals.bandwidth_fraction);
+  cmd << " --seed " << o.seed;
   if (o.verify) cmd << " --verify";
   if (!o.robust_from.empty()) cmd << " --robust-from " << o.robust_from << " --robust-samples " << o.robust_samples;
   cmd << " --json " << o.json;
@@ -222,7 +242,7 @@ void RunDesignBall(const DesignCliOptions& o) {
 
 void RunDesignAny(const DesignCliOptions& o) {
   if (ReadModelSystem(o.model) == "ball_levitator") return RunDesignBall(o);
-  for (const auto& [given, name] : {std::pair{!o.Ki.empty(), "--Ki"}, {!o.Kd.empty(), "--Kd"},
+  for (const auto& [given, name] : {std::pair{!o.Ki.empty(), "--Ki"}, {!o.Kd.empty(), "--Kd"}, {!o.Tr.empty(), "--Tr"},
                                     {o.bandwidth.has_value(), "--bandwidth"},
                                     {o.max_overshoot.has_value(), "--max-overshoot"}})
     if (given) throw InputError(std::string(name) + ": a ball_levitator option; a tuned_lc design searches --Kp, --T, --n");
@@ -237,9 +257,10 @@ void RegisterDesign(CLI::App& app) {
       "design",
       "Search feedback gains. tuned_lc: (K_p, T, n) that minimise the spectral abscissa.\n"
       "ball_levitator: the digital PID's (Kp, Ki, Kd), Tf fixed, that minimise the worst spectral\n"
-      "radius max|z| of the sampled-data closed loop at the experiment's r0, with a minimum damping\n"
-      "ratio, a bandwidth limit and no saturation of u or the amplifier in the experiment's reference\n"
-      "steps (DIRECT-L, then Subplex; docs/ball_levitator_design.md)");
+      "radius max|z| of the sampled-data closed loop at the experiment's r0 subject to the goals:\n"
+      "step overshoot, Ms, gain and phase margins (and optionally the noise gain, a pole damping and a\n"
+      "bandwidth), with no saturation of u or the amplifier in the experiment's reference steps\n"
+      "(DIRECT-L, then Subplex; the final steps checked in the nonlinear loop; docs/ball_levitator_design.md)");
   cmd->add_option("--model", o->model, "model file (TOML, system = \"tuned_lc\" or \"ball_levitator\")")
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("--Kp", o->Kp,
@@ -247,27 +268,44 @@ void RegisterDesign(CLI::App& app) {
                   "(default the model file's Kp x [0.1, 10])");
   cmd->add_option("--Ki", o->Ki, "ball_levitator: Ki bounds LO:HI [V/(m s)] (default the model file's Ki x [0.1, 10])");
   cmd->add_option("--Kd", o->Kd, "ball_levitator: Kd bounds LO:HI [V s/m] (default the model file's Kd x [0.1, 10])");
+  cmd->add_option("--Tr", o->Tr,
+                  "ball_levitator: reference prefilter time constant bounds LO:HI [s]; the design takes the\n"
+                  "smallest that meets the step goals (default 0:0.2; 0:0 for none)");
   cmd->add_option("--T", o->T, "tuned_lc: T bounds LO:HI [s] (default 1e-4:1)");
   cmd->add_option("--n", o->n, "tuned_lc: n bounds LO:HI, integers (default 2:20)");
   cmd->add_option("--min-damping", o->min_damping,
-                  "minimum damping ratio: tuned_lc of every slow pair; ball_levitator of every pole\n"
-                  "with |z| >= 0.1, zeta = -Re s/|s|, s = ln z / Ts (default 0.5)")
+                  "minimum damping ratio: tuned_lc of every slow pair (default [design] or 0.5);\n"
+                  "ball_levitator of every pole with |z| >= 0.1, zeta = -Re s/|s|, s = ln z / Ts (default: none)")
       ->check(Within(0.0, 0.999));
   cmd->add_option("--bandwidth", o->bandwidth,
-                  "ball_levitator: the dominant pole's |s| at most this fraction of pi/Ts (default 0.1)")
+                  "ball_levitator: the dominant pole's |s| at most this fraction of pi/Ts (default: none)")
       ->check(PositiveUpTo(1.0));
   cmd->add_option("--max-overshoot", o->max_overshoot,
                   "ball_levitator: the gap's overshoot in each of the experiment's reference steps at most\n"
-                  "this fraction of the step (default: no limit)")
-      ->check(Within(0.0, 10.0));
+                  "this fraction of the step, in the nonlinear loop (default 0.25)")
+      ->check(Within(1e-3, 10.0));
+  cmd->add_option("--max-Ms", o->max_Ms,
+                  "the sensitivity peak max|1/(1+L)| of the loop broken at the plant input at most this\n"
+                  "(default 2, i.e. 6 dB)")
+      ->check(Within(1.0001, 100.0));
+  cmd->add_option("--min-gain-margin", o->min_gain_margin,
+                  "gain margin [dB] at least this, both ways (the loop gain may rise and fall by it) (default 6)")
+      ->check(Within(0.0, 60.0));
+  cmd->add_option("--min-phase-margin", o->min_phase_margin, "phase margin [deg] at least this (default 30)")
+      ->check(Within(0.0, 89.0));
+  cmd->add_option("--max-noise-gain", o->max_noise_gain,
+                  "peak gain from sensor noise to the drive at most this: ball_levitator |K S| from the ADC\n"
+                  "reading to u [V/V], tuned_lc |E_c/H| [V/A^2] (default: none; always reported)")
+      ->check(PositiveUpTo(1e12));
   cmd->add_option("--max-gain", o->max_gain, "tuned_lc: ceiling on K_p + n, the high-frequency gain [V/A^2]")
       ->check(PositiveUpTo(1e9));
   cmd->add_option("--sign", o->sign, "tuned_lc: sign convention E = E_e + sign E_c: -1, 1 or both")
       ->check(CLI::IsMember({"-1", "1", "both"}));
   cmd->add_option("--seed", o->seed, "seed of the search and of the --robust-from draws (reproducible)");
   cmd->add_flag("--verify", o->verify,
-                "run the nonlinear simulation with the designed gains (ball_levitator: the experiment's\n"
-                "first reference step; overshoot, settling, peak u, measured decay beside the dominant |z|)");
+                "run the nonlinear simulation with the designed gains (ball_levitator: every reference step of\n"
+                "the experiment, overshoot, settling, u range, the measured decay beside the dominant |z|, and\n"
+                "the loop's frequency response measured with small sinusoids; pass only when every goal holds)");
   cmd->add_option("--robust-from", o->robust_from,
                   "results JSON of maglev identify on this model: also be robust against\n"
                   "--robust-samples seeded draws from its fitted uncertainty (the model must hold\n"

@@ -68,8 +68,8 @@ LoopMargins BallMargins(const BallPlantAt& plant, const BallController& c, bool 
   return m;
 }
 
-BallLinearStep PredictBallStep(const BallPlantAt& plant, const BallController& c, double amp_gain, double r_from,
-                               double r_to, int step_sample, int samples) {
+BallStepPrediction PredictBallStep(const BallPlantAt& plant, const BallController& c, double amp_gain,
+                                   double r_from, double r_to, int step_sample, int max_samples) {
   const BallClosedLoop loop = ClosedLoopSystem(plant.plant, c);
   const Eigen::Index N = loop.F.rows();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(N, N);
@@ -79,19 +79,25 @@ BallLinearStep PredictBallStep(const BallPlantAt& plant, const BallController& c
   Eigen::VectorXd xi = rest.solve(loop.G_r * dr0);
   const Eigen::VectorXd xi_end = rest.solve(loop.G_r * dr1);
   const double x0 = loop.x.dot(xi), x1 = loop.x.dot(xi_end), dx = x1 - x0;
-  BallLinearStep out;
+  BallStepPrediction out;
   out.overshoot = 0.0;
   out.settling_time = 0.0;
+  const double t_step = (step_sample - 0.5) * c.Ts;
   Eigen::VectorXd next(N);
-  for (int k = 0; k <= samples; ++k) {
-    const double dr = k >= step_sample ? dr1 : dr0;
+  int quiet = 0;  // consecutive samples with the gap within 1e-4 of the step of its final value
+  const double gamma = c.Tr > 0.0 ? c.Tr / (c.Tr + c.Ts) : 0.0;  // the reference prefilter
+  double dr = dr0;
+  for (int k = 0; k <= max_samples; ++k) {
+    dr = gamma * dr + (1.0 - gamma) * (k >= step_sample ? dr1 : dr0);
     const double u = plant.rest.w + loop.u.dot(xi) + loop.u_r * dr;
     out.u_min = std::min(out.u_min, u);
     out.u_max = std::max(out.u_max, u);
     if (k >= step_sample) {
       const double x = loop.x.dot(xi);
       out.overshoot = std::max(out.overshoot, (dx > 0 ? x - x1 : x1 - x) / std::fabs(dx));
-      if (std::fabs(x - x1) > 0.02 * std::fabs(dx)) out.settling_time = (k - step_sample + 1) * c.Ts;
+      if (std::fabs(x - x1) > 0.02 * std::fabs(dx)) out.settling_time = (k + 1) * c.Ts - t_step;
+      quiet = std::fabs(x - x1) < 1e-4 * std::fabs(dx) ? quiet + 1 : 0;
+      if (k >= step_sample + 150 && quiet >= 20) break;
     }
     next.noalias() = loop.F * xi;
     next += loop.G_r * dr;
@@ -116,7 +122,7 @@ BallMeasuredLoop MeasureBallLoop(const BallModel& model, const BallValues& value
   req.quantise = false;
   req.rtol = 1e-10;
   req.input_injection.resize(static_cast<size_t>(out.samples));
-  for (int k = 0; k < out.samples; ++k) req.input_injection[static_cast<size_t>(k)] = amplitude * std::sin(th * k);
+  for (int k = 0; k < out.samples; ++k) req.input_injection[static_cast<size_t>(k)] = amplitude * std::cos(th * k);
   std::vector<double> times(static_cast<size_t>(out.samples));
   for (int k = 0; k < out.samples; ++k) times[static_cast<size_t>(k)] = k * c.Ts;
   BallModel with = model;

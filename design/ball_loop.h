@@ -12,6 +12,7 @@
 
 #include "ball_levitator/ball_linear.h"
 #include "ball_levitator/ball_model.h"
+#include "results/ball_design_result.h"
 #include "results/loop_margins.h"
 
 namespace maglev::design {
@@ -41,19 +42,17 @@ LoopMargins BallMargins(const BallPlantAt& plant, const BallController& controll
 // the impulse response from that noise to u (the closed loop must be stable).
 double BallNoiseRms(const BallClosedLoop& loop);
 
-// The linear closed loop at `plant`'s gap through a reference step from r_from to r_to, the step
-// taking effect at sample `step_sample`, for `samples` samples.
-struct BallLinearStep {
-  double overshoot = HUGE_VAL;       // max excursion of the gap past its new rest, / |step|
-  double settling_time = HUGE_VAL;   // last time |x − x_final| > 2 % of |step| after the step, + Ts [s]
-  double u_min = HUGE_VAL, u_max = -HUGE_VAL;  // extremes of the controller output [V]
-  double peak_drive = HUGE_VAL;      // max |K_a u|
-};
-BallLinearStep PredictBallStep(const BallPlantAt& plant, const BallController& controller, double amp_gain,
-                               double r_from, double r_to, int step_sample, int samples);
+// The linear closed loop at `plant`'s gap through a reference step from r_from to r_to, at rest
+// at r_from before; the step takes effect at sample `step_sample` (the controller reads r_to from
+// then on; the step's instant is half a sample before). Runs at least 150 samples past the step
+// and until the gap has stayed within 1e-4 |step| of its final value for 20 samples, at most
+// `max_samples` in all.
+BallStepPrediction PredictBallStep(const BallPlantAt& plant, const BallController& controller, double amp_gain,
+                                   double r_from, double r_to, int step_sample, int max_samples);
 
 // The loop transfer measured in the nonlinear sampled loop (SimulateBallLoop, unquantised, at
-// rest at r): a sinusoid d_k = a sin(ω' k Ts) added to the held output w, with ω' the
+// rest at r): a sinusoid d_k = a cos(ω' k Ts) added to the held output w (a cosine, so that
+// the Nyquist frequency can be measured too), with ω' the
 // frequency nearest `omega` that fits a whole number of periods into a whole number of
 // samples (at least 256 and 3 periods); after `settle` samples (the switch-on transient), the
 // discrete Fourier coefficients at ω' over that window of the controller's own output W_c and

@@ -9,4 +9,4 @@ target_sources(maglev_reports PRIVATE
   result_file.cc quantities.cc tolerances.cc regression.cc
   gnuplot.cc plot.cc series_data.cc html.cc rig_models.cc height_uncertainty.cc height_disagreement.cc report_context.cc report.cc
   fleet_report.cc section_summary.cc section_plan.cc section_rig.cc section_parameters.cc section_profiles.cc section_traces.cc section_goodness.cc section_mz.cc section_heights.cc
-  section_poles.cc section_verification.cc section_regression.cc)
+  section_poles.cc section_verification.cc section_regression.cc goal_table.cc)

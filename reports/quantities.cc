@@ -95,8 +95,8 @@ void DesignQuantities(const DesignResult& d, Collector& c) {
   }
 }
 
-// The ball design's worst case over the parameter sets, its gains, the worst overshoot of the
-// experiment's steps and the verification run's decay beside the predicted one.
+// The ball design's worst case over the parameter sets, its gains and prefilter, its margins, the
+// worst overshoot of the experiment's steps and the verification run's overshoot and decay.
 void BallDesignQuantities(const BallDesignResult& d, Collector& c) {
   c.AddFlag("feasible", d.feasible);
   c.Add("worst_spectral_radius", d.worst_radius, "");
@@ -104,9 +104,16 @@ void BallDesignQuantities(const BallDesignResult& d, Collector& c) {
   c.Add("gains.Kp", d.gains.Kp, "V/m");
   c.Add("gains.Ki", d.gains.Ki, "V/(m s)");
   c.Add("gains.Kd", d.gains.Kd, "V s/m");
+  c.Add("gains.Tr", d.gains.Tr, "s");
   c.Add("worst_step_overshoot", d.worst_overshoot, "");
+  c.Add("worst_margins.Ms", d.worst_margins.Ms, "");
+  c.Add("worst_margins.gain_margin_up_db", d.worst_margins.gain_margin_up_db, "dB");
+  c.Add("worst_margins.gain_margin_down_db", d.worst_margins.gain_margin_down_db, "dB");
+  c.Add("worst_margins.phase_margin_deg", d.worst_margins.phase_margin_deg, "deg");
+  c.Add("worst_margins.noise_peak", d.worst_margins.noise_peak, d.worst_margins.noise_unit);
   if (d.verify) {
     const BallVerification& v = *d.verify;
+    c.Add("verify.overshoot", v.overshoot, "");
     c.Add("verify.measured_decay_per_sample", v.measured_decay, "");
     c.Add("verify.predicted_decay_per_sample", v.predicted_decay, "");
     c.AddFlag("verify.passes", v.passes);

@@ -3,6 +3,7 @@
 // the identifiability warnings; the design's gains; the equilibrium and static-state tables.
 #include <cmath>
 
+#include "reports/goal_table.h"
 #include "reports/report_context.h"
 
 namespace maglev::reports {
@@ -176,20 +177,16 @@ void BallDesignTables(ReportContext& ctx, const ResultFile& r) {
                   "|z| max (worst set)", "ζ min (nominal)", "ζ min (worst set)", "verdict"},
                  {gains_row("model file's gains", d.model_gains, d.model_poles, d.model_worst_radius, std::nullopt),
                   gains_row("designed gains", d.gains, d.poles, d.worst_radius, d.worst_damping)});
-  const auto constraint = [](const std::string& name, std::optional<double> value, const std::string& unit,
-                             const std::string& meaning) { return Row{{name}, NumCell(value), {unit}, {meaning}}; };
-  std::vector<Row> rows = {
-      constraint("min damping", d.min_damping, "", "ζ = −Re s/|s| of every pole with |z| ≥ the origin radius"),
-      constraint("origin radius", d.origin_radius, "", "poles nearer z = 0 are not held to the damping"),
-      constraint("bandwidth fraction", d.bandwidth_fraction, "", "of the Nyquist rate π/Ts"),
-      constraint("bandwidth limit", d.bandwidth_limit, "rad/s", "largest |s| of the dominant pole"),
-      constraint("max overshoot", std::isfinite(d.max_overshoot) ? std::optional(d.max_overshoot) : std::nullopt, "",
-                 std::isfinite(d.max_overshoot) ? "of a reference step" : "none asked"),
-      constraint("worst overshoot (design)", d.worst_overshoot, "", "in the experiment's reference steps"),
-      constraint("operating gap", d.operating_gap, "m", "where the loop is linearised"),
-      constraint("Ts", d.Ts, "s", "sample period"),
-  };
-  ctx.html.Table({"constraint", "value", "unit", "meaning"}, rows);
+  ctx.html.Table(GoalTableHeader(), GoalTableRows(d.checks));
+  ctx.html.Paragraph("Goals at the design: predicted by the linear loop (margins the worst over the parameter sets), "
+                     "measured in the nonlinear quantised loop through the experiment's steps. Linearised at r = " +
+                     FormatNumber(d.operating_gap, 4) + " m, Ts = " + FormatNumber(d.Ts, 4) +
+                     " s; margins of the loop broken at the " + d.margins.break_point + ".");
+  std::vector<Row> margins;
+  const std::vector<Row> model = MarginRows(d.model_margins), designed = MarginRows(d.margins);
+  for (size_t k = 0; k < designed.size() && k < model.size(); ++k)
+    margins.push_back({designed[k][0], model[k][1], designed[k][1], designed[k][2], designed[k][3]});
+  ctx.html.Table({"margin", "model file's gains", "designed gains", "unit", "at [rad/s] (designed)"}, margins);
   std::string drawn;
   if (!d.robust_from.empty())
     drawn = ", " + std::to_string(d.robust_sets.size()) + " of them drawn from the uncertainty reported in " +

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "reports/goal_table.h"
 #include "reports/report_context.h"
 #include "tuned_lc/characteristic.h"
 
@@ -181,16 +182,18 @@ void DesignSummary(ReportContext& ctx, const ResultFile& r) {
 }
 
 // One line per ball levitator design: the worst spectral radius before (model file's gains)
-// and after, the worst damping against its constraint, and the verification verdict.
+// and after, and each goal's verdict (measured in the nonlinear loop with --verify, else the
+// design's own checks); the verdict passes only when every goal holds.
 void BallDesignSummary(ReportContext& ctx, const ResultFile& r) {
   const BallDesignResult& d = r.doc.ball_design;
-  std::string verdict = "not verified (run maglev design with --verify)";
-  if (d.verify) verdict = d.verify->passes ? "verification passes" : "verification FAILS";
+  std::string verdict = "not verified (run maglev design with --verify); goals at the design: " + GoalVerdicts(d.checks);
+  if (d.verify)
+    verdict = std::string(d.verify->passes ? "verification passes, every goal met" : "verification FAILS") +
+              " in the nonlinear loop: " + GoalVerdicts(d.verify->checks);
   const std::string line =
       "ball design (" + r.path + "): worst spectral radius " + FormatNumber(d.model_worst_radius, 5) + " → " +
       FormatNumber(d.worst_radius, 5) + " (model file's gains → designed, over " +
-      std::to_string(d.parameter_sets) + " parameter set(s)); worst damping ζ " + FormatNumber(d.worst_damping, 4) +
-      " (at least " + FormatNumber(d.min_damping, 4) + " asked); " + verdict + " (details: Nonlinear verification)" +
+      std::to_string(d.parameter_sets) + " parameter set(s)); " + verdict + " (details: Nonlinear verification)" +
       (d.failure.empty() ? "." : "; FAILED: " + d.failure + ".");
   if (d.failure.empty()) ctx.html.Paragraph(line);
   else ctx.html.Warning(line);

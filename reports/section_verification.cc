@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/errors.h"
+#include "reports/goal_table.h"
 #include "reports/report_context.h"
 #include "tuned_lc/simulation.h"
 
@@ -18,8 +19,9 @@ struct Run {
   MeasuredOscillation measured;
 };
 
-// The recorded verification of a ball design: the reference step's transient (quantised run)
-// and the error envelope's measured decay per sample (unquantised run) beside the predicted |z|.
+// The recorded verification of a ball design: every reference step (quantised run) beside its
+// linear prediction, a row per goal (asked, predicted, measured), the margins read from the
+// loop's frequency response measured with small sinusoids, and the error envelope's decay.
 void BallVerificationTables(ReportContext& ctx, const ResultFile& r) {
   const BallDesignResult& d = r.doc.ball_design;
   ctx.html.Subheading(r.path);
@@ -28,29 +30,36 @@ void BallVerificationTables(ReportContext& ctx, const ResultFile& r) {
     return;
   }
   const maglev::BallVerification& v = *d.verify;
-  const BallStepCheck& k = v.step;
-  const auto pass = [](bool ok, const char* yes, const char* no) { return ok ? Cell{yes, "pass"} : Cell{no, "fail"}; };
-  ctx.html.Paragraph("Reference step " + FormatNumber(k.r_from, 4) + " m → " + FormatNumber(k.r_to, 4) + " m at t = " +
-                     FormatNumber(k.t_step, 4) + " s, simulated for " + FormatNumber(k.window, 4) +
-                     " s after it (SimulateBallLoop, ADC/DAC quantised)" +
-                     (k.problem.empty() ? "." : "; the run did not complete: " + k.problem + "."));
-  ctx.html.Table({"quantity", "value", "unit", "verdict"},
-                 {{{"overshoot (of |step|)"}, {FormatNumber(v.overshoot, 4), "num"}, {""}, {""}},
-                  {{"settling time (2 %)"}, {FormatNumber(v.settling_time, 4), "num"}, {"s"}, {""}},
-                  {{"peak u"}, {FormatNumber(k.u_max, 4), "num"}, {"V"}, {""}},
-                  {{"lowest u"}, {FormatNumber(k.u_min, 4), "num"}, {"V"}, {""}},
-                  {{"peak amplifier command |K_a u|"}, {FormatNumber(k.peak_drive, 4), "num"}, {""},
-                   pass(k.within_limits, "within limits", "SATURATES")}});
-  const double gap = std::fabs(v.measured_decay - v.predicted_decay);
-  ctx.html.Table({"decay per sample", "measured (unquantised run)", "predicted |z| (design)", "|difference|",
-                  "tolerance", "samples fitted", "verdict"},
-                 {{{"error envelope"}, {FormatNumber(v.measured_decay, 5), "num"},
-                   {FormatNumber(v.predicted_decay, 5), "num"}, {FormatNumber(gap, 3), "num"},
-                   {FormatNumber(v.decay_tolerance, 3), "num"}, {std::to_string(v.fit_samples), "num"},
-                   pass(v.passes, "pass", "FAIL")}});
+  std::vector<Row> steps;
+  for (const BallStepCheck& k : v.steps)
+    steps.push_back({{FormatNumber(k.r_from, 4) + " → " + FormatNumber(k.r_to, 4)},
+                     {FormatNumber(100.0 * k.predicted.overshoot, 4), "num"},
+                     {FormatNumber(100.0 * k.overshoot, 4), "num"},
+                     {FormatNumber(k.predicted.settling_time, 4), "num"},
+                     {FormatNumber(k.settling_time, 4), "num"},
+                     {FormatNumber(k.u_min, 4) + " – " + FormatNumber(k.u_max, 4), "num"},
+                     {FormatNumber(k.peak_drive, 4), "num"},
+                     k.within_limits ? Cell{"within limits", "pass"}
+                                     : Cell{k.problem.empty() ? "SATURATES" : k.problem, "fail"}});
+  ctx.html.Paragraph("Every reference step of the experiment, each from rest at the level before it, simulated for " +
+                     FormatNumber(v.step.window, 4) + " s after it (SimulateBallLoop, ADC/DAC quantised), beside the "
+                     "linear loop's prediction at the step's new level.");
+  ctx.html.Table({"step [m]", "overshoot predicted [%]", "overshoot measured [%]", "settling predicted [s]",
+                  "settling measured [s]", "u range [V]", "peak |K_a u|", "limits"},
+                 steps);
+  ctx.html.Table(GoalTableHeader(), GoalTableRows(v.checks));
+  if (v.measured_margins.problem.empty())
+    ctx.html.Paragraph("Margins measured: a 2 mV sinusoid added to the held output at each critical frequency of the "
+                       "design (crossover, sensitivity peak, phase crossovers, noise peak) in the unquantised nonlinear "
+                       "loop, L = −W_c/(W_c + D) from the Fourier coefficients over whole periods.");
+  else
+    ctx.html.Warning("The margins were not measured: " + v.measured_margins.problem);
   ctx.html.Paragraph(std::string("Verification ") + (v.passes ? "passes" : "FAILS") +
-                     ": it passes when the run stays within the limits and the measured decay per sample is within "
-                     "the tolerance of the design's dominant |z| at the new level.");
+                     ": it passes only when every goal's row passes (the measured value where one was measured) and "
+                     "every step stays within the drive's limits. The error envelope's decay per sample, " +
+                     FormatNumber(v.measured_decay, 5) + " (" + std::to_string(v.fit_samples) +
+                     " samples of the unquantised first step, prefilter off), is compared with the design's dominant "
+                     "|z| at the step's new level, " + FormatNumber(v.predicted_decay, 5) + ".");
 }
 
 }  // namespace

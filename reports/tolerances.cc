@@ -63,6 +63,11 @@ Tolerances Tolerances::Defaults() {
       // The overshoot comes from the ADC/DAC-quantised nonlinear run: gains moved by 1e-5 left it
       // unchanged (same measurement), but a DAC step can flip, so 1e-3 of the step size.
       {"*:worst_step_overshoot", {1e-3, 1e-3}},
+      {"*verify.overshoot", {1e-3, 1e-3}},
+      // The margins of gains within the catch-all's 1e-5 move by about as much (smooth in the
+      // gains away from a kink); the prefilter is bisected to 1e-4 of its 0.2 s box.
+      {"*:worst_margins.*", {0.0, 1e-4}},
+      {"*:gains.Tr", {4e-5, 0.0}},
       // Fitted to a simulated trace (an envelope fit, like the tuned-LC Prony fit): rel 1e-3 as
       // the rule below; this explicit entry keeps the reason beside the ball's key.
       {"*verify.measured_decay_per_sample", {0.0, 1e-3}},

@@ -206,12 +206,14 @@ OutputRun SimulateBallLoop(const BallModel& model, const BallLoopRequest& reques
   if (request.sensitivities) run.rates.reserve(times.size() * kBallOutputs);
 
   Jet reading = read(0, state);
+  double filtered = request.reference(t0);  // the prefiltered reference r̃ (ball_model.h), at rest
   const double eps = 1e-7 * c.Ts;
   size_t next = 0;  // the next output time
   for (size_t k = 0; next < times.size(); ++k) {
     const double tk = t0 + static_cast<double>(k) * c.Ts, tnext = tk + c.Ts;
     // The controller's update at t_k from the reading of sample k.
-    const Jet r(request.reference(tk));
+    filtered = c.Tr > 0.0 ? (c.Tr * filtered + c.Ts * request.reference(tk)) / (c.Tr + c.Ts) : request.reference(tk);
+    const Jet r(filtered);
     const Jet estimate = (reading - c.calibration_offset) / c.calibration_gain, e = estimate - r;
     if (c.Tf > 0.0 || c.Kd != 0.0)  // on the measurement: no kick at a reference step
       derivative = (c.Tf / (c.Tf + c.Ts)) * derivative + (c.Kd / (c.Tf + c.Ts)) * (estimate - previous_estimate);

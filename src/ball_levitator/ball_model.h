@@ -38,12 +38,16 @@ enum class BallAmplifier { kVoltage, kCurrent };
 //   e_k = x̂_k − r_k,   x̂_k = (y_k − calibration_offset) / calibration_gain   [m]
 //   D_k = Tf/(Tf + Ts) D_{k−1} + Kd/(Tf + Ts) (x̂_k − x̂_{k−1})   (on the measurement: no kick)
 //   u_k = sat(q_DAC(u_ff + Kp e_k + I_k + D_k)),   I_{k+1} = I_k + Ki Ts e_k
+// with e_k = x̂_k − r̃_k where r̃ is the reference through an optional first-order prefilter
+//   r̃_k = Tr/(Tr + Ts) r̃_{k−1} + Ts/(Tr + Ts) r_k   (Tr = 0: r̃ = r; outside the loop, so the
+// feedback's poles and margins do not see it; docs/ball_levitator_design.md "Prefilter")
 // u_k is applied at t_{k+1} (delay_samples = 1, the usual computation delay) or at t_k (0).
 // e > 0 when the ball is below its reference, so positive gains pull it up.
 struct BallController {
   double Ts = 1e-3;                 // sample period [s]
   double Kp = 0.0, Ki = 0.0, Kd = 0.0;  // [V/m], [V/(m s)], [V s/m]
   double Tf = 0.0;                  // derivative filter time constant [s]
+  double Tr = 0.0;                  // reference prefilter time constant [s] (0: none)
   double u_ff = 0.0;                // feedforward command [V]
   double calibration_gain = 1.0;    // the controller's sensor calibration [V/m]
   double calibration_offset = 0.0;  // [V]

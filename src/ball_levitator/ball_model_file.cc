@@ -89,6 +89,7 @@ BallModel LoadBallModel(const std::string& path) {
     c.Ki = s.OptionalNumber("Ki").value_or(0.0);
     c.Kd = s.OptionalNumber("Kd").value_or(0.0);
     c.Tf = s.OptionalInRange("Tf", 0.0, 10.0, "s").value_or(0.0);
+    c.Tr = s.OptionalInRange("Tr", 0.0, 100.0, "s").value_or(0.0);
     c.u_ff = s.OptionalNumber("u_ff").value_or(0.0);
     c.calibration_gain = s.Number("calibration_gain");
     if (c.calibration_gain == 0.0) s.Fail("calibration_gain", "must not be 0");
@@ -178,6 +179,7 @@ std::string FormatBallModel(const BallModel& m, const std::vector<std::string>& 
   key("Ki", c.Ki, "V/(m s)");
   key("Kd", c.Kd, "V s/m");
   key("Tf", c.Tf, "s");
+  if (c.Tr > 0.0) key("Tr", c.Tr, "s");  // the reference prefilter (written only when there is one)
   key("u_ff", c.u_ff, "V");
   key("calibration_gain", c.calibration_gain, "V/m");
   key("calibration_offset", c.calibration_offset, "V");

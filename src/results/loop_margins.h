@@ -1,4 +1,5 @@
-// The classical margins of a feedback loop broken at one point (design/loop_margins.h computes
+// The classical margins of a feedback loop broken at one point, and the goal rows a design is
+// judged by (design/loop_margins.h computes
 // them; docs/ball_levitator_design.md "Margins" defines them): what a control engineer reads
 // first beside the poles. Defaults are pessimistic: margins never computed say so.
 #pragma once
@@ -32,5 +33,26 @@ struct LoopMargins {
   double max_rad_s = NAN;     // the frequencies searched: (0, max_rad_s]
   std::string problem = "not computed";  // "" when computed
 };
+
+// One goal of a design and how the design meets it: the bound asked, the value the linear
+// model predicts and the value measured in the nonlinear loop (NaN: not measured).
+struct GoalCheck {
+  std::string name;   // e.g. "overshoot", "Ms", "gain_margin", "phase_margin", "noise_gain"
+  std::string unit;   // of bound, predicted and measured ("" for a ratio)
+  std::string sense;  // "max": value <= bound; "min": value >= bound; "match": |measured − predicted| <= bound; "": reported only
+  double bound = NAN;
+  double predicted = NAN, measured = NAN;
+  bool passes = false;  // the measured value (the predicted where nothing is measured) meets the bound
+};
+
+// Whether `value` meets the goal's bound (a "match" compares measured and predicted).
+inline bool MeetsGoal(const GoalCheck& g, double value) {
+  if (g.sense == "max") return value <= g.bound;
+  if (g.sense == "min") return value >= g.bound;
+  if (g.sense == "match") return std::fabs(g.measured - g.predicted) <= g.bound;
+  return true;
+}
+// Sets `passes` from the measured value, or the predicted one where nothing was measured.
+inline void JudgeGoal(GoalCheck* g) { g->passes = MeetsGoal(*g, std::isnan(g->measured) ? g->predicted : g->measured); }
 
 }  // namespace maglev

@@ -23,6 +23,13 @@ using cd = std::complex<double>;
 json NumberOrNull(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 json NumberOrNull(const std::optional<double>& x) { return x ? NumberOrNull(*x) : json(nullptr); }
 json Pair(cd r) { return json::array({r.real(), r.imag()}); }
+// A figure that may be unbounded (a margin with no limit in its direction): "inf" / "-inf",
+// null for NaN (not computed or not measured).
+json Extended(double x) {
+  if (std::isnan(x)) return nullptr;
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return x;
+}
 
 // command, version, hash_algorithm and inputs [{path, fnv1a64}], hashed now.
 json Provenance(const std::string& command, const std::vector<std::string>& inputs) {
@@ -219,6 +226,14 @@ class Node {
     return j_.get<double>();
   }
   double NumOrNaN() const { return j_.is_null() ? NAN : Num(); }  // null: written for NaN/inf
+  double Extended() const {  // Extended(x) read back
+    if (j_.is_string()) {
+      if (j_ == "inf") return HUGE_VAL;
+      if (j_ == "-inf") return -HUGE_VAL;
+      Fail("expected a number, \"inf\", \"-inf\" or null, got \"" + j_.get<std::string>() + "\"");
+    }
+    return NumOrNaN();
+  }
   std::optional<double> OptNum() const {
     if (j_.is_null()) return std::nullopt;
     return Num();
@@ -709,6 +724,7 @@ BallGains ReadBallGains(const Node& g) {
   out.Ki = g.At("Ki").Num();
   out.Kd = g.At("Kd").Num();
   out.Tf = g.At("Tf").Num();
+  out.Tr = g.NumOr("Tr", 0.0);  // absent before the prefilter existed
   return out;
 }
 
@@ -724,6 +740,16 @@ BallPoleSummary ReadBallPoles(const Node& p) {
   return out;
 }
 
+BallStepPrediction ReadBallPrediction(const Node& p) {
+  BallStepPrediction out;
+  out.overshoot = p.At("overshoot").Extended();
+  out.settling_time = p.At("settling_time").Extended();
+  out.u_min = p.At("u_min").Extended();
+  out.u_max = p.At("u_max").Extended();
+  out.peak_drive = p.At("peak_drive").Extended();
+  return out;
+}
+
 BallStepCheck ReadBallStep(const Node& k) {
   BallStepCheck out;
   out.r_from = k.At("r_from").Num();
@@ -734,7 +760,53 @@ BallStepCheck ReadBallStep(const Node& k) {
   out.u_max = k.At("u_max").NumOrNaN();
   out.peak_drive = k.At("peak_drive").NumOrNaN();
   out.within_limits = k.At("within_limits").Bool();
+  out.overshoot = k.At("overshoot").Extended();
+  out.settling_time = k.At("settling_time").Extended();
+  out.predicted = ReadBallPrediction(k.At("predicted"));
   out.problem = k.StrOr("problem", "");
+  return out;
+}
+
+LoopMargins ReadMargins(const Node& m) {
+  LoopMargins out;
+  out.problem = m.StrOr("problem", "");
+  out.break_point = m.At("break_point").Str();
+  out.noise_unit = m.At("noise_unit").Str();
+  out.max_rad_s = m.At("max_rad_s").NumOrNaN();
+  if (!out.problem.empty()) return out;
+  out.gain_margin_db = m.At("gain_margin_db").Extended();
+  out.gain_margin_up_db = m.At("gain_margin_up_db").Extended();
+  out.gain_margin_down_db = m.At("gain_margin_down_db").Extended();
+  out.gain_margin_up_rad_s = m.At("gain_margin_up_rad_s").NumOrNaN();
+  out.gain_margin_down_rad_s = m.At("gain_margin_down_rad_s").NumOrNaN();
+  out.phase_margin_deg = m.At("phase_margin_deg").Extended();
+  out.crossover_rad_s = m.At("crossover_rad_s").NumOrNaN();
+  out.delay_margin_s = m.At("delay_margin_s").Extended();
+  out.delay_margin_samples = m.At("delay_margin_samples").Extended();
+  out.delay_crossover_rad_s = m.At("delay_crossover_rad_s").NumOrNaN();
+  out.Ms = m.At("Ms").Extended();
+  out.Ms_rad_s = m.At("Ms_rad_s").NumOrNaN();
+  out.noise_peak = m.At("noise_peak").Extended();
+  out.noise_peak_rad_s = m.At("noise_peak_rad_s").NumOrNaN();
+  out.noise_rms = m.At("noise_rms").NumOrNaN();
+  return out;
+}
+
+std::vector<GoalCheck> ReadGoalChecks(const Node& rows) {
+  std::vector<GoalCheck> out;
+  for (const Node& g : rows.Elements()) {
+    GoalCheck c;
+    c.name = g.At("name").Str();
+    c.unit = g.At("unit").Str();
+    c.sense = g.At("sense").Str();
+    if (c.sense != "max" && c.sense != "min" && c.sense != "match" && !c.sense.empty())
+      g.At("sense").Fail("expected \"max\", \"min\", \"match\" or \"\"");
+    c.bound = g.At("bound").Extended();
+    c.predicted = g.At("predicted").Extended();
+    c.measured = g.At("measured").Extended();
+    c.passes = g.At("passes").Bool();
+    out.push_back(c);
+  }
   return out;
 }
 
@@ -752,27 +824,42 @@ BallDesignResult ReadBallDesign(const Node& root, const std::vector<RecordedFile
   r.model_gains = ReadBallGains(root.At("model_gains"));
   r.model_poles = ReadBallPoles(root.At("model_poles"));
   r.model_worst_radius = root.At("model_worst_spectral_radius").NumOrNaN();
+  r.model_margins = ReadMargins(root.At("model_margins"));
+  r.margins = ReadMargins(root.At("margins"));
+  r.worst_margins = ReadMargins(root.At("worst_margins"));
+  const Node g = root.At("goals");
+  r.goals.max_overshoot = g.At("max_overshoot").Extended();
+  r.goals.max_Ms = g.At("max_Ms").Extended();
+  r.goals.min_gain_margin_db = g.At("min_gain_margin_db").Extended();
+  r.goals.min_phase_margin_deg = g.At("min_phase_margin_deg").Extended();
+  r.goals.max_noise_gain = g.At("max_noise_gain").Extended();
+  r.goals.min_damping = g.At("min_damping").Extended();
+  r.goals.bandwidth_fraction = g.At("bandwidth_fraction").Extended();
   const Node c = root.At("constraints");
-  r.min_damping = c.At("min_damping").Num();
   r.origin_radius = c.At("origin_radius").Num();
-  r.bandwidth_fraction = c.At("bandwidth_fraction").Num();
-  r.bandwidth_limit = c.At("bandwidth_limit").Num();
-  r.max_overshoot = c.At("max_overshoot").OptNum().value_or(HUGE_VAL);  // null: no constraint
+  r.bandwidth_limit = c.At("bandwidth_limit").Extended();
   r.operating_gap = c.At("operating_gap").Num();
   r.Ts = c.At("Ts").Num();
-  r.worst_overshoot = root.At("worst_step_overshoot").OptNum().value_or(HUGE_VAL);
+  r.overshoot_target = c.At("overshoot_target").Extended();
+  r.tightenings = static_cast<int>(c.At("tightenings").Int());
+  r.worst_overshoot = root.At("worst_step_overshoot").Extended();
+  r.predicted_overshoot = root.At("predicted_step_overshoot").Extended();
   for (const Node& k : root.At("steps").Elements()) r.steps.push_back(ReadBallStep(k));
+  r.checks = ReadGoalChecks(root.At("checks"));
   if (root.Has("verify")) {
     const Node v = root.At("verify");
     BallVerification& out = r.verify.emplace();
-    out.step = ReadBallStep(v.At("step"));
-    out.overshoot = v.At("overshoot").OptNum().value_or(HUGE_VAL);
-    out.settling_time = v.At("settling_time").OptNum().value_or(HUGE_VAL);
-    v.At("peak_u").NumOrNaN();  // the step's u_max repeated: checked for its type only
-    out.measured_decay = v.At("measured_decay_per_sample").OptNum().value_or(HUGE_VAL);
-    out.predicted_decay = v.At("predicted_decay_per_sample").OptNum().value_or(HUGE_VAL);
+    for (const Node& k : v.At("steps").Elements()) out.steps.push_back(ReadBallStep(k));
+    if (out.steps.empty()) v.At("steps").Fail("no steps");
+    out.step = out.steps.front();
+    out.overshoot = v.At("overshoot").Extended();
+    out.settling_time = v.At("settling_time").Extended();
+    out.measured_decay = v.At("measured_decay_per_sample").Extended();
+    out.predicted_decay = v.At("predicted_decay_per_sample").Extended();
     out.fit_samples = static_cast<int>(v.At("fit_samples").Int());
     out.decay_tolerance = v.At("decay_tolerance").Num();
+    out.measured_margins = ReadMargins(v.At("measured_margins"));
+    out.checks = ReadGoalChecks(v.At("checks"));
     out.passes = v.At("passes").Bool();
   }
   r.parameter_sets = static_cast<size_t>(root.At("parameter_sets").Int());
@@ -1037,7 +1124,7 @@ std::string ToJsonText(const DesignResult& r) {
 
 namespace {
 
-json BallGainsJson(const BallGains& g) { return {{"Kp", g.Kp}, {"Ki", g.Ki}, {"Kd", g.Kd}, {"Tf", g.Tf}}; }
+json BallGainsJson(const BallGains& g) { return {{"Kp", g.Kp}, {"Ki", g.Ki}, {"Kd", g.Kd}, {"Tf", g.Tf}, {"Tr", g.Tr}}; }
 
 json BallPolesJson(const BallPoleSummary& p) {
   json j = {{"spectral_radius", NumberOrNull(p.spectral_radius)},
@@ -1051,11 +1138,50 @@ json BallPolesJson(const BallPoleSummary& p) {
   return j;
 }
 
+json BallPredictionJson(const BallStepPrediction& p) {
+  return {{"overshoot", Extended(p.overshoot)}, {"settling_time", Extended(p.settling_time)},
+          {"u_min", Extended(p.u_min)}, {"u_max", Extended(p.u_max)}, {"peak_drive", Extended(p.peak_drive)}};
+}
+
 json BallStepJson(const BallStepCheck& k) {
   json j = {{"r_from", k.r_from}, {"r_to", k.r_to}, {"t_step", k.t_step}, {"window", k.window},
             {"u_min", NumberOrNull(k.u_min)}, {"u_max", NumberOrNull(k.u_max)},
-            {"peak_drive", NumberOrNull(k.peak_drive)}, {"within_limits", k.within_limits}};
+            {"peak_drive", NumberOrNull(k.peak_drive)}, {"within_limits", k.within_limits},
+            {"overshoot", Extended(k.overshoot)}, {"settling_time", Extended(k.settling_time)},
+            {"predicted", BallPredictionJson(k.predicted)}};
   if (!k.problem.empty()) j["problem"] = k.problem;
+  return j;
+}
+
+json MarginsJson(const LoopMargins& m) {
+  json j = {{"break_point", m.break_point}, {"noise_unit", m.noise_unit}, {"max_rad_s", NumberOrNull(m.max_rad_s)}};
+  if (!m.problem.empty()) {
+    j["problem"] = m.problem;
+    return j;
+  }
+  j.update({{"gain_margin_db", Extended(m.gain_margin_db)},
+            {"gain_margin_up_db", Extended(m.gain_margin_up_db)},
+            {"gain_margin_down_db", Extended(m.gain_margin_down_db)},
+            {"gain_margin_up_rad_s", NumberOrNull(m.gain_margin_up_rad_s)},
+            {"gain_margin_down_rad_s", NumberOrNull(m.gain_margin_down_rad_s)},
+            {"phase_margin_deg", Extended(m.phase_margin_deg)},
+            {"crossover_rad_s", NumberOrNull(m.crossover_rad_s)},
+            {"delay_margin_s", Extended(m.delay_margin_s)},
+            {"delay_margin_samples", Extended(m.delay_margin_samples)},
+            {"delay_crossover_rad_s", NumberOrNull(m.delay_crossover_rad_s)},
+            {"Ms", Extended(m.Ms)},
+            {"Ms_rad_s", NumberOrNull(m.Ms_rad_s)},
+            {"noise_peak", Extended(m.noise_peak)},
+            {"noise_peak_rad_s", NumberOrNull(m.noise_peak_rad_s)},
+            {"noise_rms", NumberOrNull(m.noise_rms)}});
+  return j;
+}
+
+json GoalChecksJson(const std::vector<GoalCheck>& rows) {
+  json j = json::array();
+  for (const GoalCheck& g : rows)
+    j.push_back({{"name", g.name}, {"unit", g.unit}, {"sense", g.sense}, {"bound", Extended(g.bound)},
+                 {"predicted", Extended(g.predicted)}, {"measured", Extended(g.measured)}, {"passes", g.passes}});
   return j;
 }
 
@@ -1072,23 +1198,36 @@ std::string ToJsonText(const BallDesignResult& r) {
   j["model_gains"] = BallGainsJson(r.model_gains);
   j["model_poles"] = BallPolesJson(r.model_poles);
   j["model_worst_spectral_radius"] = NumberOrNull(r.model_worst_radius);
-  j["constraints"] = {{"min_damping", r.min_damping}, {"origin_radius", r.origin_radius},
-                      {"bandwidth_fraction", r.bandwidth_fraction}, {"bandwidth_limit", r.bandwidth_limit},
-                      {"max_overshoot", NumberOrNull(r.max_overshoot)},
-                      {"operating_gap", r.operating_gap}, {"Ts", r.Ts}};
-  j["worst_step_overshoot"] = NumberOrNull(r.worst_overshoot);
+  j["model_margins"] = MarginsJson(r.model_margins);
+  j["margins"] = MarginsJson(r.margins);
+  j["worst_margins"] = MarginsJson(r.worst_margins);
+  const BallGoals& g = r.goals;
+  j["goals"] = {{"max_overshoot", Extended(g.max_overshoot)}, {"max_Ms", Extended(g.max_Ms)},
+                {"min_gain_margin_db", Extended(g.min_gain_margin_db)},
+                {"min_phase_margin_deg", Extended(g.min_phase_margin_deg)},
+                {"max_noise_gain", Extended(g.max_noise_gain)}, {"min_damping", Extended(g.min_damping)},
+                {"bandwidth_fraction", Extended(g.bandwidth_fraction)}};
+  j["constraints"] = {{"origin_radius", r.origin_radius}, {"bandwidth_limit", Extended(r.bandwidth_limit)},
+                      {"operating_gap", r.operating_gap}, {"Ts", r.Ts},
+                      {"overshoot_target", Extended(r.overshoot_target)}, {"tightenings", r.tightenings}};
+  j["worst_step_overshoot"] = Extended(r.worst_overshoot);
+  j["predicted_step_overshoot"] = Extended(r.predicted_overshoot);
   j["steps"] = json::array();
   for (const BallStepCheck& k : r.steps) j["steps"].push_back(BallStepJson(k));
+  j["checks"] = GoalChecksJson(r.checks);
   if (r.verify) {
     const BallVerification& v = *r.verify;
-    j["verify"] = {{"step", BallStepJson(v.step)},
-                   {"overshoot", NumberOrNull(v.overshoot)},
-                   {"settling_time", NumberOrNull(v.settling_time)},
-                   {"peak_u", NumberOrNull(v.step.u_max)},
-                   {"measured_decay_per_sample", NumberOrNull(v.measured_decay)},
-                   {"predicted_decay_per_sample", NumberOrNull(v.predicted_decay)},
+    json steps = json::array();
+    for (const BallStepCheck& k : v.steps) steps.push_back(BallStepJson(k));
+    j["verify"] = {{"steps", steps},
+                   {"overshoot", Extended(v.overshoot)},
+                   {"settling_time", Extended(v.settling_time)},
+                   {"measured_decay_per_sample", Extended(v.measured_decay)},
+                   {"predicted_decay_per_sample", Extended(v.predicted_decay)},
                    {"fit_samples", v.fit_samples},
                    {"decay_tolerance", v.decay_tolerance},
+                   {"measured_margins", MarginsJson(v.measured_margins)},
+                   {"checks", GoalChecksJson(v.checks)},
                    {"passes", v.passes}};
   }
   j["parameter_sets"] = r.parameter_sets;

@@ -77,45 +77,99 @@ std::string Summary(const DesignResult& r) {
   return os.str();
 }
 
+std::string FormatGoalValue(const GoalCheck& g, double v) {
+  if (std::isnan(v)) return "-";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream os;
+  os.precision(4);
+  if (g.name == "overshoot") os << 100.0 * v << " %";
+  else os << v << (g.unit.empty() ? "" : " " + g.unit);
+  return os.str();
+}
+
+std::string GoalTable(const std::vector<GoalCheck>& rows) {
+  std::ostringstream os;
+  auto cell = [&](const std::string& s, size_t w) { os << s << std::string(s.size() < w ? w - s.size() : 1, ' '); };
+  cell("  goal", 18), cell("asked", 16), cell("predicted", 14), cell("measured", 14);
+  os << "\n";
+  for (const GoalCheck& g : rows) {
+    std::string asked = "-";
+    if (g.sense == "max") asked = "<= " + FormatGoalValue(g, g.bound);
+    else if (g.sense == "min") asked = ">= " + FormatGoalValue(g, g.bound);
+    else if (g.sense == "match") asked = "within " + FormatGoalValue(g, g.bound);
+    cell("  " + g.name, 18), cell(asked, 16), cell(FormatGoalValue(g, g.predicted), 14),
+        cell(FormatGoalValue(g, g.measured), 14);
+    os << (g.sense.empty() ? "" : g.passes ? "pass" : "FAIL") << "\n";
+  }
+  return os.str();
+}
+
+std::string MarginsLine(const LoopMargins& m) {
+  std::ostringstream os;
+  os.precision(4);
+  if (!m.problem.empty()) return "margins: " + m.problem;
+  auto num = [&](double v, const char* unit) {
+    std::ostringstream o;
+    o.precision(4);
+    if (std::isinf(v)) o << "none";
+    else o << v << unit;
+    return o.str();
+  };
+  os << "gain margin +" << num(m.gain_margin_up_db, " dB") << " / -" << num(m.gain_margin_down_db, " dB")
+     << ", phase margin " << num(m.phase_margin_deg, " deg") << " at " << m.crossover_rad_s << " rad/s, delay margin "
+     << num(m.delay_margin_s, " s");
+  if (!std::isnan(m.delay_margin_samples) && std::isfinite(m.delay_margin_samples))
+    os << " (" << m.delay_margin_samples << " samples)";
+  os << ", Ms " << m.Ms << " at " << m.Ms_rad_s << " rad/s, noise gain " << m.noise_peak << " " << m.noise_unit;
+  if (!std::isnan(m.noise_rms)) os << " (rms " << m.noise_rms << " " << m.noise_unit << ")";
+  return os.str();
+}
+
 std::string Summary(const BallDesignResult& r) {
   std::ostringstream os;
   os.precision(6);
   auto gains = [&](const BallGains& g) {
     os << "Kp = " << g.Kp << " V/m, Ki = " << g.Ki << " V/(m s), Kd = " << g.Kd << " V s/m (Tf = " << g.Tf << " s)";
+    if (g.Tr > 0.0) os << ", reference prefilter Tr = " << g.Tr << " s";
   };
   auto poles = [&](const BallPoleSummary& p, double worst) {
     os << "  spectral radius " << p.spectral_radius;
     if (r.parameter_sets > 1) os << " (worst over " << r.parameter_sets << " sets " << worst << ")";
     os << ", min damping " << p.min_damping << ", dominant |s| " << p.dominant_abs_s << " rad/s\n";
   };
-  os << "ball_levitator design at r = " << r.operating_gap << " m, Ts = " << r.Ts << " s: min damping "
-     << r.min_damping << " (|z| >= " << r.origin_radius << "), dominant |s| <= " << r.bandwidth_limit << " rad/s ("
-     << r.bandwidth_fraction << " x pi/Ts)";
-  if (std::isfinite(r.max_overshoot)) os << ", step overshoot <= " << 100.0 * r.max_overshoot << " %";
-  os << "\n";
+  os << "ball_levitator design at r = " << r.operating_gap << " m, Ts = " << r.Ts
+     << " s: the smallest worst spectral radius subject to the goals below; margins of the loop broken at the "
+     << r.margins.break_point << "\n";
   os << "model file gains: ";
   gains(r.model_gains);
   os << "\n";
   poles(r.model_poles, r.model_worst_radius);
+  os << "  " << MarginsLine(r.model_margins) << "\n";
   os << "designed gains:   ";
   gains(r.gains);
   os << "\n";
   poles(r.poles, r.worst_radius);
-  os << "  worst overshoot in the experiment's steps " << 100.0 * r.worst_overshoot << " %\n";
+  os << "  " << MarginsLine(r.margins) << "\n";
+  if (r.parameter_sets > 1) os << "  worst over the sets: " << MarginsLine(r.worst_margins) << "\n";
   for (const BallStepCheck& k : r.steps) {
-    os << "  step " << k.r_from << " -> " << k.r_to << " m: u in [" << k.u_min << ", " << k.u_max << "] V, peak |K_a u| "
+    os << "  step " << k.r_from << " -> " << k.r_to << " m: overshoot " << 100.0 * k.overshoot << " % (predicted "
+       << 100.0 * k.predicted.overshoot << " %), u in [" << k.u_min << ", " << k.u_max << "] V, peak |K_a u| "
        << k.peak_drive << (k.within_limits ? " (within limits)" : " (SATURATES)");
     if (!k.problem.empty()) os << ": " << k.problem;
     os << "\n";
   }
+  if (r.tightenings > 0)
+    os << "  (the nonlinear steps sent the search back " << r.tightenings << " time(s); linear overshoot held at "
+       << 100.0 * r.overshoot_target << " %)\n";
+  os << "goals at the design (predicted: the linear loop, worst over the sets; measured: the nonlinear steps):\n"
+     << GoalTable(r.checks);
   if (r.verify) {
     const BallVerification& v = *r.verify;
-    os << "verify (step " << v.step.r_from << " -> " << v.step.r_to << " m, nonlinear loop): overshoot "
-       << 100.0 * v.overshoot << " %, settling (2 %) " << v.settling_time << " s, peak u " << v.step.u_max
-       << " V, min u " << v.step.u_min << " V\n";
+    os << "verify (every step in the nonlinear loop, its frequency response measured with small sinusoids): "
+       << (v.passes ? "pass" : "FAIL") << "\n";
+    os << GoalTable(v.checks);
     os << "  error envelope decay per sample: measured " << v.measured_decay << " (" << v.fit_samples
-       << " samples, unquantised), predicted dominant |z| " << v.predicted_decay << " (tolerance "
-       << v.decay_tolerance << "): " << (v.passes ? "pass" : "FAIL") << "\n";
+       << " samples, unquantised), predicted dominant |z| " << v.predicted_decay << "\n";
   }
   os << r.evaluations << " evaluations, " << r.seconds << " s";
   if (!r.failure.empty()) os << "; FAILED: " << r.failure;

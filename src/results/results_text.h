@@ -17,7 +17,15 @@ std::string Summary(const TunedLcStaticResult& result, bool spring);
 std::string Summary(const RootsResult& result);
 // One line per sign searched, and the verification's predicted and measured decay rate.
 std::string Summary(const DesignResult& result);
-// The ball levitator's design: gains before and after, their poles, the step checks and --verify.
+// The ball levitator's design: gains before and after, their poles and margins, the goals and
+// the step checks, and --verify.
 std::string Summary(const BallDesignResult& result);
+
+// The margins on one line: gain margin up/down, phase, delay, Ms, noise gain.
+std::string MarginsLine(const LoopMargins& margins);
+// A table of goal rows: name, asked, predicted, measured, pass/FAIL (reported-only rows: no verdict).
+std::string GoalTable(const std::vector<GoalCheck>& rows);
+// A goal row's value as shown (overshoot in %, a margin with its unit; "-" for NaN, "none" for ±inf).
+std::string FormatGoalValue(const GoalCheck& row, double value);
 
 }  // namespace maglev

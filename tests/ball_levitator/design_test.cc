@@ -23,10 +23,10 @@ const std::string kModel = SourcePath("datasets/ball_levitator/quanser_maglev.to
 BallModel Bundled() { return LoadBallModel(kModel); }
 
 BallGains ModelGains(const BallModel& m) {
-  return {m.controller.Kp, m.controller.Ki, m.controller.Kd, m.controller.Tf};
+  return {m.controller.Kp, m.controller.Ki, m.controller.Kd, m.controller.Tf, m.controller.Tr};
 }
 
-// One design of the bundled file with the defaults, shared by the tests (about 3 s).
+// One design of the bundled file with the defaults, shared by the tests (about 0.2 s CPU).
 const BallDesignResult& Design() {
   static const BallDesignResult r = [] {
     const BallModel m = Bundled();
@@ -37,65 +37,130 @@ const BallDesignResult& Design() {
   return r;
 }
 
+// The goals switched off (margins, overshoot) and no prefilter: the pole criterion alone.
+BallDesignOptions Unconstrained(const BallModel& m) {
+  BallDesignOptions o;
+  o.bounds = DefaultBallBounds(m);
+  o.bounds.Tr_min = o.bounds.Tr_max = 0.0;
+  o.goals.max_overshoot = 10.0;
+  o.goals.max_Ms = 100.0;
+  o.goals.min_gain_margin_db = 0.0;
+  o.goals.min_phase_margin_deg = 0.0;
+  return o;
+}
+
 // Expectation from the search's definition: the default box is the model file's gains ×
-// [0.1, 10] on log axes, whose centre, DIRECT-L's first point, is the bundled gains; they are
-// feasible (radius 0.9817, damping 0.82, no saturation), so the best point found can only have
-// a smaller penalised objective, which with no penalty active is the worst radius. The margin
-// of 0.05 below the bundled radius is a regression guard (the search finds 0.904).
-TEST(BallDesign, DesignedRadiusIsBelowTheBundledGains) {
+// [0.1, 10] on log axes, whose centre, DIRECT-L's first point, is the bundled gains; they
+// meet the margins (Ms 1.80, gain margins +11.0/−7.8 dB, phase margin 35.7°) but not the
+// overshoot (62 %), which the prefilter then brings down. Every goal's row passes, the margins
+// meet their goals, and the radius beats the bundled gains' 0.9817 by at least 0.05 (a
+// regression guard; the search finds 0.921).
+TEST(BallDesign, DefaultDesignMeetsEveryGoalAndBeatsTheBundledGains) {
   const BallDesignResult& r = Design();
   ASSERT_TRUE(r.feasible) << r.failure;
   EXPECT_NEAR(r.model_poles.spectral_radius, 0.981738, 1e-5);  // the issue's figure for the bundled gains
   EXPECT_LE(r.worst_radius, r.model_poles.spectral_radius - 0.05);
-  EXPECT_GE(r.worst_damping, r.min_damping);
-  EXPECT_LE(r.poles.dominant_abs_s, r.bandwidth_limit);
-  for (const BallStepCheck& k : r.steps) EXPECT_TRUE(k.within_limits) << k.r_from << " -> " << k.r_to;
+  EXPECT_LE(r.margins.Ms, 2.0);
+  EXPECT_GE(r.margins.gain_margin_up_db, 6.0);
+  EXPECT_GE(r.margins.gain_margin_down_db, 6.0);
+  EXPECT_GE(r.margins.phase_margin_deg, 30.0);
+  EXPECT_GT(r.gains.Tr, 0.0);
+  ASSERT_GE(r.checks.size(), 8u);
+  for (const GoalCheck& g : r.checks) EXPECT_TRUE(g.passes || g.sense.empty()) << g.name;
+  for (const BallStepCheck& k : r.steps) {
+    EXPECT_TRUE(k.within_limits) << k.r_from << " -> " << k.r_to;
+    EXPECT_LE(k.overshoot, 0.25) << k.r_from << " -> " << k.r_to;  // measured in the nonlinear loop
+  }
 }
 
-// Independent check of the optimum: no gains on the 26 neighbours g* exp(±h) (every
-// combination of −h, 0, +h on the three log axes, h = 0.01 and 0.05) have a penalised objective
-// lower by more than 1e-3. Tolerance: Subplex stops at 1e-7 of the unit box, but the objective
-// is a max over poles (non-smooth where several share the largest |z|, as they do here), so a
-// neighbour may gain a little where the local search stalled on a kink; 1e-3 of radius is a
-// twentieth of what the design gained over the bundled gains.
+// The constrained optimum differs from the unconstrained one and is found. Unconstrained (the
+// pole criterion alone, no prefilter) the search reaches |z| 0.904 with Ms 2.006 and a phase
+// margin of 29.5°, which break the default goals; the constrained design moves away from it
+// (radius at least 0.005 larger) and meets them. Independent check of the constrained optimum:
+// no point of an 11³ grid over the box (log axes) that meets the goals (the search's own
+// objective evaluated there, prefilter at the box's top as in its first stage) has a radius
+// below the design's by more than 1e-4.
+TEST(BallDesign, ConstrainedOptimumDiffersFromTheUnconstrainedAndIsFound) {
+  const BallModel m = Bundled();
+  const BallDesignResult free = DesignBallGains(m, {m.values}, Unconstrained(m));
+  ASSERT_TRUE(free.feasible) << free.failure;
+  EXPECT_TRUE(free.margins.Ms > 2.0 || free.margins.phase_margin_deg < 30.0)
+      << free.margins.Ms << " " << free.margins.phase_margin_deg;
+  const BallDesignResult& r = Design();
+  EXPECT_GT(r.worst_radius, free.worst_radius + 0.005);
+  BallDesignOptions o;
+  o.bounds = DefaultBallBounds(m);
+  double grid_best = HUGE_VAL;
+  const int n = 11;
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b)
+      for (int c = 0; c < n; ++c) {
+        const auto at = [n](double lo, double hi, int k) { return lo * std::pow(hi / lo, k / (n - 1.0)); };
+        const BallGains g{at(o.bounds.Kp_min, o.bounds.Kp_max, a), at(o.bounds.Ki_min, o.bounds.Ki_max, b),
+                          at(o.bounds.Kd_min, o.bounds.Kd_max, c), m.controller.Tf, o.bounds.Tr_max};
+        const double v = BallDesignObjective(m, {m.values}, g, o, o.goals.max_overshoot);
+        if (v < 1.0) grid_best = std::min(grid_best, v);  // feasible: the value is the radius
+      }
+  ASSERT_LT(grid_best, 1.0);
+  EXPECT_LE(r.worst_radius, grid_best + 1e-4);
+}
+
+// Independent check of the optimum's neighbourhood: no gains on the 26 neighbours g* exp(±h)
+// (every combination of −h, 0, +h on the three log axes, h = 0.01 and 0.05) have a smaller
+// objective by more than 1e-3 (Subplex stops at 1e-7 of the unit box; the objective is a max
+// over poles and jumps at the goals' boundary, where the search stalls on a kink).
 TEST(BallDesign, NoNearbyGainsAreBetter) {
   const BallModel m = Bundled();
   BallDesignOptions o;
   o.bounds = DefaultBallBounds(m);
   const BallDesignResult& r = Design();
-  const double best = BallDesignObjective(m, {m.values}, r.gains, o);
-  EXPECT_NEAR(best, r.worst_radius, 1e-12);  // no penalty active at the design
+  BallGains at = r.gains;
+  at.Tr = o.bounds.Tr_max;  // the first stage's prefilter
+  const double best = BallDesignObjective(m, {m.values}, at, o, o.goals.max_overshoot);
+  EXPECT_NEAR(best, r.worst_radius, 1e-12);  // feasible there: the value is the radius
   for (double h : {0.01, 0.05})
     for (int a = -1; a <= 1; ++a)
       for (int b = -1; b <= 1; ++b)
         for (int c = -1; c <= 1; ++c) {
           if (a == 0 && b == 0 && c == 0) continue;
-          BallGains g = r.gains;
+          BallGains g = at;
           g.Kp *= std::exp(a * h), g.Ki *= std::exp(b * h), g.Kd *= std::exp(c * h);
-          EXPECT_GE(BallDesignObjective(m, {m.values}, g, o), best - 1e-3) << h << " " << a << b << c;
+          EXPECT_GE(BallDesignObjective(m, {m.values}, g, o, o.goals.max_overshoot), best - 1e-3) << h << " " << a << b << c;
         }
 }
 
-// The linearisation's dominant pole at the new level governs the tail of the unquantised
-// nonlinear loop: the error envelope fitted between 1e-3 and 1e-6 of the step (where the
-// nonlinear terms are below 1e-3 relative) decays per sample as the predicted |z|, within 10 %
-// of the distance to the unit circle (VerifyBallGains' own tolerance; measured 2 % for the
-// design, 0.01 % for the bundled gains). The quantised run keeps u off its limits.
-TEST(BallDesign, VerificationDecayMatchesThePredictedPoleAndStaysOffTheLimits) {
+// The verification of the default design: every goal's row passes in the nonlinear loop; the
+// margins read from the loop's measured frequency response agree with the predicted ones
+// (0.05 dB, 0.2°, 0.5 % for Ms: the measurement's frequency is the nearest that fits whole
+// periods, within 0.2 % of the predicted one); the loop's decay per sample (unquantised, no
+// prefilter) matches the dominant |z| at the new level within 10 % of 1 − |z|. The overshoot the
+// linear model predicts at each step's new level and the one measured in the quantised
+// nonlinear loop agree within 1.5 percentage points, for the design and for the bundled gains
+// (no prefilter, 62 %): measured 0.4–0.7 points apart (the 12-bit ADC step is 0.7 % of the step).
+TEST(BallDesign, VerificationMeasuresEveryGoalAndAgreesWithThePrediction) {
   const BallModel m = Bundled();
   BallDesignOptions o;
   o.bounds = DefaultBallBounds(m);
-  for (const BallGains& g : {Design().gains, ModelGains(m)}) {
-    const BallVerification v = VerifyBallGains(m, g, o);
-    ASSERT_EQ(v.step.problem, "");
-    EXPECT_GE(v.fit_samples, 50);
-    EXPECT_NEAR(v.measured_decay, v.predicted_decay, 0.1 * (1.0 - v.predicted_decay)) << g.Kp;
-    EXPECT_TRUE(v.step.within_limits);
-    EXPECT_GT(v.step.u_min, m.controller.u_min);
-    EXPECT_LT(v.step.u_max, m.controller.u_max);
-    EXPECT_LT(v.step.peak_drive, m.amp_limit);
-    EXPECT_TRUE(v.passes);
+  const BallVerification v = VerifyBallGains(m, Design().gains, o);
+  EXPECT_TRUE(v.passes);
+  ASSERT_EQ(v.steps.size(), 2u);
+  for (const GoalCheck& g : v.checks) EXPECT_TRUE(g.passes || g.sense.empty()) << g.name;
+  const LoopMargins& p = Design().margins;
+  const LoopMargins& q = v.measured_margins;
+  ASSERT_EQ(q.problem, "");
+  EXPECT_NEAR(q.gain_margin_up_db, p.gain_margin_up_db, 0.05);
+  EXPECT_NEAR(q.gain_margin_down_db, p.gain_margin_down_db, 0.05);
+  EXPECT_NEAR(q.phase_margin_deg, p.phase_margin_deg, 0.2);
+  EXPECT_NEAR(q.Ms, p.Ms, 5e-3 * p.Ms);
+  EXPECT_NEAR(v.measured_decay, v.predicted_decay, 0.1 * (1.0 - v.predicted_decay));
+  EXPECT_GE(v.fit_samples, 50);
+  for (const BallStepCheck& k : v.steps) EXPECT_NEAR(k.overshoot, k.predicted.overshoot, 0.015) << k.r_to;
+  const BallVerification bundled = VerifyBallGains(m, ModelGains(m), o);
+  for (const BallStepCheck& k : bundled.steps) {
+    EXPECT_NEAR(k.overshoot, k.predicted.overshoot, 0.015) << k.r_to;
+    EXPECT_GT(k.overshoot, 0.5);  // the bundled gains miss the overshoot goal, and the verification says so
   }
+  EXPECT_FALSE(bundled.passes);
 }
 
 // The saturation check is not vacuous: a 3 mm step down (6 → 9 mm) with the bundled gains asks
@@ -136,9 +201,43 @@ TEST(BallDesignCli, DesignsVerifiesAndWritesJson) {
   EXPECT_GT(j["gains"]["Kp"].get<double>(), 0.0);
   EXPECT_EQ(j["gains"]["Tf"].get<double>(), 0.001);  // fixed from the model file
   EXPECT_TRUE(j["verify"]["passes"].get<bool>());
-  EXPECT_LT(j["verify"]["peak_u"].get<double>(), 8.0);  // u_max of the model file
+  for (const auto& k : j["verify"]["steps"]) EXPECT_LT(k["u_max"].get<double>(), 8.0);  // u_max of the model file
   EXPECT_EQ(j["parameter_sets"], 1);
   EXPECT_NE(j["command"].get<std::string>().find("--Kp 60:6000"), std::string::npos);  // the default box
+  EXPECT_NE(j["command"].get<std::string>().find("--max-Ms 2"), std::string::npos);   // the goals as used
+  // A row per goal in the JSON: asked, predicted, measured; every one with a goal passes.
+  bool ms = false;
+  for (const auto& g : j["verify"]["checks"]) {
+    if (g["sense"] != "") {
+      EXPECT_TRUE(g["passes"].get<bool>()) << g["name"];
+    }
+    if (g["name"] == "Ms") {
+      ms = true;
+      EXPECT_EQ(g["bound"].get<double>(), 2.0);
+      EXPECT_NEAR(g["measured"].get<double>(), g["predicted"].get<double>(), 0.01);
+    }
+  }
+  EXPECT_TRUE(ms);
+  EXPECT_LE(j["margins"]["Ms"].get<double>(), 2.0);
+  EXPECT_NE(r.output.find("verify (every step"), std::string::npos) << r.output;
+}
+
+// The issue's case: --max-overshoot 0.3 on the bundled file succeeds, with the overshoot
+// measured in the nonlinear loop's steps at most 30 % (the run's own rows; expectation: the
+// goal as asked). An overshoot goal the prefilter box cannot reach (--Tr 0:0, no prefilter, and
+// 30 %: the grid of the issue's analysis puts the least overshoot of a PID meeting the margins
+// at 49 %) fails with exit 1 naming the goal.
+TEST(BallDesignCli, MaxOvershootIsMetInTheNonlinearLoopOrTheFailureSaysWhich) {
+  TempDir dir;
+  const std::string json = dir.File("design.json");
+  const auto r = RunMaglev("design --model " + kModel + " --max-overshoot 0.3 --verify --json " + json);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(testing::ReadFile(json));
+  for (const auto& k : j["verify"]["steps"]) EXPECT_LE(k["overshoot"].get<double>(), 0.3);
+  EXPECT_LE(j["verify"]["overshoot"].get<double>(), 0.3);
+  const auto no = RunMaglev("design --model " + kModel + " --max-overshoot 0.3 --Tr 0:0 --json " + json);
+  EXPECT_EQ(no.status, 1) << no.output;
+  EXPECT_NE(no.output.find("overshoot"), std::string::npos) << no.output;
 }
 
 // Bad input exits 2 naming the option.
@@ -147,7 +246,8 @@ TEST(BallDesignCli, BadRangesExitTwoNamingTheOption) {
   const std::string json = dir.File("design.json");
   for (const auto& [args, option] : std::vector<std::pair<std::string, std::string>>{
            {"--Ki 5:1", "--Ki"}, {"--Kd abc", "--Kd"}, {"--Kp -1:5", "--Kp"}, {"--T 1:2", "--T"},
-           {"--min-damping 1.5", "--min-damping"}}) {
+           {"--min-damping 1.5", "--min-damping"}, {"--max-Ms 0.5", "--max-Ms"}, {"--Tr 1:0.5", "--Tr"},
+           {"--min-phase-margin 95", "--min-phase-margin"}, {"--max-noise-gain -1", "--max-noise-gain"}}) {
     const auto r = RunMaglev("design --model " + kModel + " " + args + " --json " + json);
     EXPECT_EQ(r.status, 2) << args << ": " << r.output;
     EXPECT_NE(r.output.find(option), std::string::npos) << args << ": " << r.output;
@@ -189,6 +289,9 @@ TEST(BallDesignCli, RobustFromIdentifyResults) {
   EXPECT_EQ(j["parameter_sets"], 7);
   EXPECT_EQ(j["robust_from"]["sets"].size(), 6u);
   EXPECT_GE(j["worst_spectral_radius"].get<double>(), j["design_poles"]["spectral_radius"].get<double>());
+  // The robust design reports the worst member's margins: no better than the nominal set's.
+  EXPECT_GE(j["worst_margins"]["Ms"].get<double>(), j["margins"]["Ms"].get<double>());
+  EXPECT_LE(j["worst_margins"]["phase_margin_deg"].get<double>(), j["margins"]["phase_margin_deg"].get<double>());
   EXPECT_LT(j["worst_spectral_radius"].get<double>(), j["model_worst_spectral_radius"].get<double>() - 0.05);
   const auto bad = RunMaglev("design --model " + kModel + " --robust-from " + id + " --json " + json);
   EXPECT_EQ(bad.status, 2) << bad.output;

@@ -253,9 +253,11 @@ TEST(Report, BallDesignSectionsShowTheZPlaneAndTheVerification) {
                          FormatNumber(j["worst_spectral_radius"].get<double>(), 5)),
             std::string::npos)
       << summary;
-  EXPECT_NE(summary.find(passes ? "verification passes" : "verification FAILS"), std::string::npos);
+  EXPECT_NE(summary.find(passes ? "verification passes, every goal met" : "verification FAILS"), std::string::npos);
+  EXPECT_NE(summary.find("Ms "), std::string::npos) << summary;  // a verdict per goal
   const std::string parameters = section("parameters");
-  for (const char* text : {"model file&#39;s gains", "designed gains", "min damping", "bandwidth limit", "operating gap"})
+  for (const char* text : {"model file&#39;s gains", "designed gains", "gain margin, gain rising", "phase margin",
+                           "sensitivity peak Ms", "Goals at the design"})
     EXPECT_NE(parameters.find(text), std::string::npos) << text;
   EXPECT_NE(parameters.find(FormatNumber(j["gains"]["Kp"].get<double>())), std::string::npos);
   EXPECT_NE(parameters.find(FormatNumber(j["model_gains"]["Kp"].get<double>())), std::string::npos);
@@ -272,8 +274,12 @@ TEST(Report, BallDesignSectionsShowTheZPlaneAndTheVerification) {
   EXPECT_NE(verification.find(passes ? "Verification passes" : "Verification FAILS"), std::string::npos);
   for (const char* key : {"measured_decay_per_sample", "predicted_decay_per_sample"})
     EXPECT_NE(verification.find(FormatNumber(j["verify"][key].get<double>(), 5)), std::string::npos) << key;
-  EXPECT_NE(verification.find(FormatNumber(j["verify"]["overshoot"].get<double>(), 4)), std::string::npos);
-  EXPECT_NE(verification.find(FormatNumber(j["verify"]["peak_u"].get<double>(), 4)), std::string::npos);
+  for (const auto& k : j["verify"]["steps"]) {  // every step, measured beside predicted
+    EXPECT_NE(verification.find(FormatNumber(100.0 * k["overshoot"].get<double>(), 4)), std::string::npos);
+    EXPECT_NE(verification.find(FormatNumber(100.0 * k["predicted"]["overshoot"].get<double>(), 4)), std::string::npos);
+    EXPECT_NE(verification.find(FormatNumber(k["u_max"].get<double>(), 4)), std::string::npos);
+  }
+  for (const auto& g : j["verify"]["checks"]) EXPECT_NE(verification.find(g["name"].get<std::string>()), std::string::npos);
 
   // Its regression quantities: the values of the file, under their keys.
   const std::vector<Quantity> q = ExtractQuantities(LoadResultFile(json));
@@ -289,6 +295,8 @@ TEST(Report, BallDesignSectionsShowTheZPlaneAndTheVerification) {
   EXPECT_DOUBLE_EQ(find("gains.Ki"), j["gains"]["Ki"].get<double>());
   EXPECT_DOUBLE_EQ(find("gains.Kd"), j["gains"]["Kd"].get<double>());
   EXPECT_DOUBLE_EQ(find("worst_step_overshoot"), j["worst_step_overshoot"].get<double>());
+  EXPECT_DOUBLE_EQ(find("worst_margins.Ms"), j["worst_margins"]["Ms"].get<double>());
+  EXPECT_DOUBLE_EQ(find("verify.overshoot"), j["verify"]["overshoot"].get<double>());
   EXPECT_DOUBLE_EQ(find("verify.measured_decay_per_sample"), j["verify"]["measured_decay_per_sample"].get<double>());
   EXPECT_DOUBLE_EQ(find("verify.passes"), passes ? 1.0 : 0.0);
 }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <tuple>
 
 #include "common/errors.h"
 #include "results/results_json.h"
@@ -557,6 +558,62 @@ void ExpectBallGainsEqual(const BallGains& a, const BallGains& b) {
   EXPECT_DOUBLE_EQ(a.Ki, b.Ki);
   EXPECT_DOUBLE_EQ(a.Kd, b.Kd);
   EXPECT_DOUBLE_EQ(a.Tf, b.Tf);
+  EXPECT_DOUBLE_EQ(a.Tr, b.Tr);
+}
+
+// Equal, an infinity as the same infinity and NaN as NaN.
+void ExpectSame(double a, double b, const std::string& what) {
+  if (std::isnan(b)) EXPECT_TRUE(std::isnan(a)) << what;
+  else EXPECT_EQ(a, b) << what;
+}
+
+void ExpectMarginsEqual(const LoopMargins& a, const LoopMargins& b) {
+  EXPECT_EQ(a.problem, b.problem);
+  EXPECT_EQ(a.break_point, b.break_point);
+  EXPECT_EQ(a.noise_unit, b.noise_unit);
+  ExpectSame(a.max_rad_s, b.max_rad_s, "max_rad_s");
+  if (!b.problem.empty()) return;
+  for (const auto& [x, y, what] : std::vector<std::tuple<double, double, const char*>>{
+           {a.gain_margin_db, b.gain_margin_db, "gm"}, {a.gain_margin_up_db, b.gain_margin_up_db, "gm up"},
+           {a.gain_margin_down_db, b.gain_margin_down_db, "gm down"},
+           {a.gain_margin_up_rad_s, b.gain_margin_up_rad_s, "gm up at"},
+           {a.gain_margin_down_rad_s, b.gain_margin_down_rad_s, "gm down at"},
+           {a.phase_margin_deg, b.phase_margin_deg, "pm"}, {a.crossover_rad_s, b.crossover_rad_s, "wc"},
+           {a.delay_margin_s, b.delay_margin_s, "dm"}, {a.delay_margin_samples, b.delay_margin_samples, "dm samples"},
+           {a.delay_crossover_rad_s, b.delay_crossover_rad_s, "dm at"}, {a.Ms, b.Ms, "Ms"},
+           {a.Ms_rad_s, b.Ms_rad_s, "Ms at"}, {a.noise_peak, b.noise_peak, "noise"},
+           {a.noise_peak_rad_s, b.noise_peak_rad_s, "noise at"}, {a.noise_rms, b.noise_rms, "rms"}})
+    ExpectSame(x, y, what);
+}
+
+void ExpectGoalChecksEqual(const std::vector<GoalCheck>& a, const std::vector<GoalCheck>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].name, b[k].name);
+    EXPECT_EQ(a[k].unit, b[k].unit);
+    EXPECT_EQ(a[k].sense, b[k].sense);
+    ExpectSame(a[k].bound, b[k].bound, a[k].name + " bound");
+    ExpectSame(a[k].predicted, b[k].predicted, a[k].name + " predicted");
+    ExpectSame(a[k].measured, b[k].measured, a[k].name + " measured");
+    EXPECT_EQ(a[k].passes, b[k].passes);
+  }
+}
+
+LoopMargins SampleMargins(double scale) {
+  LoopMargins m;
+  m.problem = "";
+  m.break_point = "plant input";
+  m.noise_unit = "V/V";
+  m.max_rad_s = 3141.5;
+  m.gain_margin_up_db = 11.25 * scale, m.gain_margin_down_db = 6.5 * scale;
+  m.gain_margin_db = 6.5 * scale;
+  m.gain_margin_up_rad_s = 410.0, m.gain_margin_down_rad_s = 45.5;
+  m.phase_margin_deg = 31.25 * scale, m.crossover_rad_s = 125.5;
+  m.delay_margin_s = HUGE_VAL;  // no crossover lag: "inf" in the file
+  m.delay_margin_samples = HUGE_VAL;
+  m.Ms = 1.875 * scale, m.Ms_rad_s = 150.25;
+  m.noise_peak = 16.5, m.noise_peak_rad_s = 3141.5, m.noise_rms = 14.75;
+  return m;
 }
 
 void ExpectBallPolesEqual(const BallPoleSummary& a, const BallPoleSummary& b) {
@@ -577,6 +634,13 @@ void ExpectBallStepEqual(const BallStepCheck& a, const BallStepCheck& b) {
   EXPECT_DOUBLE_EQ(a.u_max, b.u_max);
   EXPECT_DOUBLE_EQ(a.peak_drive, b.peak_drive);
   EXPECT_EQ(a.within_limits, b.within_limits);
+  ExpectSame(a.overshoot, b.overshoot, "overshoot");
+  ExpectSame(a.settling_time, b.settling_time, "settling");
+  ExpectSame(a.predicted.overshoot, b.predicted.overshoot, "predicted overshoot");
+  ExpectSame(a.predicted.settling_time, b.predicted.settling_time, "predicted settling");
+  ExpectSame(a.predicted.u_min, b.predicted.u_min, "predicted u_min");
+  ExpectSame(a.predicted.u_max, b.predicted.u_max, "predicted u_max");
+  ExpectSame(a.predicted.peak_drive, b.predicted.peak_drive, "predicted peak");
   EXPECT_EQ(a.problem, b.problem);
 }
 
@@ -588,16 +652,29 @@ BallDesignResult SampleBallDesign(const TempDir& dir) {
   r.model = dir.File("ball.toml", "system = \"ball_levitator\"\n");
   r.inputs = {r.model};
   r.seed = 4;
-  r.min_damping = 0.3;
+  r.goals.max_overshoot = 0.4;
+  r.goals.max_Ms = 1.9;
+  r.goals.min_gain_margin_db = 5.5;
+  r.goals.min_phase_margin_deg = 35.0;
+  r.goals.max_noise_gain = 20.5;
+  r.goals.min_damping = 0.3;
+  r.goals.bandwidth_fraction = 0.25;
   r.origin_radius = 0.05;
-  r.bandwidth_fraction = 0.25;
   r.bandwidth_limit = 157.08;
-  r.max_overshoot = 0.4;
+  r.overshoot_target = 0.375;
+  r.tightenings = 2;
   r.worst_overshoot = 0.21;
+  r.predicted_overshoot = 0.205;
+  r.model_margins = SampleMargins(1.0);
+  r.margins = SampleMargins(1.25);
+  r.worst_margins = SampleMargins(1.5);
+  r.checks = {{"overshoot", "", "max", 0.4, 0.205, 0.21, true},
+              {"settling_time", "s", "", NAN, 0.125, 0.25, true},
+              {"gain_margin", "dB", "min", 5.5, HUGE_VAL, NAN, true}};
   r.operating_gap = 0.008;
   r.Ts = 0.002;
-  r.model_gains = {-300.0, -1500.0, -9.0, 0.004};
-  r.gains = {-412.5, -2210.25, -11.75, 0.004};
+  r.model_gains = {-300.0, -1500.0, -9.0, 0.004, 0.0};
+  r.gains = {-412.5, -2210.25, -11.75, 0.004, 0.0125};
   r.model_poles.spectral_radius = 0.991;
   r.model_poles.min_damping = 0.12;
   r.model_poles.dominant_abs_s = 41.5;
@@ -622,6 +699,9 @@ BallDesignResult SampleBallDesign(const TempDir& dir) {
   k.u_max = 7.25;
   k.peak_drive = 1.8;
   k.within_limits = true;
+  k.overshoot = 0.21;
+  k.settling_time = 0.3125;
+  k.predicted = {0.205, 0.3, -2.25, 7.0, 1.75};
   k.problem = "";
   r.steps = {k, k};
   r.steps[1].r_from = 0.009;
@@ -630,6 +710,10 @@ BallDesignResult SampleBallDesign(const TempDir& dir) {
   r.steps[1].problem = "the ball left its travel at t = 1.2 s";
   BallVerification v;
   v.step = k;
+  v.steps = {k, r.steps[1]};
+  v.measured_margins = SampleMargins(1.125);
+  v.checks = r.checks;
+  v.checks[2].measured = 6.25;
   v.overshoot = 0.19;
   v.settling_time = 0.31;
   v.measured_decay = 0.9603;
@@ -662,12 +746,23 @@ TEST(ResultsJson, BallDesignRoundTrip) {
   EXPECT_EQ(b.model, r.model);
   EXPECT_EQ(b.inputs, r.inputs);
   EXPECT_EQ(b.seed, r.seed);
-  EXPECT_DOUBLE_EQ(b.min_damping, r.min_damping);
+  EXPECT_DOUBLE_EQ(b.goals.max_overshoot, r.goals.max_overshoot);
+  EXPECT_DOUBLE_EQ(b.goals.max_Ms, r.goals.max_Ms);
+  EXPECT_DOUBLE_EQ(b.goals.min_gain_margin_db, r.goals.min_gain_margin_db);
+  EXPECT_DOUBLE_EQ(b.goals.min_phase_margin_deg, r.goals.min_phase_margin_deg);
+  EXPECT_DOUBLE_EQ(b.goals.max_noise_gain, r.goals.max_noise_gain);
+  EXPECT_DOUBLE_EQ(b.goals.min_damping, r.goals.min_damping);
+  EXPECT_DOUBLE_EQ(b.goals.bandwidth_fraction, r.goals.bandwidth_fraction);
   EXPECT_DOUBLE_EQ(b.origin_radius, r.origin_radius);
-  EXPECT_DOUBLE_EQ(b.bandwidth_fraction, r.bandwidth_fraction);
   EXPECT_DOUBLE_EQ(b.bandwidth_limit, r.bandwidth_limit);
-  EXPECT_DOUBLE_EQ(b.max_overshoot, r.max_overshoot);
+  EXPECT_DOUBLE_EQ(b.overshoot_target, r.overshoot_target);
+  EXPECT_EQ(b.tightenings, r.tightenings);
   EXPECT_DOUBLE_EQ(b.worst_overshoot, r.worst_overshoot);
+  EXPECT_DOUBLE_EQ(b.predicted_overshoot, r.predicted_overshoot);
+  ExpectMarginsEqual(b.model_margins, r.model_margins);
+  ExpectMarginsEqual(b.margins, r.margins);
+  ExpectMarginsEqual(b.worst_margins, r.worst_margins);
+  ExpectGoalChecksEqual(b.checks, r.checks);
   EXPECT_DOUBLE_EQ(b.operating_gap, r.operating_gap);
   EXPECT_DOUBLE_EQ(b.Ts, r.Ts);
   ExpectBallGainsEqual(b.model_gains, r.model_gains);
@@ -681,6 +776,10 @@ TEST(ResultsJson, BallDesignRoundTrip) {
   for (size_t k = 0; k < r.steps.size(); ++k) ExpectBallStepEqual(b.steps[k], r.steps[k]);
   ASSERT_TRUE(b.verify.has_value());
   ExpectBallStepEqual(b.verify->step, r.verify->step);
+  ASSERT_EQ(b.verify->steps.size(), r.verify->steps.size());
+  for (size_t k = 0; k < r.verify->steps.size(); ++k) ExpectBallStepEqual(b.verify->steps[k], r.verify->steps[k]);
+  ExpectMarginsEqual(b.verify->measured_margins, r.verify->measured_margins);
+  ExpectGoalChecksEqual(b.verify->checks, r.verify->checks);
   EXPECT_DOUBLE_EQ(b.verify->overshoot, r.verify->overshoot);
   EXPECT_DOUBLE_EQ(b.verify->settling_time, r.verify->settling_time);
   EXPECT_DOUBLE_EQ(b.verify->measured_decay, r.verify->measured_decay);
@@ -699,13 +798,15 @@ TEST(ResultsJson, BallDesignRoundTrip) {
 }
 
 TEST(ResultsJson, FailedBallDesignRoundTrip) {
-  // A failed design without --verify and without an overshoot constraint: the infinities are
-  // written as null and read back as HUGE_VAL (the struct's "none"), the failure and the
+  // A failed design without --verify, without a noise or bandwidth goal, unstable: the
+  // infinities are written as "inf" and read back as HUGE_VAL (the struct's "none"), the failure and the
   // problems of an unlinearisable loop survive, and it is infeasible.
   TempDir dir;
   BallDesignResult r = SampleBallDesign(dir);
-  r.max_overshoot = HUGE_VAL;
+  r.goals.max_noise_gain = HUGE_VAL;
+  r.goals.bandwidth_fraction = HUGE_VAL;
   r.worst_overshoot = HUGE_VAL;
+  r.margins.problem = "the closed loop is unstable: no margins";
   r.verify.reset();
   r.robust_from.clear();
   r.robust_names.clear();
@@ -714,8 +815,10 @@ TEST(ResultsJson, FailedBallDesignRoundTrip) {
   r.feasible = false;
   r.failure = "no gains within the bounds stabilise the loop (best worst spectral radius 1.02)";
   const BallDesignResult b = RoundTrip(dir, "bf.json", ToJsonText(r)).ball_design;
-  EXPECT_EQ(b.max_overshoot, HUGE_VAL);
+  EXPECT_EQ(b.goals.max_noise_gain, HUGE_VAL);
+  EXPECT_EQ(b.goals.bandwidth_fraction, HUGE_VAL);
   EXPECT_EQ(b.worst_overshoot, HUGE_VAL);
+  EXPECT_EQ(b.margins.problem, r.margins.problem);
   EXPECT_FALSE(b.verify.has_value());
   EXPECT_TRUE(b.robust_from.empty());
   EXPECT_EQ(b.model_poles.problem, r.model_poles.problem);
@@ -862,7 +965,9 @@ TEST(ResultsJson, BallDesignBadValuesNameTheKey) {
   ExpectInputError(dir.File("g.json", with("\"Kp\": -412.5", "\"Kp\": \"-412.5\"")),
                    {dir.path() + "/g.json", "gains.Kp", "expected a number, got string"});
   ExpectInputError(dir.File("p.json", with("\"passes\": true", "\"passes\": 1")),
-                   {"verify.passes", "expected true or false"});
+                   {"checks[0].passes", "expected true or false"});
+  ExpectInputError(dir.File("i.json", with("\"delay_margin_s\": \"inf\"", "\"delay_margin_s\": \"big\"")),
+                   {"margins.delay_margin_s", "expected a number, \"inf\""});
   ExpectInputError(dir.File("z.json", with("\"poles_z\": [", "\"poles_z\": [3,")),
                    {"design_poles.poles_z[0]", "expected an array"});
 }
