@@ -69,6 +69,11 @@ std::string DesignCommandLine(const DesignCliOptions& o, const design::GainDesig
      << " --T " << Exact(b.T_min) << ":" << Exact(b.T_max) << " --n " << b.n_min << ":" << b.n_max
      << " --min-damping " << Exact(b.min_damping);
   if (b.max_gain) os << " --max-gain " << Exact(*b.max_gain);
+  const LoopGoals& g = opt.goals;
+  if (std::isfinite(g.max_Ms)) os << " --max-Ms " << Exact(g.max_Ms);
+  if (g.min_gain_margin_db > 0.0) os << " --min-gain-margin " << Exact(g.min_gain_margin_db);
+  if (g.min_phase_margin_deg > 0.0) os << " --min-phase-margin " << Exact(g.min_phase_margin_deg);
+  if (std::isfinite(g.max_noise_gain)) os << " --max-noise-gain " << Exact(g.max_noise_gain);
   os << " --sign " << (opt.signs.size() > 1 ? std::string("both") : std::to_string(opt.signs.front()));
   os << " --seed " << o.seed;
   if (o.verify) os << " --verify";
@@ -95,8 +100,12 @@ void RunDesign(const DesignCliOptions& o) {
   }
   if (o.min_damping) opt.bounds.min_damping = *o.min_damping;
   if (o.max_gain) opt.bounds.max_gain = *o.max_gain;
-  if (o.sign.empty()) opt.signs = {model.gains.sign};
-  else if (o.sign == "both") opt.signs = {-1, 1};
+  if (o.max_Ms) opt.goals.max_Ms = *o.max_Ms;
+  if (o.min_gain_margin) opt.goals.min_gain_margin_db = *o.min_gain_margin;
+  if (o.min_phase_margin) opt.goals.min_phase_margin_deg = *o.min_phase_margin;
+  if (o.max_noise_gain) opt.goals.max_noise_gain = *o.max_noise_gain;
+  // No --sign: both conventions, and the summary says which is the model file's and which stabilises.
+  if (o.sign.empty() || o.sign == "both") opt.signs = {-1, 1};
   else opt.signs = {std::stoi(o.sign)};
   if (const std::string why = opt.Validate(); !why.empty()) throw InputError("design: " + why);
 
@@ -115,23 +124,11 @@ void RunDesign(const DesignCliOptions& o) {
   }
   Progress progress("design");
   r.search = design::DesignGains(sets, opt, &progress);
-  r.nominal_gains = model.gains;
-  r.nominal_modes = AnalyseModes(model.nominal, model.gains);
   const GainDesignResult& result = r.search;
   const SignDesign& best = result.by_sign[result.best];
   if (o.verify && result.feasible())
     r.verify = design::VerifyGains(model.nominal, best.gains, TunedLcSimOptions{});
-  if (!result.feasible()) {
-    const std::string what = best.spectral_abscissa < 0.0
-                                 ? "no gains within the bounds meet the minimum damping ratio " +
-                                       std::to_string(opt.bounds.min_damping) + " (worst slow-pair damping " +
-                                       std::to_string(best.min_slow_damping) + ")"
-                                 : "no gains within the bounds stabilise the model";
-    r.failure = what + "; best spectral abscissa " + std::to_string(best.spectral_abscissa) +
-                " 1/s (sign " + std::to_string(best.sign) + ")";
-  } else if (r.verify && !r.verify->decays) {
-    r.failure = "the nonlinear run with the designed gains does not decay";
-  }
+  design::JudgeTunedLcDesign(model, opt, &r);
   // A failed design still writes its JSON (the best gains found and why they fail), with
   // "status": "failed" and the reason in "failure".
   WriteFileAtomically(o.json, ToJsonText(r));
@@ -255,7 +252,9 @@ void RegisterDesign(CLI::App& app) {
   auto o = std::make_shared<DesignCliOptions>();
   CLI::App* cmd = app.add_subcommand(
       "design",
-      "Search feedback gains. tuned_lc: (K_p, T, n) that minimise the spectral abscissa.\n"
+      "Search feedback gains. tuned_lc: (K_p, T, n) that minimise the spectral abscissa (the paper's\n"
+      "criterion) for each sign convention, subject to a minimum damping and optional margin goals;\n"
+      "the margins of the loop broken at the supply amplitude are reported beside it.\n"
       "ball_levitator: the digital PID's (Kp, Ki, Kd), Tf fixed, that minimise the worst spectral\n"
       "radius max|z| of the sampled-data closed loop at the experiment's r0 subject to the goals:\n"
       "step overshoot, Ms, gain and phase margins (and optionally the noise gain, a pole damping and a\n"
@@ -286,12 +285,14 @@ void RegisterDesign(CLI::App& app) {
       ->check(Within(1e-3, 10.0));
   cmd->add_option("--max-Ms", o->max_Ms,
                   "the sensitivity peak max|1/(1+L)| of the loop broken at the plant input at most this\n"
-                  "(default 2, i.e. 6 dB)")
+                  "(ball_levitator default 2, i.e. 6 dB; tuned_lc default: none, reported)")
       ->check(Within(1.0001, 100.0));
   cmd->add_option("--min-gain-margin", o->min_gain_margin,
-                  "gain margin [dB] at least this, both ways (the loop gain may rise and fall by it) (default 6)")
+                  "gain margin [dB] at least this, both ways (the loop gain may rise and fall by it)\n"
+                  "(ball_levitator default 6; tuned_lc default: none, reported)")
       ->check(Within(0.0, 60.0));
-  cmd->add_option("--min-phase-margin", o->min_phase_margin, "phase margin [deg] at least this (default 30)")
+  cmd->add_option("--min-phase-margin", o->min_phase_margin,
+                  "phase margin [deg] at least this (ball_levitator default 30; tuned_lc default: none, reported)")
       ->check(Within(0.0, 89.0));
   cmd->add_option("--max-noise-gain", o->max_noise_gain,
                   "peak gain from sensor noise to the drive at most this: ball_levitator |K S| from the ADC\n"
@@ -299,7 +300,9 @@ void RegisterDesign(CLI::App& app) {
       ->check(PositiveUpTo(1e12));
   cmd->add_option("--max-gain", o->max_gain, "tuned_lc: ceiling on K_p + n, the high-frequency gain [V/A^2]")
       ->check(PositiveUpTo(1e9));
-  cmd->add_option("--sign", o->sign, "tuned_lc: sign convention E = E_e + sign E_c: -1, 1 or both")
+  cmd->add_option("--sign", o->sign,
+                  "tuned_lc: sign convention E = E_e + sign E_c: -1, 1 or both (default both: the summary says\n"
+                  "which is the model file's and which stabilises)")
       ->check(CLI::IsMember({"-1", "1", "both"}));
   cmd->add_option("--seed", o->seed, "seed of the search and of the --robust-from draws (reproducible)");
   cmd->add_flag("--verify", o->verify,

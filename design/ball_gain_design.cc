@@ -12,6 +12,7 @@
 #include "ball_levitator/ball_linear.h"
 #include "common/errors.h"
 #include "common/progress.h"
+#include "design/loop_margins.h"
 
 namespace maglev::design {
 
@@ -119,9 +120,10 @@ namespace {
 constexpr int kStepSample = 11;        // the step falls between samples 10 and 11
 constexpr double kLimitMargin = 0.02;  // the search keeps u this fraction of (u_max − u_min) off the limits
 constexpr int kMaxPredictedSamples = 5000;
-// The search holds the margins this far inside their goals, so that the verification's
-// measurement (which agrees with the linear loop to ~1e-4) is not decided by rounding.
-constexpr double kMsSlack = 2e-3, kGainMarginSlackDb = 0.05, kPhaseMarginSlackDeg = 0.2;
+// The search holds the margins this far inside their goals (MarginViolation: 0.2 % of Ms,
+// 0.05 dB, 0.2°), so that the verification's measurement (which agrees with the linear loop to
+// ~1e-4) is not decided by rounding.
+constexpr double kMarginSlack = 2e-3;
 
 struct StepRun {
   BallStepCheck check;
@@ -218,26 +220,6 @@ struct Evaluation {
   double value = 4.0;
 };
 
-// Field-by-field worst of the sets' margins (frequencies of the member that sets each).
-LoopMargins Worst(const std::vector<LoopMargins>& all) {
-  LoopMargins w = all.front();
-  for (const LoopMargins& m : all) {
-    if (!m.problem.empty()) return m;
-    if (m.gain_margin_up_db < w.gain_margin_up_db) w.gain_margin_up_db = m.gain_margin_up_db, w.gain_margin_up_rad_s = m.gain_margin_up_rad_s;
-    if (m.gain_margin_down_db < w.gain_margin_down_db)
-      w.gain_margin_down_db = m.gain_margin_down_db, w.gain_margin_down_rad_s = m.gain_margin_down_rad_s;
-    if (m.phase_margin_deg < w.phase_margin_deg) w.phase_margin_deg = m.phase_margin_deg, w.crossover_rad_s = m.crossover_rad_s;
-    if (m.delay_margin_s < w.delay_margin_s)
-      w.delay_margin_s = m.delay_margin_s, w.delay_margin_samples = m.delay_margin_samples,
-      w.delay_crossover_rad_s = m.delay_crossover_rad_s;
-    if (m.Ms > w.Ms) w.Ms = m.Ms, w.Ms_rad_s = m.Ms_rad_s;
-    if (m.noise_peak > w.noise_peak) w.noise_peak = m.noise_peak, w.noise_peak_rad_s = m.noise_peak_rad_s;
-    if (m.noise_rms > w.noise_rms || std::isnan(w.noise_rms)) w.noise_rms = m.noise_rms;
-  }
-  w.gain_margin_db = std::min(w.gain_margin_up_db, w.gain_margin_down_db);
-  return w;
-}
-
 // The steps' relative violations of the overshoot target and the drive's limits (with the
 // search's margin) for the predictions `steps`.
 double StepViolation(const Context& ctx, const BallController& c, const std::vector<BallStepPrediction>& steps) {
@@ -296,22 +278,15 @@ Evaluation Evaluate(const Context& ctx, const BallGains& g, bool final_design) {
     return e;
   }
   for (size_t k = 0; k < sets.size(); ++k) e.margins.push_back(BallMargins(sets[k], c, stable[k], final_design));
-  e.worst = Worst(e.margins);
+  e.worst = WorstMargins(e.margins);
   e.steps = PredictSteps(ctx, steps, c);
   if (!(e.radius < 1.0)) {
     e.value = 2.0 + (1.0 - 1.0 / e.radius);
     return e;
   }
   // The goals' relative violations.
-  const LoopMargins& m = e.worst;
-  double v = 0.0;
-  v += std::max(0.0, m.Ms - goals.max_Ms * (1.0 - kMsSlack)) / goals.max_Ms;
-  const double gm = goals.min_gain_margin_db + kGainMarginSlackDb;
-  v += std::max(0.0, gm - m.gain_margin_db) / std::max(gm, 1.0);
-  const double pm = goals.min_phase_margin_deg + kPhaseMarginSlackDeg;
-  v += std::max(0.0, pm - m.phase_margin_deg) / std::max(pm, 1.0);
-  if (std::isfinite(goals.max_noise_gain))
-    v += std::max(0.0, m.noise_peak - goals.max_noise_gain * (1.0 - kMsSlack)) / goals.max_noise_gain;
+  const LoopGoals loop_goals{goals.max_Ms, goals.min_gain_margin_db, goals.min_phase_margin_deg, goals.max_noise_gain};
+  double v = MarginViolation(e.worst, loop_goals, kMarginSlack);
   if (goals.min_damping > 0.0) v += std::max(0.0, goals.min_damping - e.damping);
   if (std::isfinite(limit)) v += std::max(0.0, e.bandwidth_ratio - 1.0);
   v += StepViolation(ctx, c, e.steps);

@@ -14,6 +14,8 @@
 #include <thread>
 
 #include "common/progress.h"
+#include "design/lc_loop.h"
+#include "design/loop_margins.h"
 #include "tuned_lc/true_characteristic.h"
 
 namespace maglev::design {
@@ -24,6 +26,10 @@ std::string GainDesignOptions::Validate() const {
   if (!(b.T_min > 0.0 && b.T_max >= b.T_min)) return "need 0 < T_min <= T_max";
   if (!(b.n_min >= 1 && b.n_max >= b.n_min)) return "need 1 <= n_min <= n_max";
   if (!(b.min_damping >= 0.0 && b.min_damping < 1.0)) return "min damping must be in [0, 1)";
+  if (!(goals.max_Ms > 1.0)) return "--max-Ms: must be > 1";
+  if (!(goals.min_gain_margin_db >= 0.0 && std::isfinite(goals.min_gain_margin_db))) return "--min-gain-margin: must be >= 0 dB";
+  if (!(goals.min_phase_margin_deg >= 0.0 && goals.min_phase_margin_deg < 90.0)) return "--min-phase-margin: must be in [0, 90) deg";
+  if (!(goals.max_noise_gain > 0.0)) return "--max-noise-gain: must be > 0";
   if (b.max_gain && !(*b.max_gain > 0.0)) return "max gain must be > 0";
   if (b.max_gain && *b.max_gain - b.n_min < b.Kp_min) {
     std::ostringstream os;  // the ceiling bounds K_p + n, so no gains in the box satisfy it
@@ -81,6 +87,18 @@ double Penalised(const Score& s, double min_damping) {
   return s.abscissa + 1e3 * std::max(0.0, min_damping - s.damping);
 }
 
+constexpr double kMarginSlack = 2e-3;  // as the ball's search (MarginViolation)
+
+// With margin goals: the ranking of DesignObjective's comment.
+double Ranked(const Splits& splits, const TunedLcGains& gains, const Score& s, double min_damping, const LoopGoals& goals) {
+  if (!goals.Any()) return Penalised(s, min_damping);
+  if (!(s.abscissa < 0.0)) return 1e4 + s.abscissa;
+  std::vector<LoopMargins> all;
+  for (const TunedLcTrueSplit& split : splits) all.push_back(TunedLcMargins(split, gains, true));
+  const double v = MarginViolation(WorstMargins(all), goals, kMarginSlack);
+  return v > 0.0 ? 1e3 * (1.0 + v / (1.0 + v)) : Penalised(s, min_damping);
+}
+
 // The search box for one n: u in [0,1]^2 maps to K_p (linear) and T (logarithmic).
 struct Box {
   double Kp_lo, Kp_hi, logT_lo, logT_hi;
@@ -97,6 +115,7 @@ struct Box {
 struct Search {
   const Splits* splits;
   double min_damping;
+  LoopGoals goals;
   Box box;
   int n;
   int sign;
@@ -111,7 +130,8 @@ double NloptObjective(const std::vector<double>& u, std::vector<double>& /*grad*
   ++s->evaluations;
   double v = 0.0;
   try {
-    v = Penalised(EvaluateSplit(*s->splits, s->box.Gains(u.data(), s->n, s->sign)), s->min_damping);
+    const TunedLcGains g = s->box.Gains(u.data(), s->n, s->sign);
+    v = Ranked(*s->splits, g, EvaluateSplit(*s->splits, g), s->min_damping, s->goals);
   } catch (...) {  // e.g. a root finder that did not converge: stop, and rethrow in RunNlopt
     s->error = std::current_exception();
     throw nlopt::forced_stop();
@@ -170,7 +190,7 @@ SignDesign DesignSign(const std::vector<TunedLcParameters>& sets, const GainDesi
   const Splits splits = SplitSets(sets, sign);
   for (int n : SearchedN(b)) {
     const double Kp_hi = b.max_gain ? std::min(b.Kp_max, *b.max_gain - n) : b.Kp_max;
-    Search s{&splits, b.min_damping, {b.Kp_min, Kp_hi, std::log10(b.T_min), std::log10(b.T_max)},
+    Search s{&splits, b.min_damping, o.goals, {b.Kp_min, Kp_hi, std::log10(b.T_min), std::log10(b.T_max)},
              n, sign};
     RunNlopt(nlopt::GN_DIRECT_L, o.global_evaluations, 0.0, s, {0.5, 0.5});
     out.evaluations += s.evaluations;
@@ -198,16 +218,81 @@ SignDesign DesignSign(const std::vector<TunedLcParameters>& sets, const GainDesi
   const Score score = Evaluate(sets, out.gains);
   out.spectral_abscissa = score.abscissa;
   out.min_slow_damping = score.damping;
-  out.feasible = score.abscissa < 0.0 && score.damping >= b.min_damping;
   out.modes = AnalyseModes(sets.front(), out.gains);
+  std::vector<LoopMargins> all;
+  for (size_t k = 0; k < sets.size(); ++k)
+    all.push_back(TunedLcMargins(splits[k], out.gains, AnalyseModes(sets[k], out.gains).spectral_abscissa < 0.0));
+  out.margins = all.front();
+  out.worst_margins = WorstMargins(all);
+  out.feasible = score.abscissa < 0.0 && score.damping >= b.min_damping &&
+                 (!o.goals.Any() || MarginViolation(out.worst_margins, o.goals, 0.0) == 0.0);
   return out;
 }
 
 }  // namespace
 
 double DesignObjective(const std::vector<TunedLcParameters>& sets, const TunedLcGains& gains,
-                       double min_damping) {
-  return Penalised(EvaluateSplit(SplitSets(sets, gains.sign), gains), min_damping);
+                       double min_damping, const LoopGoals& goals) {
+  const Splits splits = SplitSets(sets, gains.sign);
+  return Ranked(splits, gains, EvaluateSplit(splits, gains), min_damping, goals);
+}
+
+namespace {
+
+std::string Fixed(double x) {
+  std::ostringstream os;
+  os.precision(6);
+  os << x;
+  return os.str();
+}
+
+GoalCheck Row(const std::string& name, const std::string& unit, const std::string& sense, double bound,
+              double predicted, double measured = NAN) {
+  GoalCheck g{name, unit, sense, bound, predicted, measured, false};
+  JudgeGoal(&g);
+  return g;
+}
+
+}  // namespace
+
+void JudgeTunedLcDesign(const TunedLcModel& model, const GainDesignOptions& o, DesignResult* r) {
+  r->nominal_gains = model.gains;
+  r->nominal_modes = AnalyseModes(model.nominal, model.gains);
+  r->model_sign = model.gains.sign;
+  r->goals = o.goals;
+  const GainDesignResult& result = r->search;
+  const SignDesign& best = result.by_sign[result.best];
+  const LoopGoals& g = o.goals;
+  const LoopMargins& m = best.worst_margins;
+  r->checks = {Row("spectral_abscissa", "1/s", "max", 0.0, best.spectral_abscissa),
+               Row("min_slow_damping", "", o.bounds.min_damping > 0.0 ? "min" : "", o.bounds.min_damping > 0.0 ? o.bounds.min_damping : NAN,
+                   best.min_slow_damping),
+               Row("Ms", "", std::isfinite(g.max_Ms) ? "max" : "", std::isfinite(g.max_Ms) ? g.max_Ms : NAN, m.Ms),
+               Row("gain_margin", "dB", g.min_gain_margin_db > 0.0 ? "min" : "",
+                   g.min_gain_margin_db > 0.0 ? g.min_gain_margin_db : NAN, m.gain_margin_db),
+               Row("phase_margin", "deg", g.min_phase_margin_deg > 0.0 ? "min" : "",
+                   g.min_phase_margin_deg > 0.0 ? g.min_phase_margin_deg : NAN, m.phase_margin_deg),
+               Row("delay_margin", "s", "", NAN, m.delay_margin_s),
+               Row("noise_gain", "V/A^2", std::isfinite(g.max_noise_gain) ? "max" : "",
+                   std::isfinite(g.max_noise_gain) ? g.max_noise_gain : NAN, m.noise_peak)};
+  if (r->verify)  // the nonlinear run's decay rate beside the nearest true root's
+    r->checks.push_back(Row("decay_rate", "1/s", "max", 0.0, r->verify->predicted_rate, r->verify->measured.rate));
+  r->failure.clear();
+  if (!result.feasible()) {
+    std::string what = "no gains within the bounds stabilise the model";
+    if (best.spectral_abscissa < 0.0) {
+      what.clear();
+      for (const GoalCheck& c : r->checks)
+        if (!c.passes && !c.sense.empty())
+          what += (what.empty() ? "" : "; ") + c.name + " " + Fixed(c.predicted) + (c.unit.empty() ? "" : " " + c.unit) +
+                  (c.sense == "max" ? " above" : " below") + " the goal " + Fixed(c.bound);
+      what = "no gains within the bounds meet the goals (" + what + ")";
+    }
+    r->failure = what + "; best spectral abscissa " + Fixed(best.spectral_abscissa) + " 1/s (sign " +
+                 std::to_string(best.sign) + ")";
+  } else if (r->verify && !r->verify->decays) {
+    r->failure = "the nonlinear run with the designed gains does not decay";
+  }
 }
 
 GainDesignResult DesignGains(const std::vector<TunedLcParameters>& sets,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "results/command_results.h"
+#include "results/loop_margins.h"
 #include "tuned_lc/characteristic.h"
 #include "tuned_lc/model.h"
 
@@ -18,6 +19,7 @@ namespace maglev::design {
 
 struct GainDesignOptions {
   TunedLcDesignBounds bounds;
+  LoopGoals goals;                // margins of the loop broken at E (design/lc_loop.h); none by default
   std::vector<int> signs = {-1};  // sign conventions to search, each reported
   uint64_t seed = 1;              // NLopt's generator (nlopt::srand) and the restart points
   // Global phase: DIRECT-L over (K_p, log10 T) for every integer n; evaluations per n.
@@ -40,8 +42,16 @@ GainDesignResult DesignGains(const std::vector<TunedLcParameters>& sets,
                              const GainDesignOptions& options, Progress* progress = nullptr);
 
 // The objective the search minimises, exposed for tests and the benchmark: the worst spectral
-// abscissa over `sets`, plus 1e3 [1/s] per unit of damping ratio below `min_damping`.
+// abscissa over `sets`, plus 1e3 [1/s] per unit of damping ratio below `min_damping`; with
+// margin goals, a stable point that misses them scores 1e3 (1 + V/(1 + V)) (V the summed relative
+// violation, MarginViolation) and an unstable one 1e4 + its abscissa, so every feasible point
+// ranks above every infeasible one and every stable above every unstable.
 double DesignObjective(const std::vector<TunedLcParameters>& sets, const TunedLcGains& gains,
-                       double min_damping);
+                       double min_damping, const LoopGoals& goals = {});
+
+// After the search (and --verify): the model file's gains and their roots, the chosen sign's
+// goal rows (the spectral abscissa, the minimum damping, the margins; the verification's measured
+// decay rate) and the failure message of a design that fails (the CLI's and the Python module's).
+void JudgeTunedLcDesign(const TunedLcModel& model, const GainDesignOptions& options, DesignResult* result);
 
 }  // namespace maglev::design

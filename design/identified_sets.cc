@@ -75,6 +75,40 @@ IdentifiedUncertainty ReadIdentifiedUncertainty(const std::string& path, const s
         u.correlation(a, b) = rho;
       }
   }
+  // A correlation matrix is symmetric, has a unit diagonal and is positive semidefinite (to
+  // rounding: the identification writes it to 17 digits); anything else draws nonsense sets.
+  const Eigen::MatrixXd& rho = u.correlation;
+  for (Eigen::Index a = 0; a < n; ++a) {
+    const std::string pa = u.names[static_cast<size_t>(a)];
+    if (std::fabs(rho(a, a) - 1.0) > 1e-9) {
+      std::ostringstream os;
+      os << "the correlation matrix's diagonal entry of '" << pa << "' is " << rho(a, a) << ", not 1";
+      Fail(path, os.str());
+    }
+    for (Eigen::Index b = a + 1; b < n; ++b) {
+      const std::string pb = u.names[static_cast<size_t>(b)];
+      if (std::fabs(rho(a, b) - rho(b, a)) > 1e-9) {
+        std::ostringstream os;
+        os << "the correlation matrix is not symmetric: (" << pa << ", " << pb << ") = " << rho(a, b) << " but ("
+           << pb << ", " << pa << ") = " << rho(b, a);
+        Fail(path, os.str());
+      }
+      if (std::fabs(rho(a, b)) > 1.0 + 1e-9) {
+        std::ostringstream os;
+        os << "the correlation of '" << pa << "' and '" << pb << "' is " << rho(a, b) << ", outside [-1, 1]";
+        Fail(path, os.str());
+      }
+    }
+  }
+  if (n > 1) {
+    const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(rho, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    if (smallest < -1e-8) {
+      std::ostringstream os;
+      os << "the correlation matrix is not positive semidefinite (smallest eigenvalue " << smallest
+         << "): no distribution has these correlations";
+      Fail(path, os.str());
+    }
+  }
   return u;
 }
 

@@ -142,4 +142,39 @@ void ComputeMargins(const LoopResponse& loop, bool stable, LoopMargins* m) {
   m->gain_margin_db = std::min(m->gain_margin_up_db, m->gain_margin_down_db);
 }
 
+LoopMargins WorstMargins(const std::vector<LoopMargins>& all) {
+  LoopMargins w = all.front();
+  for (const LoopMargins& m : all) {
+    if (!m.problem.empty()) return m;
+    if (m.gain_margin_up_db < w.gain_margin_up_db) w.gain_margin_up_db = m.gain_margin_up_db, w.gain_margin_up_rad_s = m.gain_margin_up_rad_s;
+    if (m.gain_margin_down_db < w.gain_margin_down_db)
+      w.gain_margin_down_db = m.gain_margin_down_db, w.gain_margin_down_rad_s = m.gain_margin_down_rad_s;
+    if (m.phase_margin_deg < w.phase_margin_deg) w.phase_margin_deg = m.phase_margin_deg, w.crossover_rad_s = m.crossover_rad_s;
+    if (m.delay_margin_s < w.delay_margin_s)
+      w.delay_margin_s = m.delay_margin_s, w.delay_margin_samples = m.delay_margin_samples,
+      w.delay_crossover_rad_s = m.delay_crossover_rad_s;
+    if (m.Ms > w.Ms) w.Ms = m.Ms, w.Ms_rad_s = m.Ms_rad_s;
+    if (m.noise_peak > w.noise_peak) w.noise_peak = m.noise_peak, w.noise_peak_rad_s = m.noise_peak_rad_s;
+    if (m.noise_rms > w.noise_rms || std::isnan(w.noise_rms)) w.noise_rms = m.noise_rms;
+  }
+  w.gain_margin_db = std::min(w.gain_margin_up_db, w.gain_margin_down_db);
+  return w;
+}
+
+double MarginViolation(const LoopMargins& m, const LoopGoals& g, double slack) {
+  const double k = slack / 2e-3;
+  double v = 0.0;
+  if (std::isfinite(g.max_Ms)) v += std::max(0.0, m.Ms - g.max_Ms * (1.0 - slack)) / g.max_Ms;
+  if (g.min_gain_margin_db > 0.0) {
+    const double gm = g.min_gain_margin_db + 0.05 * k;
+    v += std::max(0.0, gm - m.gain_margin_db) / std::max(gm, 1.0);
+  }
+  if (g.min_phase_margin_deg > 0.0) {
+    const double pm = g.min_phase_margin_deg + 0.2 * k;
+    v += std::max(0.0, pm - m.phase_margin_deg) / std::max(pm, 1.0);
+  }
+  if (std::isfinite(g.max_noise_gain)) v += std::max(0.0, m.noise_peak - g.max_noise_gain * (1.0 - slack)) / g.max_noise_gain;
+  return v;
+}
+
 }  // namespace maglev::design

@@ -29,4 +29,13 @@ std::vector<double> LogGrid(double lo, double hi, int count);
 // closed loop at gain 1 is stable; for an unstable one only `problem`.
 void ComputeMargins(const LoopResponse& loop, bool closed_loop_stable, LoopMargins* m);
 
+// Field by field the worst of several loops' margins (the frequencies of the member that sets
+// each): a robust design's worst member. A member with a problem is returned as it is.
+LoopMargins WorstMargins(const std::vector<LoopMargins>& all);
+
+// The relative violation of `goals` by `m`, summed (0: all met), each goal held `slack` inside
+// (a fraction of Ms and the noise gain; 0.05 dB of the gain margin and 0.2° of the phase
+// margin per unit of slack/2e-3), so that a measurement agreeing to ~1e-4 is not decided by rounding.
+double MarginViolation(const LoopMargins& m, const LoopGoals& goals, double slack);
+
 }  // namespace maglev::design

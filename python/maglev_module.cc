@@ -730,8 +730,8 @@ Result Design(const py::object& model_arg, std::optional<std::pair<double, doubl
   if (n) std::tie(opt.bounds.n_min, opt.bounds.n_max) = *n;
   if (min_damping) opt.bounds.min_damping = *min_damping;
   if (max_gain) opt.bounds.max_gain = *max_gain;
-  if (sign.is_none()) opt.signs = {model.gains.sign};
-  else if (py::isinstance<py::str>(sign) && sign.cast<std::string>() == "both") opt.signs = {-1, 1};
+  // As the CLI: no sign, both conventions (the summary says which is the model file's).
+  if (sign.is_none() || (py::isinstance<py::str>(sign) && sign.cast<std::string>() == "both")) opt.signs = {-1, 1};
   else opt.signs = {sign.cast<int>()};
   if (const std::string why = opt.Validate(); !why.empty()) throw InputError("design: " + why);
   DesignResult r;
@@ -752,25 +752,12 @@ Result Design(const py::object& model_arg, std::optional<std::pair<double, doubl
     progress.SetInterruptCheck(stopped);
     return design::DesignGains(sets, opt, &progress);
   });
-  r.nominal_gains = model.gains;
-  r.nominal_modes = AnalyseModes(model.nominal, model.gains);
   const SignDesign& best = r.search.by_sign[r.search.best];
   if (verify && r.search.feasible())
     r.verify = RunReleased([nominal = model.nominal, gains = best.gains](const Stopped&) {
       return design::VerifyGains(nominal, gains, TunedLcSimOptions{});
     });
-  // The CLI's failure (cli/cmd_design.cc): the JSON records it, JobFailed carries it.
-  if (!r.search.feasible()) {
-    const std::string what = best.spectral_abscissa < 0.0
-                                 ? "no gains within the bounds meet the minimum damping ratio " +
-                                       std::to_string(opt.bounds.min_damping) + " (worst slow-pair damping " +
-                                       std::to_string(best.min_slow_damping) + ")"
-                                 : "no gains within the bounds stabilise the model";
-    r.failure = what + "; best spectral abscissa " + std::to_string(best.spectral_abscissa) + " 1/s (sign " +
-                std::to_string(best.sign) + ")";
-  } else if (r.verify && !r.verify->decays) {
-    r.failure = "the nonlinear run with the designed gains does not decay";
-  }
+  design::JudgeTunedLcDesign(model, opt, &r);  // the CLI's rows and failure (cli/cmd_design.cc)
   const std::string text = ToJsonText(r);
   if (!json.empty()) WriteFileAtomically(json, text);  // like the CLI, also for a failed design
   if (!r.failure.empty()) throw SolverError(r.failure);

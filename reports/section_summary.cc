@@ -166,12 +166,21 @@ void DesignSummary(ReportContext& ctx, const ResultFile& r) {
     if (!rig) why = "(the model file is not at hand, so the bounds are not checked)";
     const Cell verdict = s.feasible ? Cell{k == d.search.best ? "stabilising: chosen" : "stabilising", "pass"}
                                     : Cell{"no stabilising gains found", "fail"};
-    rows.push_back({{std::to_string(s.sign)}, verdict, {FormatNumber(s.gains.Kp), "num"},
-                    {FormatNumber(s.gains.T), "num"}, {std::to_string(s.gains.n), "num"},
-                    {FormatNumber(s.spectral_abscissa, 5), "num"}, {why}});
+    const LoopMargins& m = s.worst_margins;
+    const bool margins = m.problem.empty();
+    rows.push_back({{std::to_string(s.sign) + (s.sign == d.model_sign ? " (model file's)" : "")}, verdict,
+                    {FormatNumber(s.gains.Kp), "num"}, {FormatNumber(s.gains.T), "num"},
+                    {std::to_string(s.gains.n), "num"}, {FormatNumber(s.spectral_abscissa, 5), "num"},
+                    {margins ? FormatNumber(m.Ms, 4) : "—", "num"},
+                    {margins ? FormatNumber(m.gain_margin_up_db, 3) + " / " + FormatNumber(m.gain_margin_down_db, 3) : "—", "num"},
+                    {margins ? FormatNumber(m.phase_margin_deg, 3) : "—", "num"}, {why}});
   }
-  ctx.html.Table({"sign", "verdict", "K_p [V/A²]", "T [s]", "n", "worst abscissa [1/s]", "why a gain is on a bound"},
+  ctx.html.Table({"sign", "verdict", "K_p [V/A²]", "T [s]", "n", "worst abscissa [1/s]", "Ms", "gain margin up / down [dB]",
+                  "phase margin [°]", "why a gain is on a bound"},
                  rows);
+  if (!d.checks.empty())
+    ctx.html.Paragraph("Goals of the chosen sign (margins of the loop broken at the supply amplitude E, beside the "
+                       "paper's criterion, the spectral abscissa): " + GoalVerdicts(d.checks) + ".");
   if (!d.search.feasible()) ctx.html.Warning("No design stabilises the rig within the bounds: widen them or change the rig.");
   if (d.verify) {
     if (d.verify->decays) ctx.html.Paragraph("The chosen gains pass the nonlinear simulation check: the gap's "

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "results/loop_margins.h"
 #include "ring/ring_equilibrium.h"
 #include "tuned_lc/characteristic.h"
 #include "tuned_lc/model.h"
@@ -67,6 +68,8 @@ struct SignDesign {
   double spectral_abscissa = HUGE_VAL;  // worst over the parameter sets [1/s]
   double min_slow_damping = 0.0;        // worst over the sets
   TunedLcModes modes;                   // at the nominal parameters
+  LoopMargins margins;                  // of the loop broken at E, nominal parameters
+  LoopMargins worst_margins;            // each figure the worst over the parameter sets
   long evaluations = 0;
 };
 
@@ -113,6 +116,9 @@ struct DesignResult {
   TunedLcModes nominal_modes;  // roots with those gains
   std::optional<RobustDraws> robust_from;
   std::optional<Verification> verify;  // --verify of a feasible design
+  int model_sign = 0;                  // the model file's sign convention (its [controller])
+  LoopGoals goals;                     // the margin goals asked (beside the minimum damping)
+  std::vector<GoalCheck> checks;       // a row per goal of the chosen sign (measured: the nonlinear run)
   std::string failure;  // why the design failed (exit 1), "" on success: JSON "status", "failure"
 };
 

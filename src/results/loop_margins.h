@@ -34,6 +34,18 @@ struct LoopMargins {
   std::string problem = "not computed";  // "" when computed
 };
 
+// Goals on a loop's margins (the tuned-LC design; the ball's BallGoals has its own defaults).
+// The defaults ask nothing: Ms and the noise gain unbounded, margins >= 0 (true of every stable loop).
+struct LoopGoals {
+  double max_Ms = HUGE_VAL;
+  double min_gain_margin_db = 0.0;    // both ways
+  double min_phase_margin_deg = 0.0;
+  double max_noise_gain = HUGE_VAL;   // peak gain from sensor noise to the drive
+  bool Any() const {
+    return std::isfinite(max_Ms) || min_gain_margin_db > 0.0 || min_phase_margin_deg > 0.0 || std::isfinite(max_noise_gain);
+  }
+};
+
 // One goal of a design and how the design meets it: the bound asked, the value the linear
 // model predicts and the value measured in the nonlinear loop (NaN: not measured).
 struct GoalCheck {

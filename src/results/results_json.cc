@@ -31,6 +31,39 @@ json Extended(double x) {
   return x;
 }
 
+json MarginsJson(const LoopMargins& m) {
+  json j = {{"break_point", m.break_point}, {"noise_unit", m.noise_unit}, {"max_rad_s", NumberOrNull(m.max_rad_s)}};
+  if (!m.problem.empty()) {
+    j["problem"] = m.problem;
+    return j;
+  }
+  j.update({{"gain_margin_db", Extended(m.gain_margin_db)},
+            {"gain_margin_up_db", Extended(m.gain_margin_up_db)},
+            {"gain_margin_down_db", Extended(m.gain_margin_down_db)},
+            {"gain_margin_up_rad_s", NumberOrNull(m.gain_margin_up_rad_s)},
+            {"gain_margin_down_rad_s", NumberOrNull(m.gain_margin_down_rad_s)},
+            {"phase_margin_deg", Extended(m.phase_margin_deg)},
+            {"crossover_rad_s", NumberOrNull(m.crossover_rad_s)},
+            {"delay_margin_s", Extended(m.delay_margin_s)},
+            {"delay_margin_samples", Extended(m.delay_margin_samples)},
+            {"delay_crossover_rad_s", NumberOrNull(m.delay_crossover_rad_s)},
+            {"Ms", Extended(m.Ms)},
+            {"Ms_rad_s", NumberOrNull(m.Ms_rad_s)},
+            {"noise_peak", Extended(m.noise_peak)},
+            {"noise_peak_rad_s", NumberOrNull(m.noise_peak_rad_s)},
+            {"noise_rms", NumberOrNull(m.noise_rms)}});
+  return j;
+}
+
+json GoalChecksJson(const std::vector<GoalCheck>& rows) {
+  json j = json::array();
+  for (const GoalCheck& g : rows)
+    j.push_back({{"name", g.name}, {"unit", g.unit}, {"sense", g.sense}, {"bound", Extended(g.bound)},
+                 {"predicted", Extended(g.predicted)}, {"measured", Extended(g.measured)}, {"passes", g.passes}});
+  return j;
+}
+
+
 // command, version, hash_algorithm and inputs [{path, fnv1a64}], hashed now.
 json Provenance(const std::string& command, const std::vector<std::string>& inputs) {
   json j;
@@ -94,6 +127,8 @@ json SignJson(const SignDesign& d) {
   j.update(GainsJson(d.gains));
   j["sign"] = d.sign;
   j["evaluations"] = d.evaluations;
+  j["margins"] = MarginsJson(d.margins);
+  j["worst_margins"] = MarginsJson(d.worst_margins);
   return j;
 }
 
@@ -592,6 +627,49 @@ RingEquilibrium ReadEquilibrium(const Node& e) {
   return eq;
 }
 
+LoopMargins ReadMargins(const Node& m) {
+  LoopMargins out;
+  out.problem = m.StrOr("problem", "");
+  out.break_point = m.At("break_point").Str();
+  out.noise_unit = m.At("noise_unit").Str();
+  out.max_rad_s = m.At("max_rad_s").NumOrNaN();
+  if (!out.problem.empty()) return out;
+  out.gain_margin_db = m.At("gain_margin_db").Extended();
+  out.gain_margin_up_db = m.At("gain_margin_up_db").Extended();
+  out.gain_margin_down_db = m.At("gain_margin_down_db").Extended();
+  out.gain_margin_up_rad_s = m.At("gain_margin_up_rad_s").NumOrNaN();
+  out.gain_margin_down_rad_s = m.At("gain_margin_down_rad_s").NumOrNaN();
+  out.phase_margin_deg = m.At("phase_margin_deg").Extended();
+  out.crossover_rad_s = m.At("crossover_rad_s").NumOrNaN();
+  out.delay_margin_s = m.At("delay_margin_s").Extended();
+  out.delay_margin_samples = m.At("delay_margin_samples").Extended();
+  out.delay_crossover_rad_s = m.At("delay_crossover_rad_s").NumOrNaN();
+  out.Ms = m.At("Ms").Extended();
+  out.Ms_rad_s = m.At("Ms_rad_s").NumOrNaN();
+  out.noise_peak = m.At("noise_peak").Extended();
+  out.noise_peak_rad_s = m.At("noise_peak_rad_s").NumOrNaN();
+  out.noise_rms = m.At("noise_rms").NumOrNaN();
+  return out;
+}
+
+std::vector<GoalCheck> ReadGoalChecks(const Node& rows) {
+  std::vector<GoalCheck> out;
+  for (const Node& g : rows.Elements()) {
+    GoalCheck c;
+    c.name = g.At("name").Str();
+    c.unit = g.At("unit").Str();
+    c.sense = g.At("sense").Str();
+    if (c.sense != "max" && c.sense != "min" && c.sense != "match" && !c.sense.empty())
+      g.At("sense").Fail("expected \"max\", \"min\", \"match\" or \"\"");
+    c.bound = g.At("bound").Extended();
+    c.predicted = g.At("predicted").Extended();
+    c.measured = g.At("measured").Extended();
+    c.passes = g.At("passes").Bool();
+    out.push_back(c);
+  }
+  return out;
+}
+
 SignDesign ReadSign(const Node& d) {
   SignDesign s;
   s.sign = static_cast<int>(d.At("sign").Int());
@@ -601,6 +679,8 @@ SignDesign ReadSign(const Node& d) {
   s.min_slow_damping = d.At("worst_min_slow_damping").NumOrNaN();
   s.modes = ReadModes(d, "nominal_spectral_abscissa");
   s.evaluations = d.At("evaluations").Int();
+  s.margins = ReadMargins(d.At("margins"));
+  s.worst_margins = ReadMargins(d.At("worst_margins"));
   return s;
 }
 
@@ -652,6 +732,13 @@ DesignResult ReadDesign(const Node& root, const std::vector<RecordedFile>& input
     r.robust_from = std::move(draws);
   }
   if (root.Has("verify")) r.verify = ReadVerification(root.At("verify"));
+  r.model_sign = static_cast<int>(root.At("model_sign").Int());
+  const Node g = root.At("goals");
+  r.goals.max_Ms = g.At("max_Ms").Extended();
+  r.goals.min_gain_margin_db = g.At("min_gain_margin_db").Extended();
+  r.goals.min_phase_margin_deg = g.At("min_phase_margin_deg").Extended();
+  r.goals.max_noise_gain = g.At("max_noise_gain").Extended();
+  r.checks = ReadGoalChecks(root.At("checks"));
   return r;
 }
 
@@ -764,49 +851,6 @@ BallStepCheck ReadBallStep(const Node& k) {
   out.settling_time = k.At("settling_time").Extended();
   out.predicted = ReadBallPrediction(k.At("predicted"));
   out.problem = k.StrOr("problem", "");
-  return out;
-}
-
-LoopMargins ReadMargins(const Node& m) {
-  LoopMargins out;
-  out.problem = m.StrOr("problem", "");
-  out.break_point = m.At("break_point").Str();
-  out.noise_unit = m.At("noise_unit").Str();
-  out.max_rad_s = m.At("max_rad_s").NumOrNaN();
-  if (!out.problem.empty()) return out;
-  out.gain_margin_db = m.At("gain_margin_db").Extended();
-  out.gain_margin_up_db = m.At("gain_margin_up_db").Extended();
-  out.gain_margin_down_db = m.At("gain_margin_down_db").Extended();
-  out.gain_margin_up_rad_s = m.At("gain_margin_up_rad_s").NumOrNaN();
-  out.gain_margin_down_rad_s = m.At("gain_margin_down_rad_s").NumOrNaN();
-  out.phase_margin_deg = m.At("phase_margin_deg").Extended();
-  out.crossover_rad_s = m.At("crossover_rad_s").NumOrNaN();
-  out.delay_margin_s = m.At("delay_margin_s").Extended();
-  out.delay_margin_samples = m.At("delay_margin_samples").Extended();
-  out.delay_crossover_rad_s = m.At("delay_crossover_rad_s").NumOrNaN();
-  out.Ms = m.At("Ms").Extended();
-  out.Ms_rad_s = m.At("Ms_rad_s").NumOrNaN();
-  out.noise_peak = m.At("noise_peak").Extended();
-  out.noise_peak_rad_s = m.At("noise_peak_rad_s").NumOrNaN();
-  out.noise_rms = m.At("noise_rms").NumOrNaN();
-  return out;
-}
-
-std::vector<GoalCheck> ReadGoalChecks(const Node& rows) {
-  std::vector<GoalCheck> out;
-  for (const Node& g : rows.Elements()) {
-    GoalCheck c;
-    c.name = g.At("name").Str();
-    c.unit = g.At("unit").Str();
-    c.sense = g.At("sense").Str();
-    if (c.sense != "max" && c.sense != "min" && c.sense != "match" && !c.sense.empty())
-      g.At("sense").Fail("expected \"max\", \"min\", \"match\" or \"\"");
-    c.bound = g.At("bound").Extended();
-    c.predicted = g.At("predicted").Extended();
-    c.measured = g.At("measured").Extended();
-    c.passes = g.At("passes").Bool();
-    out.push_back(c);
-  }
   return out;
 }
 
@@ -1117,6 +1161,11 @@ std::string ToJsonText(const DesignResult& r) {
   j["nominal_gains"] = ModesJson(r.nominal_modes, r.nominal_gains);
   j["nominal_gains"].update(GainsJson(r.nominal_gains));
   if (r.verify) j["verify"] = VerificationJson(*r.verify);
+  j["model_sign"] = r.model_sign;
+  j["goals"] = {{"max_Ms", Extended(r.goals.max_Ms)}, {"min_gain_margin_db", Extended(r.goals.min_gain_margin_db)},
+                {"min_phase_margin_deg", Extended(r.goals.min_phase_margin_deg)},
+                {"max_noise_gain", Extended(r.goals.max_noise_gain)}};
+  j["checks"] = GoalChecksJson(r.checks);
   j["status"] = r.failure.empty() ? "ok" : "failed";
   if (!r.failure.empty()) j["failure"] = r.failure;
   return Text(j);
@@ -1150,38 +1199,6 @@ json BallStepJson(const BallStepCheck& k) {
             {"overshoot", Extended(k.overshoot)}, {"settling_time", Extended(k.settling_time)},
             {"predicted", BallPredictionJson(k.predicted)}};
   if (!k.problem.empty()) j["problem"] = k.problem;
-  return j;
-}
-
-json MarginsJson(const LoopMargins& m) {
-  json j = {{"break_point", m.break_point}, {"noise_unit", m.noise_unit}, {"max_rad_s", NumberOrNull(m.max_rad_s)}};
-  if (!m.problem.empty()) {
-    j["problem"] = m.problem;
-    return j;
-  }
-  j.update({{"gain_margin_db", Extended(m.gain_margin_db)},
-            {"gain_margin_up_db", Extended(m.gain_margin_up_db)},
-            {"gain_margin_down_db", Extended(m.gain_margin_down_db)},
-            {"gain_margin_up_rad_s", NumberOrNull(m.gain_margin_up_rad_s)},
-            {"gain_margin_down_rad_s", NumberOrNull(m.gain_margin_down_rad_s)},
-            {"phase_margin_deg", Extended(m.phase_margin_deg)},
-            {"crossover_rad_s", NumberOrNull(m.crossover_rad_s)},
-            {"delay_margin_s", Extended(m.delay_margin_s)},
-            {"delay_margin_samples", Extended(m.delay_margin_samples)},
-            {"delay_crossover_rad_s", NumberOrNull(m.delay_crossover_rad_s)},
-            {"Ms", Extended(m.Ms)},
-            {"Ms_rad_s", NumberOrNull(m.Ms_rad_s)},
-            {"noise_peak", Extended(m.noise_peak)},
-            {"noise_peak_rad_s", NumberOrNull(m.noise_peak_rad_s)},
-            {"noise_rms", NumberOrNull(m.noise_rms)}});
-  return j;
-}
-
-json GoalChecksJson(const std::vector<GoalCheck>& rows) {
-  json j = json::array();
-  for (const GoalCheck& g : rows)
-    j.push_back({{"name", g.name}, {"unit", g.unit}, {"sense", g.sense}, {"bound", Extended(g.bound)},
-                 {"predicted", Extended(g.predicted)}, {"measured", Extended(g.measured)}, {"passes", g.passes}});
   return j;
 }
 

@@ -64,13 +64,26 @@ std::string Summary(const DesignResult& r) {
   const GainDesignResult& s = r.search;
   std::ostringstream os;
   os << std::setprecision(6);
-  for (const SignDesign& d : s.by_sign) {
-    os << "sign " << std::showpos << d.sign << std::noshowpos << ": "
-       << (d.feasible ? "stabilising" : "NOT stabilising") << ", Kp = " << d.gains.Kp
+  for (size_t k = 0; k < s.by_sign.size(); ++k) {
+    const SignDesign& d = s.by_sign[k];
+    const bool stable = d.spectral_abscissa < 0.0;
+    os << "sign " << std::showpos << d.sign << std::noshowpos
+       << (d.sign == r.model_sign ? " (the model file's)" : "") << ": "
+       << (d.feasible ? "stabilising" : stable ? "stabilising, but misses a goal" : "NOT stabilising")
+       << (k == s.best && s.by_sign.size() > 1 ? " (chosen)" : "") << ", Kp = " << d.gains.Kp
        << " V/A^2, T = " << d.gains.T << " s, n = " << d.gains.n << ", spectral abscissa "
        << d.spectral_abscissa << " 1/s"
        << (s.parameter_sets > 1 ? " (worst of " + std::to_string(s.parameter_sets) + " sets)" : "") << "\n";
+    if (stable) os << "  " << MarginsLine(s.parameter_sets > 1 ? d.worst_margins : d.margins) << "\n";
   }
+  if (s.by_sign.size() > 1 && r.model_sign != 0) {
+    const SignDesign& b = s.by_sign[s.best];
+    if (b.sign != r.model_sign && b.feasible)
+      os << "the model file's sign " << std::showpos << r.model_sign << " does not stabilise; sign " << b.sign
+         << std::noshowpos << " does (set [controller] sign = " << b.sign << " to use it)\n";
+  }
+  if (!r.checks.empty()) os << "goals of the chosen sign (margins of the loop broken at the "
+                            << s.by_sign[s.best].margins.break_point << "):\n" << GoalTable(r.checks);
   if (r.verify)
     os << "verify: dominant pair predicted Re s = " << r.verify->predicted_rate << " 1/s, measured "
        << r.verify->measured.rate << " 1/s in the nonlinear run\n";

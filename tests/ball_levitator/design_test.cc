@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
 
 #include "design/ball_gain_design.h"
 #include "tests/test_support.h"
@@ -296,6 +297,17 @@ TEST(BallDesignCli, RobustFromIdentifyResults) {
   const auto bad = RunMaglev("design --model " + kModel + " --robust-from " + id + " --json " + json);
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("--robust-from"), std::string::npos) << bad.output;
+  // A correlation matrix that is none (every entry 5.0, the case) is bad input, exit 2,
+  // naming the file and the defect (design/identified_sets.cc).
+  nlohmann::json broken = nlohmann::json::parse(testing::ReadFile(id));
+  for (auto& row : broken["correlation"]["matrix"])
+    for (auto& x : row) x = 5.0;
+  const std::string fives = dir.File("fives.json");
+  std::ofstream(fives) << broken.dump();
+  const auto five = RunMaglev("design --model " + fit + " --robust-from " + fives + " --json " + json);
+  EXPECT_EQ(five.status, 2) << five.output;
+  EXPECT_NE(five.output.find(fives + ": --robust-from: the correlation matrix's diagonal entry"), std::string::npos)
+      << five.output;
 }
 
 }  // namespace

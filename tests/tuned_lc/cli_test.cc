@@ -57,6 +57,48 @@ TEST(TunedLcCli, DesignPaperSignFailsWithStatusOne) {
   EXPECT_FALSE(j["feasible"].get<bool>());
 }
 
+// No --sign: both conventions are searched (the issue: the paper's sign alone exits 1), the
+// summary names the model file's sign (-1 in the bundled file, the paper's) and the one that
+// stabilises (+1, PaperSignAloneCannotStabilise), and the margins are reported beside the
+// abscissa: the JSON's margins are those of the loop broken at the supply amplitude, and the
+// chosen sign's rows include the abscissa goal (< 0, met).
+TEST(TunedLcCli, DesignWithoutSignTriesBothAndSaysWhichStabilises) {
+  const testing::TempDir dir;
+  const std::string out = dir.File("design.json");
+  const auto r = RunMaglev("design --model " + testing::JinHiguchiPath() + " --json " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("sign -1 (the model file's): NOT stabilising"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the model file's sign -1 does not stabilise; sign +1 does"), std::string::npos) << r.output;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["by_sign"].size(), 2u);
+  EXPECT_EQ(j["sign"].get<int>(), 1);
+  EXPECT_EQ(j["model_sign"].get<int>(), -1);
+  EXPECT_TRUE(j["margins"]["Ms"].is_number());
+  EXPECT_EQ(j["margins"]["break_point"], "supply amplitude E (the amplifier's input)");
+  EXPECT_EQ(j["checks"][0]["name"], "spectral_abscissa");
+  EXPECT_TRUE(j["checks"][0]["passes"].get<bool>());
+  EXPECT_NE(j["command"].get<std::string>().find("--sign both"), std::string::npos);
+}
+
+// A margin goal: --max-Ms 10 is met (the unconstrained design has Ms 18, so the constraint is
+// active and the design moves: its abscissa is worse than the unconstrained -21.83 1/s);
+// --max-Ms 3 cannot be met (the search's best Ms is 6.6; the loop is fragile, docs/tuned_lc.md
+// section 8) and exits 1 naming Ms.
+TEST(TunedLcCli, MarginGoalIsMetOrTheFailureNamesIt) {
+  const testing::TempDir dir;
+  const std::string out = dir.File("design.json");
+  const auto r = RunMaglev("design --model " + testing::JinHiguchiPath() + " --sign 1 --max-Ms 10 --json " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_LE(j["margins"]["Ms"].get<double>(), 10.0);
+  EXPECT_GT(j["spectral_abscissa"].get<double>(), -21.8);
+  const auto bad = RunMaglev("design --model " + testing::JinHiguchiPath() + " --sign 1 --max-Ms 3 --json " + out);
+  EXPECT_EQ(bad.status, 1) << bad.output;
+  EXPECT_NE(bad.output.find("no gains within the bounds meet the goals (Ms"), std::string::npos) << bad.output;
+}
+
 TEST(TunedLcCli, DesignBothSignsVerifies) {
   const testing::TempDir dir;
   const std::string out = dir.File("design.json");

@@ -101,6 +101,20 @@ TEST(IdentifiedSets, BadResultsAreNamed) {
   j = nlohmann::json::parse(Results(17.1, 0.2, 1.12, 0.01, 0.5));
   j["parameters"]["R"]["value"] = "17.1";
   ExpectInputError(dir.File("e.json", j.dump()), nominal, "parameters.R.value: expected a number, got string");
+  // The correlation matrix must be one (the issue: every entry 5.0 gave a "stabilising" design):
+  // unit diagonal, symmetric, entries in [-1, 1], positive semidefinite (three parameters whose
+  // pairwise correlations 0.9, 0.9, -0.9 no distribution has: the eigenvalues of that matrix are
+  // -0.8, 1.9, 1.9).
+  j = nlohmann::json::parse(Results(17.1, 0.2, 1.12, 0.01, 0.5));
+  j["correlation"]["matrix"] = {{5.0, 5.0}, {5.0, 5.0}};
+  ExpectInputError(dir.File("f.json", j.dump()), nominal, "diagonal entry of 'R' is 5, not 1");
+  j["correlation"]["matrix"] = {{1.0, 0.5}, {0.4, 1.0}};
+  ExpectInputError(dir.File("g.json", j.dump()), nominal, "not symmetric: (R, m) = 0.5 but (m, R) = 0.4");
+  j["correlation"]["matrix"] = {{1.0, 5.0}, {5.0, 1.0}};
+  ExpectInputError(dir.File("h.json", j.dump()), nominal, "the correlation of 'R' and 'm' is 5, outside [-1, 1]");
+  j["parameters"]["C"] = {{"value", nominal.C}, {"std_error", 1e-8}, {"fixed", false}};
+  j["correlation"] = {{"parameters", {"R", "m", "C"}}, {"matrix", {{1.0, 0.9, -0.9}, {0.9, 1.0, 0.9}, {-0.9, 0.9, 1.0}}}};
+  ExpectInputError(dir.File("i.json", j.dump()), nominal, "not positive semidefinite (smallest eigenvalue -0.8");
 }
 
 TEST(IdentifiedSets, DesignCommandIsRobustAgainstTheSetsItReports) {
