@@ -5,4 +5,4 @@ add_library(maglev::design ALIAS maglev_design)
 target_include_directories(maglev_design PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/maglev>)
 target_link_libraries(maglev_design PUBLIC maglev::core maglev::identify PRIVATE $<BUILD_INTERFACE:maglev_warnings> NLopt::nlopt)
-target_sources(maglev_design PRIVATE ball_gain_design.cc ball_loop.cc lc_loop.cc loop_margins.cc ball_identified_sets.cc gain_design.cc verify.cc identified_sets.cc experiment_search.cc)
+target_sources(maglev_design PRIVATE ball_gain_design.cc ball_loop.cc lc_loop.cc frequency_margins.cc ball_identified_sets.cc gain_design.cc verify.cc identified_sets.cc experiment_search.cc)

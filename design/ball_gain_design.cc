@@ -12,7 +12,7 @@
 #include "ball_levitator/ball_linear.h"
 #include "common/errors.h"
 #include "common/progress.h"
-#include "design/loop_margins.h"
+#include "design/frequency_margins.h"
 
 namespace maglev::design {
 
@@ -149,6 +149,12 @@ void Transient(const BallModel& model, const BallValues& values, StepRun* run) {
   }
 }
 
+// The half DAC step by which the checks keep u off its limits.
+double LimitTolerance(const BallController& c) {
+  const double lsb = c.dac_bits > 0 ? (c.dac_max - c.dac_min) / (std::ldexp(1.0, c.dac_bits) - 1.0) : 0.0;
+  return std::max(0.5 * lsb, 1e-9 * (c.u_max - c.u_min));
+}
+
 StepRun RunStep(const BallModel& model, const BallValues& values, const BallController& c,
                 const BallReferenceStep& step, double window, bool quantise, double rtol) {
   StepRun out;
@@ -176,8 +182,7 @@ StepRun RunStep(const BallModel& model, const BallValues& values, const BallCont
   k.problem.clear();
   k.u_min = HUGE_VAL;
   k.u_max = -HUGE_VAL;
-  const double lsb = c.dac_bits > 0 ? (c.dac_max - c.dac_min) / (std::ldexp(1.0, c.dac_bits) - 1.0) : 0.0;
-  const double tol = std::max(0.5 * lsb, 1e-9 * (c.u_max - c.u_min));
+  const double tol = LimitTolerance(c);
   for (size_t i = 0; i < out.times.size(); ++i) {
     const double u = out.run.Value(i, kBallOutU);
     k.u_min = std::min(k.u_min, u);
@@ -188,12 +193,6 @@ StepRun RunStep(const BallModel& model, const BallValues& values, const BallCont
   k.within_limits = out.saturated_samples == 0 && k.peak_drive < model.amp_limit;
   Transient(with, values, &out);
   return out;
-}
-
-// The half DAC step by which the checks keep u off its limits.
-double LimitTolerance(const BallController& c) {
-  const double lsb = c.dac_bits > 0 ? (c.dac_max - c.dac_min) / (std::ldexp(1.0, c.dac_bits) - 1.0) : 0.0;
-  return std::max(0.5 * lsb, 1e-9 * (c.u_max - c.u_min));
 }
 
 // The search's fixed parts: each set's plant at r0 and the nominal plant at each step's new
@@ -450,16 +449,12 @@ StepFigures Figures(const std::vector<BallStepPrediction>& steps) {
 }
 
 StepFigures Figures(const std::vector<BallStepCheck>& steps) {
-  StepFigures f;
+  std::vector<BallStepPrediction> runs;  // the runs' figures in the predictions' form
   for (const BallStepCheck& s : steps) {
     if (!s.problem.empty()) return {HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, HUGE_VAL};
-    f.overshoot = std::max(f.overshoot, s.overshoot);
-    f.settling = std::max(f.settling, s.settling_time);
-    f.u_min = std::min(f.u_min, s.u_min);
-    f.u_max = std::max(f.u_max, s.u_max);
-    f.peak = std::max(f.peak, s.peak_drive);
+    runs.push_back({s.overshoot, s.settling_time, s.u_min, s.u_max, s.peak_drive});
   }
-  return f;
+  return Figures(runs);
 }
 
 // The window after a step: long enough for the predicted transient to settle twice over.
@@ -476,9 +471,17 @@ BallStepCheck SimulateStep(const BallModel& model, const BallValues& values, con
 
 double BallDesignObjective(const BallModel& model, const std::vector<BallValues>& sets, const BallGains& gains,
                            const BallDesignOptions& options, double overshoot_target) {
+  return BallDesignObjectives(model, sets, {gains}, options, overshoot_target).front();
+}
+
+std::vector<double> BallDesignObjectives(const BallModel& model, const std::vector<BallValues>& sets,
+                                         const std::vector<BallGains>& gains, const BallDesignOptions& options,
+                                         double overshoot_target) {
   Context ctx = MakeContext(model, sets, options);
   ctx.overshoot_target = overshoot_target;
-  return Evaluate(ctx, gains, false).value;
+  std::vector<double> out;
+  for (const BallGains& g : gains) out.push_back(Evaluate(ctx, g, false).value);
+  return out;
 }
 
 BallDesignResult DesignBallGains(const BallModel& model, const std::vector<BallValues>& sets,

@@ -83,6 +83,10 @@ BallStepCheck SimulateStep(const BallModel& model, const BallValues& values, con
 // every infeasible one, and every stable one above every unstable one.
 double BallDesignObjective(const BallModel& model, const std::vector<BallValues>& sets, const BallGains& gains,
                            const BallDesignOptions& options, double overshoot_target);
+// The same for many gains at once (the plants discretised once): a grid's values.
+std::vector<double> BallDesignObjectives(const BallModel& model, const std::vector<BallValues>& sets,
+                                         const std::vector<BallGains>& gains, const BallDesignOptions& options,
+                                         double overshoot_target);
 
 // Searches and fills every field of the result but command, model, inputs, robust_* and
 // verify. `sets` holds the parameter sets (the nominal first). `progress` may be null.

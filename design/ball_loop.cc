@@ -7,7 +7,7 @@
 
 #include "ball_levitator/ball_closed_loop.h"
 #include "common/errors.h"
-#include "design/loop_margins.h"
+#include "design/frequency_margins.h"
 
 namespace maglev::design {
 namespace {

@@ -15,7 +15,7 @@
 
 #include "common/progress.h"
 #include "design/lc_loop.h"
-#include "design/loop_margins.h"
+#include "design/frequency_margins.h"
 #include "tuned_lc/true_characteristic.h"
 
 namespace maglev::design {

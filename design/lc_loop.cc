@@ -1,6 +1,6 @@
 #include "design/lc_loop.h"
 
-#include "design/loop_margins.h"
+#include "design/frequency_margins.h"
 
 namespace maglev::design {
 namespace {

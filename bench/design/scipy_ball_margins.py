@@ -5,7 +5,7 @@ plant input, L(z) = -z^-d K(z) P(z) with P(z) = z^-1 [C Phi_r (zI - Phi)^-1 Gamm
 K(z) = (Kp + Ki Ts/(z - 1) + beta (z - 1)/(z - alpha))/g_c, evaluated with numpy on a uniform grid
 of 20000 frequencies over (0, pi/Ts]; crossings refined with scipy.optimize.brentq, the sensitivity
 peak with scipy.optimize.minimize_scalar (bounded) around the grid's maximum. The same definitions
-as design/loop_margins.cc, an independent implementation. Prints one JSON line: the figures and the
+as design/frequency_margins.cc, an independent implementation. Prints one JSON line: the figures and the
 best of `repeats` timings.
 
 Usage: scipy_ball_margins.py MAGLEV_JSON [REPEATS]"""

@@ -1,5 +1,5 @@
 // The classical margins of a feedback loop broken at one point, and the goal rows a design is
-// judged by (design/loop_margins.h computes
+// judged by (design/frequency_margins.h computes
 // them; docs/ball_levitator_design.md "Margins" defines them): what a control engineer reads
 // first beside the poles. Defaults are pessimistic: margins never computed say so.
 #pragma once

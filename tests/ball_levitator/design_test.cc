@@ -78,7 +78,7 @@ TEST(BallDesign, DefaultDesignMeetsEveryGoalAndBeatsTheBundledGains) {
 // pole criterion alone, no prefilter) the search reaches |z| 0.904 with Ms 2.006 and a phase
 // margin of 29.5°, which break the default goals; the constrained design moves away from it
 // (radius at least 0.005 larger) and meets them. Independent check of the constrained optimum:
-// no point of an 11³ grid over the box (log axes) that meets the goals (the search's own
+// no point of a 14³ grid over the box (log axes) that meets the goals (the search's own
 // objective evaluated there, prefilter at the box's top as in its first stage) has a radius
 // below the design's by more than 1e-4.
 TEST(BallDesign, ConstrainedOptimumDiffersFromTheUnconstrainedAndIsFound) {
@@ -91,17 +91,18 @@ TEST(BallDesign, ConstrainedOptimumDiffersFromTheUnconstrainedAndIsFound) {
   EXPECT_GT(r.worst_radius, free.worst_radius + 0.005);
   BallDesignOptions o;
   o.bounds = DefaultBallBounds(m);
-  double grid_best = HUGE_VAL;
-  const int n = 11;
+  std::vector<BallGains> grid;
+  const int n = 14;
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b)
       for (int c = 0; c < n; ++c) {
         const auto at = [n](double lo, double hi, int k) { return lo * std::pow(hi / lo, k / (n - 1.0)); };
-        const BallGains g{at(o.bounds.Kp_min, o.bounds.Kp_max, a), at(o.bounds.Ki_min, o.bounds.Ki_max, b),
-                          at(o.bounds.Kd_min, o.bounds.Kd_max, c), m.controller.Tf, o.bounds.Tr_max};
-        const double v = BallDesignObjective(m, {m.values}, g, o, o.goals.max_overshoot);
-        if (v < 1.0) grid_best = std::min(grid_best, v);  // feasible: the value is the radius
+        grid.push_back({at(o.bounds.Kp_min, o.bounds.Kp_max, a), at(o.bounds.Ki_min, o.bounds.Ki_max, b),
+                        at(o.bounds.Kd_min, o.bounds.Kd_max, c), m.controller.Tf, o.bounds.Tr_max});
       }
+  double grid_best = HUGE_VAL;
+  for (double v : BallDesignObjectives(m, {m.values}, grid, o, o.goals.max_overshoot))
+    if (v < 1.0) grid_best = std::min(grid_best, v);  // feasible: the value is the radius
   ASSERT_LT(grid_best, 1.0);
   EXPECT_LE(r.worst_radius, grid_best + 1e-4);
 }

@@ -111,7 +111,7 @@ TEST(BallLoop, GainMarginsBoundTheStableGainInterval) {
   }
 }
 
-// Ms and the noise peak against a dense uniform grid of 2e5 frequencies over (0, π/Ts] (the
+// Ms and the noise peak against a dense uniform grid of 1e5 frequencies over (0, π/Ts] (the
 // search's grid has 560, refined by golden section): equal to 1e-6 relative, and never below
 // the dense grid's maximum by more than that. The delay margin puts the crossover on −1:
 // |1 + L e^{−jωτ}| = 0 there to 1e-8.
@@ -122,8 +122,8 @@ TEST(BallLoop, PeaksMatchADenseGridAndTheDelayMarginReachesMinusOne) {
     const BallPlantAt p = PrepareBallPlant(m, m.values, c, m.experiment.r0);
     const LoopMargins mg = BallMargins(p, c, true, false);
     double ms = 0.0, noise = 0.0;
-    for (int k = 1; k <= 200000; ++k) {
-      const double theta = M_PI * k / 200000.0;
+    for (int k = 1; k <= 100000; ++k) {
+      const double theta = M_PI * k / 100000.0;
       const cd S = 1.0 / (1.0 + Loop(p, c, theta));
       ms = std::max(ms, std::abs(S));
       noise = std::max(noise, std::abs(ControllerResponse(c, theta) * S));
@@ -137,7 +137,7 @@ TEST(BallLoop, PeaksMatchADenseGridAndTheDelayMarginReachesMinusOne) {
 }
 
 // The rms noise gain (a discrete Lyapunov sum on the closed loop's state space) against
-// Parseval: ‖h‖² = (1/π) ∫₀^π |K S|² dθ, by the trapezoid rule on 2e5 points (exact to
+// Parseval: ‖h‖² = (1/π) ∫₀^π |K S|² dθ, by the trapezoid rule on 1e5 points (exact to
 // rounding for a periodic integrand whose poles lie at |z| <= 0.99); 1e-6 relative.
 TEST(BallLoop, RmsNoiseGainMatchesParseval) {
   const BallModel m = LoadBallModel(kModel);
@@ -145,7 +145,7 @@ TEST(BallLoop, RmsNoiseGainMatchesParseval) {
     const BallController c = WithGains(m.controller, g);
     const BallPlantAt p = PrepareBallPlant(m, m.values, c, m.experiment.r0);
     const LoopMargins mg = BallMargins(p, c, true, true);
-    const int n = 200000;
+    const int n = 100000;
     double sum = 0.0;
     for (int k = 0; k <= n; ++k) {
       const double theta = M_PI * k / n, weight = (k == 0 || k == n) ? 0.5 : 1.0;

@@ -1,4 +1,4 @@
-#include "design/loop_margins.h"
+#include "design/frequency_margins.h"
 
 #include <algorithm>
 #include <cmath>
