@@ -258,8 +258,9 @@ void RegisterDesign(CLI::App& app) {
       "ball_levitator: the digital PID's (Kp, Ki, Kd), Tf fixed, that minimise the worst spectral\n"
       "radius max|z| of the sampled-data closed loop at the experiment's r0 subject to the goals:\n"
       "step overshoot, Ms, gain and phase margins (and optionally the noise gain, a pole damping and a\n"
-      "bandwidth), with no saturation of u or the amplifier in the experiment's reference steps\n"
-      "(DIRECT-L, then Subplex; the final steps checked in the nonlinear loop; docs/ball_levitator_design.md)");
+      "bandwidth), with no saturation of u or the amplifier in the experiment's reference steps, and the\n"
+      "smallest reference prefilter Tr that meets the step goals (DIRECT-L, then Subplex; the final steps\n"
+      "checked in the nonlinear loop; docs/ball_levitator_design.md)");
   cmd->add_option("--model", o->model, "model file (TOML, system = \"tuned_lc\" or \"ball_levitator\")")
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("--Kp", o->Kp,
@@ -273,7 +274,8 @@ void RegisterDesign(CLI::App& app) {
   cmd->add_option("--T", o->T, "tuned_lc: T bounds LO:HI [s] (default 1e-4:1)");
   cmd->add_option("--n", o->n, "tuned_lc: n bounds LO:HI, integers (default 2:20)");
   cmd->add_option("--min-damping", o->min_damping,
-                  "minimum damping ratio: tuned_lc of every slow pair (default [design] or 0.5);\n"
+                  "minimum damping ratio: tuned_lc of every slow pair (default the model file's [design]\n"
+                  "min_damping, else 0);\n"
                   "ball_levitator of every pole with |z| >= 0.1, zeta = -Re s/|s|, s = ln z / Ts (default: none)")
       ->check(Within(0.0, 0.999));
   cmd->add_option("--bandwidth", o->bandwidth,
@@ -284,8 +286,9 @@ void RegisterDesign(CLI::App& app) {
                   "this fraction of the step, in the nonlinear loop (default 0.25)")
       ->check(Within(1e-3, 10.0));
   cmd->add_option("--max-Ms", o->max_Ms,
-                  "the sensitivity peak max|1/(1+L)| of the loop broken at the plant input at most this\n"
-                  "(ball_levitator default 2, i.e. 6 dB; tuned_lc default: none, reported)")
+                  "the sensitivity peak max|1/(1+L)| at most this, the loop broken at the plant input\n"
+                  "(ball_levitator: the held DAC output, default 2, i.e. 6 dB; tuned_lc: the supply amplitude E,\n"
+                  "default: none, reported)")
       ->check(Within(1.0001, 100.0));
   cmd->add_option("--min-gain-margin", o->min_gain_margin,
                   "gain margin [dB] at least this, both ways (the loop gain may rise and fall by it)\n"
