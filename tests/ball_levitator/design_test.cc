@@ -175,6 +175,19 @@ TEST(BallDesign, SaturationCheckSeesALimitHit) {
   EXPECT_EQ(k.u_min, m.controller.u_min);
 }
 
+// The prefilter the design chooses is a controller key: written by FormatBallModel (only when
+// there is one) and read back by LoadBallModel as written (to the 17 digits FormatBallModel
+// prints); a model file without it has none (the bundled file).
+TEST(BallDesign, PrefilterRoundTripsThroughTheModelFile) {
+  BallModel m = Bundled();
+  EXPECT_EQ(m.controller.Tr, 0.0);
+  EXPECT_EQ(FormatBallModel(m, {}).find("Tr ="), std::string::npos);
+  m.controller.Tr = Design().gains.Tr;
+  TempDir dir;
+  const std::string path = dir.File("with_tr.toml", FormatBallModel(m, {"with the designed prefilter"}));
+  EXPECT_EQ(LoadBallModel(path).controller.Tr, m.controller.Tr);
+}
+
 // Deterministic for a seed (DIRECT-L and Subplex are deterministic; the restart points come
 // from the seeded generator): two runs with a small budget give identical gains.
 TEST(BallDesign, SeededSearchIsDeterministic) {
