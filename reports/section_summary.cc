@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "reports/goal_table.h"
 #include "reports/report_context.h"
 #include "tuned_lc/characteristic.h"
 
@@ -165,12 +166,21 @@ void DesignSummary(ReportContext& ctx, const ResultFile& r) {
     if (!rig) why = "(the model file is not at hand, so the bounds are not checked)";
     const Cell verdict = s.feasible ? Cell{k == d.search.best ? "stabilising: chosen" : "stabilising", "pass"}
                                     : Cell{"no stabilising gains found", "fail"};
-    rows.push_back({{std::to_string(s.sign)}, verdict, {FormatNumber(s.gains.Kp), "num"},
-                    {FormatNumber(s.gains.T), "num"}, {std::to_string(s.gains.n), "num"},
-                    {FormatNumber(s.spectral_abscissa, 5), "num"}, {why}});
+    const LoopMargins& m = s.worst_margins;
+    const bool margins = m.problem.empty();
+    rows.push_back({{std::to_string(s.sign) + (s.sign == d.model_sign ? " (model file's)" : "")}, verdict,
+                    {FormatNumber(s.gains.Kp), "num"}, {FormatNumber(s.gains.T), "num"},
+                    {std::to_string(s.gains.n), "num"}, {FormatNumber(s.spectral_abscissa, 5), "num"},
+                    {margins ? FormatNumber(m.Ms, 4) : "—", "num"},
+                    {margins ? FormatNumber(m.gain_margin_up_db, 3) + " / " + FormatNumber(m.gain_margin_down_db, 3) : "—", "num"},
+                    {margins ? FormatNumber(m.phase_margin_deg, 3) : "—", "num"}, {why}});
   }
-  ctx.html.Table({"sign", "verdict", "K_p [V/A²]", "T [s]", "n", "worst abscissa [1/s]", "why a gain is on a bound"},
+  ctx.html.Table({"sign", "verdict", "K_p [V/A²]", "T [s]", "n", "worst abscissa [1/s]", "Ms", "gain margin up / down [dB]",
+                  "phase margin [°]", "why a gain is on a bound"},
                  rows);
+  if (!d.checks.empty())
+    ctx.html.Paragraph("Goals of the chosen sign (margins of the loop broken at the supply amplitude E, beside the "
+                       "paper's criterion, the spectral abscissa): " + GoalVerdicts(d.checks) + ".");
   if (!d.search.feasible()) ctx.html.Warning("No design stabilises the rig within the bounds: widen them or change the rig.");
   if (d.verify) {
     if (d.verify->decays) ctx.html.Paragraph("The chosen gains pass the nonlinear simulation check: the gap's "
@@ -181,16 +191,18 @@ void DesignSummary(ReportContext& ctx, const ResultFile& r) {
 }
 
 // One line per ball levitator design: the worst spectral radius before (model file's gains)
-// and after, the worst damping against its constraint, and the verification verdict.
+// and after, and each goal's verdict (measured in the nonlinear loop with --verify, else the
+// design's own checks); the verdict passes only when every goal holds.
 void BallDesignSummary(ReportContext& ctx, const ResultFile& r) {
   const BallDesignResult& d = r.doc.ball_design;
-  std::string verdict = "not verified (run maglev design with --verify)";
-  if (d.verify) verdict = d.verify->passes ? "verification passes" : "verification FAILS";
+  std::string verdict = "not verified (run maglev design with --verify); goals at the design: " + GoalVerdicts(d.checks);
+  if (d.verify)
+    verdict = std::string(d.verify->passes ? "verification passes, every goal met" : "verification FAILS") +
+              " in the nonlinear loop: " + GoalVerdicts(d.verify->checks);
   const std::string line =
       "ball design (" + r.path + "): worst spectral radius " + FormatNumber(d.model_worst_radius, 5) + " → " +
       FormatNumber(d.worst_radius, 5) + " (model file's gains → designed, over " +
-      std::to_string(d.parameter_sets) + " parameter set(s)); worst damping ζ " + FormatNumber(d.worst_damping, 4) +
-      " (at least " + FormatNumber(d.min_damping, 4) + " asked); " + verdict + " (details: Nonlinear verification)" +
+      std::to_string(d.parameter_sets) + " parameter set(s)); " + verdict + " (details: Nonlinear verification)" +
       (d.failure.empty() ? "." : "; FAILED: " + d.failure + ".");
   if (d.failure.empty()) ctx.html.Paragraph(line);
   else ctx.html.Warning(line);

@@ -48,6 +48,7 @@ struct BallLoopRequest {
   // fit's default): each is its expectation E[q(v + n)] = clamp(v, lo, hi) (§8).
   bool quantise = false;
   std::vector<double> adc_noise;     // [V] added to the sensor at sample k before the ADC (generators)
+  std::vector<double> input_injection;  // [V] added to the held output over sample k (after the DAC; margins)
   double initial_gap_offset = 0.0;   // [m] x(t0) − x_e (a perturbed start, for tests)
 };
 
