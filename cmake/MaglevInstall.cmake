@@ -21,7 +21,8 @@ set(MAGLEV_PUBLIC_HEADERS_CORE
   tuned_lc/characteristic.h tuned_lc/model.h tuned_lc/polynomial.h tuned_lc/simulation.h
   tuned_lc/static_state.h
   inductance/filament.h inductance/geometry.h inductance/geometry_curve.h inductance/z_grid.h
-  results/ball_design_result.h results/command_results.h results/fit_report.h results/plan_result.h
+  results/ball_design_result.h results/command_results.h results/fit_report.h results/loop_margins.h
+  results/plan_result.h
   results/results_json.h results/results_text.h)
 set(MAGLEV_PUBLIC_HEADERS_IDENTIFY
   identify/curve_fits.h identify/experiment_plan.h identify/identify_request.h
