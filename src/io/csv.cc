@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "common/errors.h"
-#include "io/atomic_file.h"
+#include "io/csv_writer.h"
 #include "io/units.h"
 
 namespace maglev {
@@ -227,31 +227,45 @@ CsvTable ReadCsv(const std::string& path, const CsvDialect& dialect) {
   return table;
 }
 
+namespace {
+
+// The number of rows of `columns`, one per header name; std::logic_error otherwise.
+size_t TableRows(const std::vector<std::string>& header, const std::vector<std::vector<double>>& columns) {
+  if (columns.size() != header.size())
+    throw std::logic_error("CSV table: " + std::to_string(columns.size()) + " columns for " +
+                           std::to_string(header.size()) + " names");
+  for (const std::vector<double>& c : columns)
+    if (c.size() != columns.front().size()) throw std::logic_error("CSV table: columns of unequal length");
+  return columns.empty() ? 0 : columns.front().size();
+}
+
+}  // namespace
+
 std::string FormatCsv(const std::vector<std::string>& header,
                       const std::vector<std::vector<double>>& columns,
                       const std::vector<std::string>& comments) {
-  std::ostringstream out;
-  for (const auto& c : comments) out << "# " << c << "\n";
-  for (size_t c = 0; c < header.size(); ++c) out << (c ? "," : "") << header[c];
-  out << "\n";
-  const size_t rows = columns.empty() ? 0 : columns[0].size();
-  char buf[64];
+  const size_t rows = TableRows(header, columns);
+  std::string out;
+  AppendCsvPreamble(out, header, comments);
+  std::vector<double> row(columns.size());
   for (size_t r = 0; r < rows; ++r) {
-    for (size_t c = 0; c < columns.size(); ++c) {
-      out << (c ? "," : "");
-      if (std::isnan(columns[c][r])) continue;  // an empty cell: not sampled here
-      std::snprintf(buf, sizeof buf, "%.17g", columns[c][r]);
-      out << buf;
-    }
-    out << "\n";
+    for (size_t c = 0; c < columns.size(); ++c) row[c] = columns[c][r];
+    AppendCsvRow(out, row.data(), row.size());
   }
-  return out.str();
+  return out;
 }
 
 void WriteCsv(const std::string& path, const std::vector<std::string>& header,
               const std::vector<std::vector<double>>& columns,
               const std::vector<std::string>& comments) {
-  WriteFileAtomically(path, FormatCsv(header, columns, comments));
+  const size_t rows = TableRows(header, columns);
+  CsvWriter writer(path, header, comments);
+  std::vector<double> row(columns.size());
+  for (size_t r = 0; r < rows; ++r) {
+    for (size_t c = 0; c < columns.size(); ++c) row[c] = columns[c][r];
+    writer.Row(row.data());
+  }
+  writer.Commit();
 }
 
 }  // namespace maglev

@@ -50,13 +50,15 @@ struct CsvTable {
 CsvTable ReadCsv(const std::string& path, const CsvDialect& dialect = {});
 
 // The text of a CSV file: `comments` as '#' lines, `header`, then the rows (each
-// `header.size()` values, printed with 17 significant digits; a NaN is written as an empty
-// cell, "not sampled").
+// `header.size()` values in their shortest round-trip form, io/csv_writer.h; a NaN is written
+// as an empty cell, "not sampled"). std::logic_error unless there is one column per name, all
+// of the same length.
 std::string FormatCsv(const std::vector<std::string>& header,
                       const std::vector<std::vector<double>>& columns,
                       const std::vector<std::string>& comments = {});
 
-// FormatCsv written atomically: the file appears complete or not at all.
+// FormatCsv written atomically, row by row (io/csv_writer.h): the file appears complete or
+// not at all.
 void WriteCsv(const std::string& path, const std::vector<std::string>& header,
               const std::vector<std::vector<double>>& columns,
               const std::vector<std::string>& comments = {});
