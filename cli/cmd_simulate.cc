@@ -16,6 +16,7 @@
 #include "ball_levitator/ball_experiment.h"
 #include "identify/measurement_noise.h"
 #include "io/csv.h"
+#include "io/csv_writer.h"
 #include "io/model_system.h"
 #include "io/trace_reader.h"
 #include "rig/registry.h"
@@ -47,6 +48,9 @@ struct SimulateOptions {
   bool uncontrolled = false;
   bool force = false;  // run a duration or sample count implausible for the rig
 };
+
+// The columns of a ring trace (s, V, A, A, m, m/s), in RingSample's order.
+const std::vector<std::string> kRingColumns = {"t", "v", "i1", "i2", "z", "zdot"};
 
 // The most samples a run writes without --force (a 2.5 s ring run at 5 kHz writes 12 501).
 constexpr double kMaxPlausibleSamples = 2e6;
@@ -137,7 +141,6 @@ void RunSimulateTunedLc(const SimulateOptions& o) {
   sim.samples_per_period = static_cast<int>(spp);
   std::optional<TunedLcGains> gains;
   if (!o.uncontrolled) gains = model.gains;
-  const TunedLcTrace t = SimulateTunedLc(model.nominal, gains, sim);
   std::ostringstream what;
   what << "maglev simulate --model " << o.model << " (tuned_lc, "
        << (o.uncontrolled ? "uncontrolled" : "controller of the model file") << ", gap offset "
@@ -146,13 +149,24 @@ void RunSimulateTunedLc(const SimulateOptions& o) {
   run << " --duration " << Exact(sim.duration) << " --rate " << Exact(rate) << " --gap-offset "
       << Exact(sim.initial_gap_offset) << (o.uncontrolled ? " --uncontrolled" : "");
   const std::vector<std::string> comments = {what.str(), CommandLine(o, run.str())};
-  if (!o.out.empty() && !Measured(o)) WriteCsv(o.out, {"t", "e", "i", "x"}, {t.t, t.e, t.i, t.x}, comments);
-  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(t, measurement), comments);
+  // Streamed to the file unless a synthetic measurement needs the whole trace (as for the ring).
+  sim.keep_trace = Measured(o);
+  std::unique_ptr<CsvWriter> writer;
+  if (!o.out.empty() && !Measured(o)) writer = std::make_unique<CsvWriter>(o.out, std::vector<std::string>{"t", "e", "i", "x"}, comments);
   double peak = 0.0;
-  for (double x : t.x) peak = std::max(peak, std::fabs(x - model.nominal.x_e));
-  std::cout << what.str() << "\n  duration " << sim.duration << " s, " << t.t.size()
+  long samples = 0;
+  const TunedLcTrace t = SimulateTunedLc(model.nominal, gains, sim, [&](const TunedLcSample& s) {
+    peak = std::max(peak, std::fabs(s.x - model.nominal.x_e));
+    ++samples;
+    if (!writer) return;
+    const double row[4] = {s.t, s.e, s.i, s.x};
+    writer->Row(row);
+  });
+  if (writer) writer->Commit();
+  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(t, measurement), comments);
+  std::cout << what.str() << "\n  duration " << sim.duration << " s, " << samples
             << " samples; peak |x - x_e| = " << peak << " m\n";
-  if (!o.out.empty()) std::cout << "trace written to " << o.out << " (" << t.t.size() << " rows)\n";
+  if (!o.out.empty()) std::cout << "trace written to " << o.out << " (" << samples << " rows)\n";
 }
 
 // `maglev simulate` for a ball_levitator model: the model file's experiment in closed loop
@@ -224,8 +238,6 @@ void RunSimulate(const SimulateOptions& o) {
   sim.integrator = method == "dop853" ? RingIntegrator::kDop853 : RingIntegrator::kCvodes;
   sim.ode.method = method == "bdf" ? OdeMethod::kBdf : OdeMethod::kAdams;
   const identify::MeasurementOptions measurement = MeasurementFromCli(o);  // bad input before the run
-  Progress progress("simulate");
-  const RingSimulationResult r = SimulateRing(model, sim, &progress);
   const std::string what = "maglev simulate --model " + o.model + " (V_rms = " + Exact(model.supply.V_rms) +
                            " V, rtol = " + Exact(o.rtol) + ")";
   std::string run = o.supply_trace.empty() ? " --V-rms " + Exact(model.supply.V_rms)
@@ -233,15 +245,23 @@ void RunSimulate(const SimulateOptions& o) {
   run += " --duration " + Exact(sim.duration) + " --rate " + Exact(sim.rate) + " --rtol " + Exact(o.rtol) +
          " --atol " + Exact(o.atol) + " --method " + method;
   const std::vector<std::string> comments = {what, CommandLine(o, run)};
-  if (!o.out.empty() && !Measured(o)) {
-    const RingTrace& t = r.trace;
-    WriteCsv(o.out, {"t", "v", "i1", "i2", "z", "zdot"}, {t.t, t.v, t.i1, t.i2, t.z, t.zdot}, comments);
-  }
+  // The plain trace is streamed to the file as it is computed (memory flat in the duration);
+  // the synthetic measurement draws its noise column by column, so it needs the whole trace.
+  sim.keep_trace = Measured(o);
+  std::unique_ptr<CsvWriter> writer;
+  if (!o.out.empty() && !Measured(o)) writer = std::make_unique<CsvWriter>(o.out, kRingColumns, comments);
+  Progress progress("simulate");
+  const RingSimulationResult r =
+      SimulateRing(model, sim, &progress, writer ? [&writer](const RingSample& s) {
+        const double row[6] = {s.t, s.v, s.i1, s.i2, s.z, s.zdot};
+        writer->Row(row);
+      } : RingSampleSink());
+  if (writer) writer->Commit();
   if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(r.trace, measurement), comments);
   std::cout << "model " << o.model << ", V_rms = " << model.supply.V_rms << " V, f = "
             << model.supply.f << " Hz, M(z) " << MzKindName(model.mutual_inductance.kind) << "\n"
             << r.Summary();
-  if (!o.out.empty()) std::cout << "trace written to " << o.out << " (" << r.trace.t.size() << " rows)\n";
+  if (!o.out.empty()) std::cout << "trace written to " << o.out << " (" << r.samples << " rows)\n";
 }
 
 }  // namespace

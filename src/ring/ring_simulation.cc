@@ -49,7 +49,7 @@ std::string RingSimulationResult::Summary() const {
 }
 
 RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOptions& options,
-                                  Progress* progress) {
+                                  Progress* progress, const RingSampleSink& sink) {
   if (const std::string why = options.Validate(); !why.empty()) throw InputError(why);
   const RingParameters<double>& p = model.parameters;
   const MzModel& mz = model.mutual_inductance;
@@ -115,20 +115,23 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
     };
     cvodes = std::make_unique<OdeIntegrator>(std::move(problem), options.ode);
   }
-  // The two integrators share Reset / AdvanceTo / Statistics.
-  auto reset = [&](double t0, const double* x0, const double* q0) {
-    dop853 ? dop853->Reset(t0, x0, q0) : cvodes->Reset(t0, x0, q0);
-  };
-  auto advance = [&](double tout, double* t_reached, double* x, double* q,
-                     std::vector<int>* fired) {
-    return dop853 ? dop853->AdvanceTo(tout, t_reached, x, q, fired)
-                  : cvodes->AdvanceTo(tout, t_reached, x, q, fired);
-  };
-
   RingSimulationResult result;
   double x[kRingStates] = {0.0, 0.0, options.z0, 0.0};
   double q[kNumQuadratures] = {};
   double t = 0.0;
+  // The two integrators share Reset / AdvanceTo / Statistics. DOP853 interpolates the
+  // quadratures only where they are read (`read_quadratures`: at events, the window's start
+  // and the end), not at every sample; CVODES has them at every output anyway.
+  auto reset = [&](double t0, const double* x0, const double* q0) {
+    dop853 ? dop853->Reset(t0, x0, q0) : cvodes->Reset(t0, x0, q0);
+  };
+  auto advance = [&](double tout, double* t_reached, std::vector<int>* fired) {
+    return dop853 ? dop853->AdvanceTo(tout, t_reached, x, nullptr, fired)
+                  : cvodes->AdvanceTo(tout, t_reached, x, q, fired);
+  };
+  auto read_quadratures = [&] {
+    if (dop853) dop853->Quadratures(q);
+  };
   const double w0 = RingMagneticEnergy(mz, p, omega, x);
   const double pe0 = p[kMass] * p[kGravity] * x[kZ];
   reset(0.0, x, q);
@@ -148,58 +151,71 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
         result.energy.impact += 0.5 * p[kMass] * x[kZdot] * x[kZdot];
         contact = RingLand(mz, p, omega, x);
         ++result.landings;
+        read_quadratures();
         reset(t_event, x, q);
       }
     } else if (fired_now[kTouchdown] != 0) {
       contact = RingLiftOff(x);
       ++result.liftoffs;
       if (!result.liftoff_time) result.liftoff_time = t_event;
+      read_quadratures();
       reset(t_event, x, q);
     }
   };
 
   // Output schedule: samples at k/rate up to the duration, and the start of the window over
-  // which the mean height is taken (where the quadrature of z is read).
+  // which the mean height is taken (where the quadrature of z is read), placed after a sample
+  // at the same time. Generated as the run goes: no schedule is stored.
   const double window = std::min(duration, options.mean_cycles / model.supply.f);
   const double t_window = duration - window;
-  struct Stop {
-    double time;
-    bool sample;
-  };
-  std::vector<Stop> stops;
   const long last_sample = static_cast<long>(std::floor(duration * options.rate + 1e-9));
-  stops.reserve(static_cast<size_t>(last_sample) + 2);
-  for (long k = 1; k <= last_sample; ++k)  // never past the duration, where DOP853 stops
-    stops.push_back({std::min(static_cast<double>(k) / options.rate, duration), true});
-  if (stops.empty() || stops.back().time < duration * (1.0 - 1e-12))
-    stops.push_back({duration, false});
-  // The window's start after the samples at the same time (as a stable sort would put it).
-  const auto after = std::upper_bound(stops.begin(), stops.end(), t_window,
-                                      [](double time, const Stop& s) { return time < s.time; });
-  stops.insert(after, {t_window, false});
   double q_window = 0.0;
+  bool window_read = false;
 
   RingTrace& trace = result.trace;
-  for (auto* column : {&trace.t, &trace.v, &trace.i1, &trace.i2, &trace.z, &trace.zdot})
-    column->reserve(static_cast<size_t>(last_sample) + 1);
+  if (options.keep_trace)
+    for (auto* column : {&trace.t, &trace.v, &trace.i1, &trace.i2, &trace.z, &trace.zdot})
+      column->reserve(static_cast<size_t>(last_sample) + 1);
   auto record = [&](double time) {
-    trace.t.push_back(time);
-    trace.v.push_back(model.supply.Voltage(time));
-    trace.i1.push_back(x[kI1]);
-    trace.i2.push_back(x[kI2]);
-    trace.z.push_back(x[kZ]);
-    trace.zdot.push_back(x[kZdot]);
+    const RingSample s{time, model.supply.Voltage(time), x[kI1], x[kI2], x[kZ], x[kZdot]};
+    result.peak_height = std::max(result.peak_height, s.z);
+    ++result.samples;
+    if (options.keep_trace) {
+      trace.t.push_back(s.t);
+      trace.v.push_back(s.v);
+      trace.i1.push_back(s.i1);
+      trace.i2.push_back(s.i2);
+      trace.z.push_back(s.z);
+      trace.zdot.push_back(s.zdot);
+    }
+    if (sink) sink(s);
   };
-  record(0.0);
-  result.peak_height = x[kZ];
-
   std::vector<int> fired;
+  auto advance_to = [&](double time) {
+    while (time > t && !advance(time, &t, &fired)) handle_event(fired, t);
+  };
+  auto read_window = [&](double time) {  // once, when the window starts before `time`
+    if (window_read || t_window >= time) return;
+    advance_to(t_window);
+    read_quadratures();
+    q_window = q[kQz];
+    window_read = true;
+  };
+  result.peak_height = x[kZ];
+  record(0.0);
+  if (t_window <= 0.0) read_window(INFINITY);
+
   double next_progress = 0.0;
-  for (const Stop& stop : stops) {
-    while (stop.time > t && !advance(stop.time, &t, x, q, &fired))
-      handle_event(fired, t);
-    if (stop.time == t_window) q_window = q[kQz];
-    if (stop.sample) record(stop.time);
+  for (long k = 1; k <= last_sample + 1; ++k) {
+    // Samples never lie past the duration, where DOP853 stops; a last stop at the duration
+    // unless a sample lies within 1e-12 of it.
+    const bool sample = k <= last_sample;
+    const double time = sample ? std::min(static_cast<double>(k) / options.rate, duration) : duration;
+    if (!sample && t >= duration * (1.0 - 1e-12)) break;
+    read_window(time);
+    advance_to(time);
+    if (sample) record(time);
+    if (!window_read && time == t_window) read_window(INFINITY);
     // Progress in steps of 1 % of the duration (the message costs more than a sample).
     if (progress && t >= next_progress) {
       progress->Update(t / duration, "t = " + std::to_string(t) + " s");
@@ -207,10 +223,10 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
     }
   }
   if (progress) progress->Finish();
+  read_quadratures();
 
   result.t_end = t;
   result.peak_height = std::max(result.peak_height, x[kZ]);
-  for (double z : trace.z) result.peak_height = std::max(result.peak_height, z);
   result.mean_window = window;
   result.mean_height = (q[kQz] - q_window) / window;
   RingEnergy& e = result.energy;

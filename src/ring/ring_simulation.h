@@ -2,6 +2,7 @@
 // transients, lift-off and landing as events, energy bookkeeping.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,12 +31,23 @@ struct RingSimulationOptions {
   double z0 = 0.0;
   // Cycles of the supply at the end of the run over which the mean height is taken.
   int mean_cycles = 6;
+  // Whether RingSimulationResult::trace holds the samples; false: they only go to the sink
+  // (SimulateRing), so that memory does not grow with the duration.
+  bool keep_trace = true;
   std::string Validate() const;  // reason, or "" if usable
 };
 
 struct RingTrace {
   std::vector<double> t, v, i1, i2, z, zdot;  // s, V, A, A, m, m/s
 };
+
+// One output sample, as it is computed: s, V, A, A, m, m/s.
+struct RingSample {
+  double t, v, i1, i2, z, zdot;
+};
+// Receives the samples in time order (e.g. to write them to a file); may throw, which stops
+// the simulation.
+using RingSampleSink = std::function<void(const RingSample&)>;
 
 // Energy bookkeeping over the run, J. Supply = all others (eq 5–7 power balance):
 //   ∫V i1 = ∫R1 i1² + ∫R2 i2² + ∫β ż² + impacts + ΔE_kin + ΔE_pot + ΔW_mag
@@ -51,7 +63,8 @@ struct RingEnergy {
 struct RingSimulationResult {
   bool success = false;
   std::string message = "SimulateRing was not called.";
-  RingTrace trace;
+  RingTrace trace;                     // the samples (options.keep_trace), else empty
+  long samples = 0;                    // samples delivered (rows of the trace)
   double t_end = 0.0;                  // s
   std::optional<double> liftoff_time;  // first lift-off, s
   int liftoffs = 0, landings = 0;
@@ -63,10 +76,13 @@ struct RingSimulationResult {
   std::string Summary() const;         // multi-line human-readable summary
 };
 
-// Simulates from rest. Throws SolverError (with the time reached) when the integrator fails or the
-// ring leaves the range where M(z) is defined; InputError for unusable options.
+// Simulates from rest, sampling at k / options.rate (k = 0, 1, ... up to the duration); each
+// sample goes to `sink` (if given) as soon as it is computed, and into the result's trace if
+// options.keep_trace. The summary (lift-off, peak and mean height, energies) is computed on the
+// fly. Throws SolverError (with the time reached) when the integrator fails or the ring leaves
+// the range where M(z) is defined; InputError for unusable options.
 RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOptions& options,
-                                  Progress* progress = nullptr);
+                                  Progress* progress = nullptr, const RingSampleSink& sink = {});
 
 double RingMagneticEnergy(const MzModel& mz, const RingParameters<double>& p, double omega,
                           const double* x);

@@ -96,13 +96,16 @@ struct Dop853Integrator::Impl {
   // np.dot and then scaled by h.
   bool initialised = false;
   bool have_step = false;    // [t_old, t] is a step whose end has not been passed yet
-  bool dense_ready = false;  // F holds this step's continuous extension
+  bool dense_ready = false;  // F holds this step's continuous extension of the states
+  bool dense_quadratures_ready = false;  // ... and of the quadratures
   double t_old = 0.0, t = 0.0, h_abs = 0.0, last_h = 0.0;
+  double t_reached = 0.0;    // the time AdvanceTo last delivered
   std::vector<double> y_old, y, f, f_old, y_stage, K, F, out;
 
   // Events: g at the point up to which the current step was searched (t_lo), and at t.
   double t_lo = 0.0;
   std::vector<double> g_lo, g_new, g_trial;
+  bool no_crossing = false;  // no g crosses between g_lo and g_new (checked once per bracket)
 
   std::vector<double> step_times;
   bool record_steps = false;
@@ -229,7 +232,7 @@ struct Dop853Integrator::Impl {
         std::copy(Stage(kStages), Stage(kStages) + m, f.begin());
         ++stats.steps;
         if (record_steps) step_times.push_back(t);
-        dense_ready = false;
+        dense_ready = dense_quadratures_ready = false;
         have_step = true;
         return;
       }
@@ -241,22 +244,34 @@ struct Dop853Integrator::Impl {
     }
   }
 
-  // The 7th-order continuous extension of the current step (HNW's contd8), computed once.
-  void Dense() {
-    if (dense_ready) return;
+  // The 7th-order continuous extension of the current step (HNW's contd8), computed once:
+  // the states and carried components at the first interpolation, the quadratures only when
+  // they are asked for (their rows need no further stages).
+  void Dense(bool with_quadratures) {
     const double h = t - t_old;
-    for (int s = kStages + 1; s < kStagesDense; ++s) {
-      StageState(s, h, y_old.data());
-      EvalStage(s, t_old + kC[s] * h, y_stage.data());
+    if (!dense_ready) {
+      for (int s = kStages + 1; s < kStagesDense; ++s) {
+        StageState(s, h, y_old.data());
+        EvalStage(s, t_old + kC[s] * h, y_stage.data());
+      }
+      DenseRows(h, 0, c);
+      dense_ready = true;
     }
+    if (with_quadratures && !dense_quadratures_ready) {
+      DenseRows(h, c, m);
+      dense_quadratures_ready = true;
+    }
+  }
+  // Rows F_0..F_6 of components [begin, end).
+  void DenseRows(double h, size_t begin, size_t end) {
     double* F0 = F.data();
-    for (size_t i = 0; i < m; ++i) {
+    for (size_t i = begin; i < end; ++i) {
       const double dy = y[i] - y_old[i];
       F0[i] = dy;
       F0[m + i] = h * f_old[i] - dy;
       F0[2 * m + i] = 2.0 * dy - h * (f[i] + f_old[i]);
     }
-    for (size_t i = 0; i < m; ++i) {
+    for (size_t i = begin; i < end; ++i) {
       const double* k = K.data() + i;
       const auto all = std::make_index_sequence<kStagesDense>();
       F0[3 * m + i] = h * DenseDot<0>(k, m, all);
@@ -264,23 +279,19 @@ struct Dop853Integrator::Impl {
       F0[5 * m + i] = h * DenseDot<2>(k, m, all);
       F0[6 * m + i] = h * DenseDot<3>(k, m, all);
     }
-    dense_ready = true;
   }
 
-  // The solution at `time` in [t_old, t]: the first `count_x` components (the states, or the
-  // states and the carried ones) into x, the quadratures into q (if not null; then count_x
-  // must be c, and q == x + c makes them contiguous).
-  void Interpolate(double time, double* x, double* q, size_t count_x) {
+  // Components [begin, end) of the solution at `time` in [t_old, t] into out[0, end - begin).
+  void InterpolateRange(double time, size_t begin, size_t end, double* out_values) {
     if (time == t) {
-      std::copy(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(count_x), x);
-      if (q) std::copy(y.begin() + static_cast<std::ptrdiff_t>(c), y.end(), q);
+      std::copy(y.begin() + static_cast<std::ptrdiff_t>(begin), y.begin() + static_cast<std::ptrdiff_t>(end),
+                out_values);
       return;
     }
-    Dense();
+    Dense(end > c);
     const double s = (time - t_old) / (t - t_old), s1 = 1.0 - s;
     const double* Fp = F.data();
-    const size_t count = q ? m : count_x;
-    for (size_t i = 0; i < count; ++i) {
+    for (size_t i = begin; i < end; ++i) {
       // y_old + s (F0 + s1 (F1 + s (F2 + s1 (F3 + s (F4 + s1 (F5 + s F6))))))
       double v = Fp[5 * m + i] + s * Fp[6 * m + i];
       v = Fp[4 * m + i] + s1 * v;
@@ -288,8 +299,14 @@ struct Dop853Integrator::Impl {
       v = Fp[2 * m + i] + s1 * v;
       v = Fp[m + i] + s * v;
       v = Fp[i] + s1 * v;
-      (i < count_x ? x[i] : q[i - count_x]) = y_old[i] + s * v;
+      out_values[i - begin] = y_old[i] + s * v;
     }
+  }
+  // The first `count_x` components (the states, or the states and the carried ones) into x,
+  // the quadratures into q if not null.
+  void Interpolate(double time, double* x, double* q, size_t count_x) {
+    InterpolateRange(time, 0, count_x, x);
+    if (q) InterpolateRange(time, c, m, q);
   }
 
   int Direction(size_t k) const {
@@ -306,6 +323,7 @@ struct Dop853Integrator::Impl {
   // Earliest event in (t_lo, t]: its time (on the crossed side of a bracket no wider than
   // kRootTolerance) in *t_event and the events crossed there in `fired`; false if none.
   bool LocateEvent(double* t_event, std::vector<int>* fired) {
+    if (no_crossing) return false;
     const size_t nr = problem.num_roots;
     double best = INFINITY;
     size_t first = nr;
@@ -337,7 +355,10 @@ struct Dop853Integrator::Impl {
         first = k;
       }
     }
-    if (first == nr) return false;
+    if (first == nr) {
+      no_crossing = true;  // until g_lo or g_new changes
+      return false;
+    }
     *t_event = best;
     Interpolate(best, out.data(), nullptr, n);
     Roots(out.data(), best, g_trial.data());
@@ -387,7 +408,9 @@ void Dop853Integrator::Reset(double t0, const double* x0, const double* q0) {
   d.h_abs = d.options.initial_step > 0.0 ? d.options.initial_step : d.InitialStep();
   if (d.problem.num_roots > 0) d.Roots(d.y.data(), t0, d.g_lo.data());
   d.have_step = false;
-  d.dense_ready = false;
+  d.dense_ready = d.dense_quadratures_ready = false;
+  d.no_crossing = false;
+  d.t_reached = t0;
   d.step_times.clear();
   d.initialised = true;
 }
@@ -400,7 +423,7 @@ bool Dop853Integrator::AdvanceTo(double tout, double* t, double* x, double* q,
   std::vector<int> fired_local;
   std::vector<int>* events = fired ? fired : &fired_local;
   auto deliver = [&](double time) {
-    *t = time;
+    *t = d.t_reached = time;
     d.Interpolate(time, x, q, d.c);
   };
   long steps = 0;
@@ -413,6 +436,7 @@ bool Dop853Integrator::AdvanceTo(double tout, double* t, double* x, double* q,
       }
       d.TakeStep();
       if (d.problem.num_roots > 0) d.Roots(d.y.data(), d.t, d.g_new.data());
+      d.no_crossing = false;
     }
     double t_event = 0.0;
     if (d.problem.num_roots > 0 && d.LocateEvent(&t_event, events) && t_event <= tout) {
@@ -420,6 +444,7 @@ bool Dop853Integrator::AdvanceTo(double tout, double* t, double* x, double* q,
       // Continue the search after the event, from the crossed side.
       d.t_lo = t_event;
       std::copy(d.g_trial.begin(), d.g_trial.end(), d.g_lo.begin());
+      d.no_crossing = false;
       return false;
     }
     if (tout <= d.t) {
@@ -430,6 +455,12 @@ bool Dop853Integrator::AdvanceTo(double tout, double* t, double* x, double* q,
     std::copy(d.g_new.begin(), d.g_new.end(), d.g_lo.begin());
     d.have_step = false;
   }
+}
+
+void Dop853Integrator::Quadratures(double* q) {
+  Impl& d = *impl_;
+  if (!d.initialised) throw std::logic_error("Dop853Integrator::Quadratures before Reset");
+  d.InterpolateRange(d.t_reached, d.c, d.m, q);
 }
 
 OdeStatistics Dop853Integrator::Statistics() const {

@@ -67,6 +67,11 @@ class Dop853Integrator {
   bool AdvanceTo(double tout, double* t, double* x, double* q = nullptr,
                  std::vector<int>* fired = nullptr);
 
+  // The quadratures at the time AdvanceTo last reached (the Reset time before it): for a
+  // caller that passes no q to AdvanceTo, as the quadratures' interpolation costs as much as
+  // the states' (bit for bit the values AdvanceTo would have written).
+  void Quadratures(double* q);
+
   OdeStatistics Statistics() const;  // steps = accepted steps, error-test failures = rejected
 
   // Accepted step end points since the last Reset (for comparison with other codes); off

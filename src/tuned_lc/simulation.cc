@@ -22,7 +22,7 @@ std::string TunedLcSimOptions::Validate() const {
 }
 
 TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<TunedLcGains>& gains,
-                             const TunedLcSimOptions& opt) {
+                             const TunedLcSimOptions& opt, const TunedLcSampleSink& sink) {
   if (const std::string why = opt.Validate(); !why.empty())
     throw InputError("tuned-LC simulation: " + why);
   const TunedLcStatic st = ComputeTunedLcStatic(p);
@@ -66,11 +66,15 @@ TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<Tun
   const long samples = static_cast<long>(std::floor(opt.duration / dt + 1e-9));
   auto record = [&](double t) {
     const double i = y[1] / p.inductance.L(y[2]);
-    trace.t.push_back(t);
-    trace.x.push_back(y[2]);
-    trace.i.push_back(i);
-    trace.e.push_back(supply(t, y.data(), i) * std::sin(w * t));
-    trace.H.push_back(demodulate(y.data(), i));
+    const TunedLcSample s{t, y[2], i, supply(t, y.data(), i) * std::sin(w * t), demodulate(y.data(), i)};
+    if (opt.keep_trace) {
+      trace.t.push_back(s.t);
+      trace.x.push_back(s.x);
+      trace.i.push_back(s.i);
+      trace.e.push_back(s.e);
+      trace.H.push_back(s.H);
+    }
+    if (sink) sink(s);
   };
   record(0.0);
   double t = 0.0;

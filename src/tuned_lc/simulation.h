@@ -21,6 +21,9 @@ struct TunedLcSimOptions {
   // A planned experiment's signal u(t) [V] added to the supply amplitude: E = E_e + u(t)
   // (+ the controller's E_c); empty: none.
   std::function<double(double)> excitation;
+  // Whether the returned trace holds the samples; false: they only go to the sink, so that
+  // memory does not grow with the duration.
+  bool keep_trace = true;
   std::string Validate() const;      // empty if usable
 };
 
@@ -33,14 +36,21 @@ struct TunedLcTrace {
   std::vector<double> H;  // demodulated feedback signal [A^2]
 };
 
+// One sample as it is computed: s, m, A, V, A^2.
+struct TunedLcSample {
+  double t, x, i, e, H;
+};
+using TunedLcSampleSink = std::function<void(const TunedLcSample&)>;
+
 // States (q, lambda = L(x) i, x, dx/dt [, z]): capacitor charge [C], flux linkage [Wb], gap,
 // velocity, lead-filter state [A^2]. The circuit starts on its equilibrium orbit
 // (i = B_e, omega q = -A_e at t = 0) with the gap offset by `initial_gap_offset`.
 // Demodulator: H = i^2 + (omega q)^2 - (A_e^2 + B_e^2), the squared amplitude from the coil
 // current and the capacitor voltage q/C (scaled by omega C), which is the quadrature of i;
 // it is exact, with no lag and no ripple, for a steady sinusoid (docs/tuned_lc.md section 7).
+// Each sample also goes to `sink` (if given) as soon as it is computed.
 TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<TunedLcGains>& gains,
-                             const TunedLcSimOptions& options);
+                             const TunedLcSimOptions& options, const TunedLcSampleSink& sink = {});
 
 // The supply e(t_k) = E(t_k) sin(w t_k) of a planned experiment (`maglev plan`) at
 // t_k = k / rate, k < rows: SimulateTunedLc with `excitation` [V] on E, with the controller

@@ -2,6 +2,9 @@
 // (every error names the file and key or line, and exits with status 2).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+
 #include <nlohmann/json.hpp>
 
 #include "io/csv.h"
@@ -49,6 +52,30 @@ TEST(Cli, SimulateWritesTheTraceAndSummary) {
   const CsvTable t = ReadCsv(out);
   EXPECT_EQ(t.names, (std::vector<std::string>{"t", "v", "i1", "i2", "z", "zdot"}));
   EXPECT_EQ(t.rows(), 501u);  // 0.5 s at 1 kHz, both ends included
+}
+
+// The trace is streamed into a temporary beside --out while the run goes on; a run that fails
+// (here the ring leaves a table M(z) ending at 5 cm, SolverError, exit 1) leaves neither the
+// file nor the temporary.
+TEST(Cli, FailedSimulateLeavesNoTrace) {
+  TempDir dir;
+  std::string curve = "z,M\n";
+  for (int k = 0; k <= 10; ++k) {
+    const double z = 0.005 * k;
+    curve += std::to_string(z) + "," + std::to_string(464e-6 * std::exp(-4.77562 * z) + 88e-6 * std::exp(-22.74612 * z)) + "\n";
+  }
+  dir.File("curve.csv", curve);
+  std::string text = ReadFile(kModel);
+  text = text.substr(0, text.find("[mutual_inductance]")) + "[mutual_inductance]\nmodel = \"table\"\ncurve = \"curve.csv\"\n";
+  const std::string model = dir.File("short_table.toml", text);
+  const std::string out = dir.path() + "/trace.csv";
+  // 200 kHz: several 64 kB blocks reach the temporary before the ring leaves the table.
+  const auto r = RunMaglev("simulate --model " + model + " --duration 1 --rate 200000 --out " + out);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("left the modelled range"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(entry.path().filename().string().find("trace.csv"), std::string::npos) << entry.path();
 }
 
 TEST(Cli, EquilibriumJsonHasTheDocumentedKeys) {
@@ -143,7 +170,8 @@ TEST(Cli, SolverFailureExitsOneWithoutWritingTheTrace) {
   }
   const std::string model = dir.File("m.toml", text);
   const std::string out = dir.path() + "/trace.csv";
-  const auto r = RunMaglev("simulate --model " + model + " --duration 1 --out " + out);
+  // 200 kHz: several 64 kB blocks reach the temporary before the ring leaves the table.
+  const auto r = RunMaglev("simulate --model " + model + " --duration 1 --rate 200000 --out " + out);
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("left the modelled range"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));

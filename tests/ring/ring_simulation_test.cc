@@ -206,6 +206,40 @@ TEST(RingSimulation, SolverFailureReportsTheTimeReached) {
   }
 }
 
+// A streamed run (samples only to the sink, nothing kept) delivers exactly the samples and
+// summary of a run that keeps its trace: the same schedule and the same integration, so bit for
+// bit equal, for both integrators and a landing (68 V: the ring lifts off and falls back).
+TEST(RingSimulation, StreamedSamplesAreTheKeptTrace) {
+  for (RingIntegrator integrator : {RingIntegrator::kDop853, RingIntegrator::kCvodes}) {
+    RingModel model = Table1Model();
+    model.supply.V_rms = 68.0;
+    RingSimulationOptions o = Options(0.3, 1e-9, 1234.5);
+    o.integrator = integrator;
+    const RingSimulationResult kept = SimulateRing(model, o);
+    o.keep_trace = false;
+    std::vector<RingSample> streamed;
+    const RingSimulationResult r =
+        SimulateRing(model, o, nullptr, [&](const RingSample& s) { streamed.push_back(s); });
+    EXPECT_TRUE(r.trace.t.empty());
+    EXPECT_EQ(kept.landings, 1);
+    ASSERT_EQ(streamed.size(), kept.trace.t.size());
+    EXPECT_EQ(r.samples, static_cast<long>(streamed.size()));
+    for (size_t k = 0; k < streamed.size(); ++k) {
+      const RingSample& s = streamed[k];
+      ASSERT_EQ(s.t, kept.trace.t[k]);
+      ASSERT_EQ(s.v, kept.trace.v[k]);
+      ASSERT_EQ(s.i1, kept.trace.i1[k]);
+      ASSERT_EQ(s.i2, kept.trace.i2[k]);
+      ASSERT_EQ(s.z, kept.trace.z[k]);
+      ASSERT_EQ(s.zdot, kept.trace.zdot[k]);
+    }
+    EXPECT_EQ(r.peak_height, kept.peak_height);
+    EXPECT_EQ(r.mean_height, kept.mean_height);
+    EXPECT_EQ(r.energy.Imbalance(), kept.energy.Imbalance());
+    EXPECT_EQ(r.liftoff_time, kept.liftoff_time);
+  }
+}
+
 TEST(RingSimulation, LeavingTheTableRangeIsAnError) {
   // A table M(z) that ends at 5 cm while the ring rises to ~14 cm (the peak of the Table 1
   // transient): the run must stop with a SolverError, not extrapolate.
