@@ -18,3 +18,7 @@ if(GSL_FOUND)
 endif()
 # odeint's steppers copy work arrays before first use (boost/numeric/odeint, not ours).
 target_compile_options(explicit_candidates PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
+
+# CSV writing, µs per row of six numbers: the shortest round-trip writer beside the former one.
+add_executable(csv_format_bench csv_format_bench.cc)
+target_link_libraries(csv_format_bench PRIVATE maglev::core maglev_warnings)

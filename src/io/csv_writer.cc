@@ -19,13 +19,19 @@ char* FormatCsvNumber(char* out, double v) {
   return std::to_chars(out, out + kCsvNumberMaxChars, v).ptr;
 }
 
-void AppendCsvRow(std::string& out, const double* values, size_t n) {
-  char buf[kCsvNumberMaxChars];
+char* FormatCsvRow(char* out, const double* values, size_t n) {
   for (size_t c = 0; c < n; ++c) {
-    if (c) out.push_back(',');
-    out.append(buf, FormatCsvNumber(buf, values[c]));
+    if (c) *out++ = ',';
+    out = FormatCsvNumber(out, values[c]);
   }
-  out.push_back('\n');
+  *out++ = '\n';
+  return out;
+}
+
+void AppendCsvRow(std::string& out, const double* values, size_t n) {
+  const size_t used = out.size();
+  out.resize(used + CsvRowMaxChars(n));
+  out.resize(static_cast<size_t>(FormatCsvRow(&out[used], values, n) - out.data()));
 }
 
 void AppendCsvPreamble(std::string& out, const std::vector<std::string>& header,
@@ -38,21 +44,23 @@ void AppendCsvPreamble(std::string& out, const std::vector<std::string>& header,
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header,
                      const std::vector<std::string>& comments)
     : file_(std::make_unique<AtomicFile>(path)), columns_(header.size()) {
-  buffer_.reserve(kFlushBytes + 64 * kCsvNumberMaxChars);
-  AppendCsvPreamble(buffer_, header, comments);
+  std::string preamble;
+  AppendCsvPreamble(preamble, header, comments);
+  file_->stream().write(preamble.data(), static_cast<std::streamsize>(preamble.size()));
+  buffer_.resize(kFlushBytes + CsvRowMaxChars(columns_));
 }
 
 CsvWriter::~CsvWriter() = default;
 
 void CsvWriter::Row(const double* values) {
-  AppendCsvRow(buffer_, values, columns_);
+  used_ = static_cast<size_t>(FormatCsvRow(&buffer_[used_], values, columns_) - buffer_.data());
   ++rows_;
-  if (buffer_.size() >= kFlushBytes) Flush();
+  if (used_ >= kFlushBytes) Flush();
 }
 
 void CsvWriter::Flush() {
-  file_->stream().write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
-  buffer_.clear();
+  file_->stream().write(buffer_.data(), static_cast<std::streamsize>(used_));
+  used_ = 0;
 }
 
 void CsvWriter::Commit() {

@@ -21,7 +21,12 @@ constexpr size_t kCsvNumberMaxChars = 32;
 // nothing for a NaN. `out` must hold kCsvNumberMaxChars; returns the end of the text.
 char* FormatCsvNumber(char* out, double v);
 
-// Appends one row of `n` values, comma-separated, and a newline.
+// The most characters a row of `n` numbers takes, with its separators and newline.
+constexpr size_t CsvRowMaxChars(size_t n) { return n * (kCsvNumberMaxChars + 1) + 1; }
+// Writes one row of `n` values, comma-separated, and a newline into `out` (room for
+// CsvRowMaxChars(n)); returns the end.
+char* FormatCsvRow(char* out, const double* values, size_t n);
+// Appends one row to a string.
 void AppendCsvRow(std::string& out, const double* values, size_t n);
 
 // Appends `comments` as '#' lines and the header row.
@@ -52,7 +57,8 @@ class CsvWriter {
 
   std::unique_ptr<AtomicFile> file_;
   size_t columns_ = 0, rows_ = 0;
-  std::string buffer_;
+  std::string buffer_;  // rows formatted since the last flush: buffer_[0, used_)
+  size_t used_ = 0;
 };
 
 }  // namespace maglev
