@@ -19,6 +19,12 @@ endif()
 # odeint's steppers copy work arrays before first use (boost/numeric/odeint, not ours).
 target_compile_options(explicit_candidates PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
 
+# The compiled peer of `maglev simulate`: CVODES Adams (or BDF) on the same ring, its own code
+# (bench/README.md, "Compiled CVODES peer"). Only SUNDIALS: no maglev code.
+add_executable(cvodes_peer cvodes_peer.cc)
+target_link_libraries(cvodes_peer PRIVATE maglev_warnings SUNDIALS::cvodes SUNDIALS::nvecserial
+                      SUNDIALS::sunnonlinsolfixedpoint SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
+
 # CSV writing, µs per row of six numbers: the shortest round-trip writer beside the former one.
 add_executable(csv_format_bench csv_format_bench.cc)
 target_link_libraries(csv_format_bench PRIVATE maglev::core maglev_warnings)

@@ -3,12 +3,14 @@
 // 5 kHz (what `maglev simulate` writes) and the mean height only (samples at 100 Hz, which do
 // not drive the steps). Accuracy is measured against a reference run, CVODES Adams at rtol
 // 1e-13 (atol 1e-15), whose 5 kHz trace is written to REFERENCE.csv for the SciPy peer.
-// Usage: simulate_bench MODEL.toml [REFERENCE.csv]; bench/simulate/run.sh compares the result
-// with SciPy's solve_ivp(DOP853) on the same problem.
+// Usage: simulate_bench MODEL.toml [REFERENCE.csv ("": none) [RTOL]]; bench/simulate/run.sh compares the
+// result with SciPy's solve_ivp(DOP853) on the same problem, compiled_peer.sh with CVODES. RTOL
+// (default 1e-9) is maglev's, for runs at equal accuracy.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "ring/ring_model.h"
@@ -18,13 +20,15 @@ namespace {
 
 using namespace maglev;
 
+double rtol = 1e-9;
+
 RingSimulationOptions Options(RingIntegrator integrator, OdeMethod method, double rate) {
   RingSimulationOptions o;
   o.duration = 10.0;
   o.rate = rate;
   o.integrator = integrator;
   o.ode.method = method;
-  o.ode.rtol = 1e-9;
+  o.ode.rtol = rtol;
   o.ode.atol = {1e-10};
   return o;
 }
@@ -39,6 +43,7 @@ double MaxError(const std::vector<double>& a, const std::vector<double>& b) {
 
 int main(int argc, char** argv) {
   const std::string model_path = argc > 1 ? argv[1] : "datasets/thomson_ring/maximov2020.toml";
+  if (argc > 3) rtol = std::atof(argv[3]);
   RingModel model = LoadRingModel(model_path);
   model.supply.V_rms = 120.0;
 
@@ -47,7 +52,7 @@ int main(int argc, char** argv) {
   ro.ode.atol = {1e-15};
   const RingSimulationResult ref = SimulateRing(model, ro);
   std::printf("reference_mean_height %.13f\n", ref.mean_height);
-  if (argc > 2) {
+  if (argc > 2 && argv[2][0] != '\0') {
     FILE* f = std::fopen(argv[2], "w");
     if (!f) {
       std::fprintf(stderr, "cannot write %s\n", argv[2]);
