@@ -107,6 +107,45 @@ int Jacobian(double t, N_Vector y, N_Vector, SUNMatrix J, void* data, N_Vector, 
   return 0;
 }
 
+// The hand-written Jacobian against central differences of Rhs at a flying and a resting
+// state (step 1e-6 of each component's scale): throws unless every entry agrees to 1e-6 of its
+// row's largest entry.
+void CheckJacobian() {
+  SUNContext ctx = nullptr;
+  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+  N_Vector y = N_VNew_Serial(kStates, ctx), f1 = N_VNew_Serial(kStates, ctx), f2 = N_VNew_Serial(kStates, ctx);
+  SUNMatrix J = SUNDenseMatrix(kStates, kStates, ctx);
+  const double state[kStates] = {20.0, -300.0, 0.08, 0.5}, scale[kStates] = {20.0, 300.0, 0.1, 1.0};
+  double worst = 0.0;
+  for (bool flying : {true, false}) {
+    Ring ring;
+    ring.flying = flying;
+    double* x = N_VGetArrayPointer(y);
+    std::copy(state, state + kStates, x);
+    Jacobian(0.003, y, nullptr, J, &ring, nullptr, nullptr, nullptr);
+    for (int k = 0; k < kStates; ++k) {
+      const double h = 1e-6 * scale[k];
+      x[k] = state[k] + h;
+      Rhs(0.003, y, f1, &ring);
+      x[k] = state[k] - h;
+      Rhs(0.003, y, f2, &ring);
+      x[k] = state[k];
+      for (int i = 0; i < kStates; ++i) {
+        double row = 1e-300;
+        for (int j = 0; j < kStates; ++j) row = std::max(row, std::fabs(SM_ELEMENT_D(J, i, j)) * scale[j]);
+        const double fd = (NV_Ith_S(f1, i) - NV_Ith_S(f2, i)) / (2.0 * h);
+        worst = std::max(worst, std::fabs(fd - SM_ELEMENT_D(J, i, k)) * scale[k] / row);
+      }
+    }
+  }
+  SUNMatDestroy(J);
+  N_VDestroy(y);
+  N_VDestroy(f1);
+  N_VDestroy(f2);
+  SUNContext_Free(&ctx);
+  if (worst > 1e-6) throw std::runtime_error("the Jacobian disagrees with central differences: " + std::to_string(worst));
+}
+
 // q' = (z, V i1, R1 i1^2, R2 i2^2, beta zdot^2).
 int Quadrature(double t, N_Vector y, N_Vector qdot, void* data) {
   const Ring& ring = *static_cast<Ring*>(data);
@@ -339,6 +378,7 @@ int main(int argc, char** argv) {
   }
   try {
     const char* p = o.method.c_str();
+    if (o.method == "bdf") CheckJacobian();
     if (o.repeats > 0) {  // the integration alone: samples in memory, no file
       double best = 1e30;
       for (int k = 0; k < o.repeats; ++k) {
