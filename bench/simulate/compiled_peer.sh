@@ -2,9 +2,10 @@
 # maglev simulate against its compiled peer (cvodes_peer.cc: CVODES Adams and BDF in C++ against
 # Debian's SUNDIALS, its own code) on 10 s of the Table 1 ring at 120 V, rtol 1e-9, atol 1e-10,
 # 5 kHz output, in one run (bench/README.md, "Compiled CVODES peer"):
-#   1. the integration alone, in-process, samples kept in memory, best of 5 (simulate_bench's
-#      SimulateRing with its trace; the peer's --repeats);
-#   2. the whole process writing the CSV trace, best of 5 (`maglev simulate --out` against
+#   1. the integration alone, in-process, samples kept in memory, best of 20 (simulate_bench's
+#      SimulateRing with its trace; the peer's --repeats): on a loaded machine the best of many
+#      runs is the one least disturbed;
+#   2. the whole process writing the CSV trace, best of 10 (`maglev simulate --out` against
 #      `cvodes_peer --out`, the peer writing its numbers with std::to_chars as maglev does, and
 #      with printf's %.17g);
 #   3. accuracy: every 5 kHz sample of i1 and z of each side against CVODES Adams at rtol 1e-13,
@@ -21,10 +22,10 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 model=datasets/thomson_ring/maximov2020.toml
 echo "load average at the start: $(cut -d' ' -f1-3 /proc/loadavg)"
-m=$("$build/bench/simulate/simulate_bench" "$model" "$work/reference.csv")
-e=$("$build/bench/simulate/simulate_bench" "$model" "" "$equal_rtol" | grep dop853_trace)
-a=$("$build/bench/simulate/cvodes_peer" --method adams --repeats 5 --out "$work/adams.csv")
-b=$("$build/bench/simulate/cvodes_peer" --method bdf --repeats 5 --out "$work/bdf.csv")
+m=$("$build/bench/simulate/simulate_bench" "$model" "$work/reference.csv" 1e-9 20)
+e=$("$build/bench/simulate/simulate_bench" "$model" "" "$equal_rtol" 20 | grep dop853_trace)
+a=$("$build/bench/simulate/cvodes_peer" --method adams --repeats 20 --out "$work/adams.csv")
+b=$("$build/bench/simulate/cvodes_peer" --method bdf --repeats 20 --out "$work/bdf.csv")
 echo "load average at the end of the in-process runs: $(cut -d' ' -f1-3 /proc/loadavg)"
 /usr/bin/python3 - "$build" "$work" "$model" "$equal_rtol" "$m" "$e" "$a" "$b" <<'PY'
 import subprocess, sys, time
@@ -52,7 +53,7 @@ def errors(path):
     return np.max(np.abs(i1 - ref[:, 1])), np.max(np.abs(z - ref[:, 2]))
 
 
-def best(cmd, n=5):
+def best(cmd, n=10):
     t = 1e30
     for _ in range(n):
         t0 = time.perf_counter()

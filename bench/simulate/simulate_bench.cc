@@ -3,9 +3,10 @@
 // 5 kHz (what `maglev simulate` writes) and the mean height only (samples at 100 Hz, which do
 // not drive the steps). Accuracy is measured against a reference run, CVODES Adams at rtol
 // 1e-13 (atol 1e-15), whose 5 kHz trace is written to REFERENCE.csv for the SciPy peer.
-// Usage: simulate_bench MODEL.toml [REFERENCE.csv ("": none) [RTOL]]; bench/simulate/run.sh compares the
+// Usage: simulate_bench MODEL.toml [REFERENCE.csv ("": none) [RTOL [REPEATS]]]; bench/simulate/run.sh compares the
 // result with SciPy's solve_ivp(DOP853) on the same problem, compiled_peer.sh with CVODES. RTOL
-// (default 1e-9) is maglev's, for runs at equal accuracy.
+// (default 1e-9) is maglev's, for runs at equal accuracy; REPEATS (default 5) the runs of which
+// the best time is taken.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -44,6 +45,7 @@ double MaxError(const std::vector<double>& a, const std::vector<double>& b) {
 int main(int argc, char** argv) {
   const std::string model_path = argc > 1 ? argv[1] : "datasets/thomson_ring/maximov2020.toml";
   if (argc > 3) rtol = std::atof(argv[3]);
+  const int repeats = argc > 4 ? std::max(1, std::atoi(argv[4])) : 5;
   RingModel model = LoadRingModel(model_path);
   model.supply.V_rms = 120.0;
 
@@ -75,7 +77,7 @@ int main(int argc, char** argv) {
       const RingSimulationOptions o = Options(c.integrator, c.method, rate);
       double best = 1e30;
       RingSimulationResult r;
-      for (int k = 0; k < 5; ++k) {
+      for (int k = 0; k < repeats; ++k) {
         const auto t0 = std::chrono::steady_clock::now();
         r = SimulateRing(model, o);
         best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
