@@ -102,14 +102,40 @@ std::string CommandLine(const SimulateOptions& o, const std::string& run) {
   return c;
 }
 
-// Writes the measured columns with the run's description (`comments`) and the measurement's.
-void WriteMeasured(const SimulateOptions& o, const identify::MeasuredColumns& m,
-                   std::vector<std::string> comments) {
-  comments.push_back("synthetic measurement: --noise " + (o.noise.empty() ? std::string("none") : o.noise) +
-                     " --seed " + std::to_string(o.seed) + " --z-rate " + Exact(o.z_rate) +
-                     " Hz (empty cell = not sampled)");
-  WriteCsv(o.out, m.names, m.columns, comments);
-}
+// The --out file of a run, written row by row as the samples come (memory flat in the
+// duration): the simulated columns, or with --noise/--z-rate/--channels the synthetic
+// measurement made of them, with the run's description (`comments`) and the measurement's.
+class TraceOutput {
+ public:
+  // `columns`: t and the rig's simulated channels, in MeasurementStream's order.
+  TraceOutput(const SimulateOptions& o, const std::vector<std::string>& columns, std::vector<std::string> comments,
+              std::optional<identify::MeasurementStream> measurement)
+      : measurement_(std::move(measurement)) {
+    if (measurement_)
+      comments.push_back("synthetic measurement: --noise " + (o.noise.empty() ? std::string("none") : o.noise) +
+                         " --seed " + std::to_string(o.seed) + " --z-rate " + Exact(o.z_rate) +
+                         " Hz (empty cell = not sampled)");
+    writer_ = std::make_unique<CsvWriter>(o.out, measurement_ ? measurement_->names() : columns, comments);
+  }
+  TraceOutput(const TraceOutput&) = delete;  // emit_ holds `this`
+  TraceOutput& operator=(const TraceOutput&) = delete;
+  void Row(const double* row) {
+    if (measurement_)
+      measurement_->Push(row, emit_);
+    else
+      writer_->Row(row);
+  }
+  void Commit() {
+    if (measurement_) measurement_->Finish(emit_);
+    writer_->Commit();
+  }
+  size_t rows() const { return writer_->rows(); }
+
+ private:
+  std::optional<identify::MeasurementStream> measurement_;
+  std::unique_ptr<CsvWriter> writer_;
+  identify::MeasurementStream::Emit emit_ = [this](const double* row) { writer_->Row(row); };
+};
 
 // `maglev simulate` for a tuned_lc model: SimulateTunedLc sampled at --rate (an integer
 // multiple of f, at least 10 f so the carrier is resolved), columns t, e, i, x.
@@ -149,21 +175,23 @@ void RunSimulateTunedLc(const SimulateOptions& o) {
   run << " --duration " << Exact(sim.duration) << " --rate " << Exact(rate) << " --gap-offset "
       << Exact(sim.initial_gap_offset) << (o.uncontrolled ? " --uncontrolled" : "");
   const std::vector<std::string> comments = {what.str(), CommandLine(o, run.str())};
-  // Streamed to the file unless a synthetic measurement needs the whole trace (as for the ring).
-  sim.keep_trace = Measured(o);
-  std::unique_ptr<CsvWriter> writer;
-  if (!o.out.empty() && !Measured(o)) writer = std::make_unique<CsvWriter>(o.out, std::vector<std::string>{"t", "e", "i", "x"}, comments);
+  // Streamed to the file as the samples come, as for the ring.
+  sim.keep_trace = false;
+  std::unique_ptr<TraceOutput> out;
+  if (!o.out.empty()) {
+    std::optional<identify::MeasurementStream> m;
+    if (Measured(o)) m = identify::MeasurementStream::TunedLc(measurement, TunedLcSampleCount(model.nominal, sim), rate);
+    out = std::make_unique<TraceOutput>(o, std::vector<std::string>{"t", "e", "i", "x"}, comments, std::move(m));
+  }
   double peak = 0.0;
   long samples = 0;
-  const TunedLcTrace t = SimulateTunedLc(model.nominal, gains, sim, [&](const TunedLcSample& s) {
+  SimulateTunedLc(model.nominal, gains, sim, [&](const TunedLcSample& s) {
     peak = std::max(peak, std::fabs(s.x - model.nominal.x_e));
     ++samples;
-    if (!writer) return;
     const double row[4] = {s.t, s.e, s.i, s.x};
-    writer->Row(row);
+    if (out) out->Row(row);
   });
-  if (writer) writer->Commit();
-  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(t, measurement), comments);
+  if (out) out->Commit();
   std::cout << what.str() << "\n  duration " << sim.duration << " s, " << samples
             << " samples; peak |x - x_e| = " << peak << " m\n";
   if (!o.out.empty()) std::cout << "trace written to " << o.out << " (" << samples << " rows)\n";
@@ -245,19 +273,25 @@ void RunSimulate(const SimulateOptions& o) {
   run += " --duration " + Exact(sim.duration) + " --rate " + Exact(sim.rate) + " --rtol " + Exact(o.rtol) +
          " --atol " + Exact(o.atol) + " --method " + method;
   const std::vector<std::string> comments = {what, CommandLine(o, run)};
-  // The plain trace is streamed to the file as it is computed (memory flat in the duration);
-  // the synthetic measurement draws its noise column by column, so it needs the whole trace.
-  sim.keep_trace = Measured(o);
-  std::unique_ptr<CsvWriter> writer;
-  if (!o.out.empty() && !Measured(o)) writer = std::make_unique<CsvWriter>(o.out, kRingColumns, comments);
+  // The trace (or the synthetic measurement made of it) is streamed to the file as it is
+  // computed: memory flat in the duration.
+  sim.keep_trace = false;
+  std::unique_ptr<TraceOutput> out;
+  if (!o.out.empty()) {
+    std::optional<identify::MeasurementStream> m;
+    const long last = RingLastSample(sim);
+    if (Measured(o))
+      m = identify::MeasurementStream::Ring(measurement, static_cast<size_t>(last) + 1,
+                                            static_cast<double>(last) / RingSampleTime(sim, last));
+    out = std::make_unique<TraceOutput>(o, kRingColumns, comments, std::move(m));
+  }
   Progress progress("simulate");
   const RingSimulationResult r =
-      SimulateRing(model, sim, &progress, writer ? [&writer](const RingSample& s) {
+      SimulateRing(model, sim, &progress, out ? [&out](const RingSample& s) {
         const double row[6] = {s.t, s.v, s.i1, s.i2, s.z, s.zdot};
-        writer->Row(row);
+        out->Row(row);
       } : RingSampleSink());
-  if (writer) writer->Commit();
-  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(r.trace, measurement), comments);
+  if (out) out->Commit();
   std::cout << "model " << o.model << ", V_rms = " << model.supply.V_rms << " V, f = "
             << model.supply.f << " Hz, M(z) " << MzKindName(model.mutual_inductance.kind) << "\n"
             << r.Summary();

@@ -4,7 +4,10 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -35,5 +38,45 @@ struct MeasuredColumns {
 // (or any z_rate for a tuned_lc trace, which has no camera channel).
 MeasuredColumns Measure(const RingTrace& trace, const MeasurementOptions& options);
 MeasuredColumns Measure(const TunedLcTrace& trace, const MeasurementOptions& options);
+
+// The same measurement made row by row, as a simulation delivers its samples (`maglev simulate
+// --noise ... --out`: memory flat in the duration), bit for bit Measure's columns: each
+// channel's noise comes from the generator positioned where Measure's column-by-column draws
+// reach that channel, and a camera frame goes to the row nearest its time, decided once the next
+// row is known (rows leave one behind).
+class MeasurementStream {
+ public:
+  using Emit = std::function<void(const double* row)>;  // t, then the kept channels; NaN: not sampled
+  // `rows` rows at `rate` Hz will be pushed (for the noise generators and the z_rate check).
+  // InputError as Measure.
+  static MeasurementStream Ring(const MeasurementOptions& options, size_t rows, double rate);
+  static MeasurementStream TunedLc(const MeasurementOptions& options, size_t rows, double rate);
+
+  const std::vector<std::string>& names() const { return names_; }  // "t" first
+  // One simulated row: t and every channel of the rig (ring v, i1, i2, z, zdot; tuned_lc e, i, x).
+  void Push(const double* row, const Emit& emit);
+  void Finish(const Emit& emit);  // the last row
+
+ private:
+  struct Channel {
+    bool keep = false, camera = false;
+    double sd = 0.0;
+    std::optional<std::mt19937_64> rng;  // positioned at this channel's first draw
+    std::normal_distribution<double> noise;
+  };
+  MeasurementStream(const char* rig, const std::vector<std::string>& channels,
+                    const std::vector<std::string>& camera, const MeasurementOptions& options, size_t rows,
+                    double rate);
+  void Release(const Emit& emit);  // emits the pending row
+
+  std::vector<std::string> names_;
+  std::vector<Channel> channels_;
+  double frame_step_ = 0.0;       // 1 / z_rate, s; 0: every row is a frame
+  double next_frame_ = NAN;       // the next camera frame's time, s
+  std::vector<double> pending_;   // the measured row not yet emitted (t, every channel)
+  bool have_pending_ = false, pending_frame_ = false;
+  double pending_t_ = 0.0;
+  std::vector<double> out_;
+};
 
 }  // namespace maglev::identify

@@ -32,6 +32,14 @@ std::string RingSimulationOptions::Validate() const {
   return ode.Validate(kRingStates);
 }
 
+long RingLastSample(const RingSimulationOptions& o) {
+  return static_cast<long>(std::floor(o.duration * o.rate + 1e-9));
+}
+
+double RingSampleTime(const RingSimulationOptions& o, long k) {
+  return std::min(static_cast<double>(k) / o.rate, o.duration);
+}
+
 std::string RingSimulationResult::Summary() const {
   std::ostringstream os;
   os.precision(6);
@@ -168,7 +176,7 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
   // at the same time. Generated as the run goes: no schedule is stored.
   const double window = std::min(duration, options.mean_cycles / model.supply.f);
   const double t_window = duration - window;
-  const long last_sample = static_cast<long>(std::floor(duration * options.rate + 1e-9));
+  const long last_sample = RingLastSample(options);
   double q_window = 0.0;
   bool window_read = false;
 
@@ -210,7 +218,7 @@ RingSimulationResult SimulateRing(const RingModel& model, const RingSimulationOp
     // Samples never lie past the duration, where DOP853 stops; a last stop at the duration
     // unless a sample lies within 1e-12 of it.
     const bool sample = k <= last_sample;
-    const double time = sample ? std::min(static_cast<double>(k) / options.rate, duration) : duration;
+    const double time = sample ? RingSampleTime(options, k) : duration;
     if (!sample && t >= duration * (1.0 - 1e-12)) break;
     read_window(time);
     advance_to(time);

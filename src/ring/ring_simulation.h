@@ -76,6 +76,11 @@ struct RingSimulationResult {
   std::string Summary() const;         // multi-line human-readable summary
 };
 
+// The samples SimulateRing delivers: k = 0 .. RingLastSample at RingSampleTime(k) = k / rate,
+// never past the duration.
+long RingLastSample(const RingSimulationOptions& options);
+double RingSampleTime(const RingSimulationOptions& options, long k);
+
 // Simulates from rest, sampling at k / options.rate (k = 0, 1, ... up to the duration); each
 // sample goes to `sink` (if given) as soon as it is computed, and into the result's trace if
 // options.keep_trace. The summary (lift-off, peak and mean height, energies) is computed on the

@@ -21,6 +21,11 @@ std::string TunedLcSimOptions::Validate() const {
   return "";
 }
 
+size_t TunedLcSampleCount(const TunedLcParameters& p, const TunedLcSimOptions& o) {
+  const double dt = 1.0 / (p.f * o.samples_per_period);
+  return static_cast<size_t>(std::floor(o.duration / dt + 1e-9)) + 1;
+}
+
 TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<TunedLcGains>& gains,
                              const TunedLcSimOptions& opt, const TunedLcSampleSink& sink) {
   if (const std::string why = opt.Validate(); !why.empty())
@@ -63,7 +68,7 @@ TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<Tun
 
   TunedLcTrace trace;
   const double dt = 1.0 / (p.f * opt.samples_per_period);
-  const long samples = static_cast<long>(std::floor(opt.duration / dt + 1e-9));
+  const long samples = static_cast<long>(TunedLcSampleCount(p, opt)) - 1;
   auto record = [&](double t) {
     const double i = y[1] / p.inductance.L(y[2]);
     const TunedLcSample s{t, y[2], i, supply(t, y.data(), i) * std::sin(w * t), demodulate(y.data(), i)};

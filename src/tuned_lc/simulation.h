@@ -48,6 +48,10 @@ using TunedLcSampleSink = std::function<void(const TunedLcSample&)>;
 // Demodulator: H = i^2 + (omega q)^2 - (A_e^2 + B_e^2), the squared amplitude from the coil
 // current and the capacitor voltage q/C (scaled by omega C), which is the quadrature of i;
 // it is exact, with no lag and no ripple, for a steady sinusoid (docs/tuned_lc.md section 7).
+// The number of samples SimulateTunedLc delivers (t_k = k / (f samples_per_period) up to the
+// duration, both ends included).
+size_t TunedLcSampleCount(const TunedLcParameters& p, const TunedLcSimOptions& options);
+
 // Each sample also goes to `sink` (if given) as soon as it is computed.
 TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<TunedLcGains>& gains,
                              const TunedLcSimOptions& options, const TunedLcSampleSink& sink = {});
