@@ -361,7 +361,10 @@ void RegisterSimulate(CLI::App& app) {
                 "tuned_lc: constant supply amplitude E_e (no current feedback)");
   cmd->add_option("--out", o->out,
                   "Write the trace as CSV with columns t,v,i1,i2,z,zdot (s, V, A, A, m, m/s); for a\n"
-                  "tuned_lc model t,e,i,x (s, V, A, m), e = E(t) sin(wt) the supply voltage");
+                  "tuned_lc model t,e,i,x (s, V, A, m), e = E(t) sin(wt) the supply voltage. Rows are\n"
+                  "written as they are computed (memory does not grow with --duration) into a temporary\n"
+                  "beside the file, renamed when the run has succeeded; numbers in their shortest form\n"
+                  "that reads back exactly");
   cmd->callback([o] { RunSimulate(*o); });
 }
 
