@@ -16,6 +16,7 @@
 #include "ball_levitator/ball_experiment.h"
 #include "identify/measurement_noise.h"
 #include "io/csv.h"
+#include "io/csv_writer.h"
 #include "io/model_system.h"
 #include "io/trace_reader.h"
 #include "rig/registry.h"
@@ -47,6 +48,9 @@ struct SimulateOptions {
   bool uncontrolled = false;
   bool force = false;  // run a duration or sample count implausible for the rig
 };
+
+// The columns of a ring trace (s, V, A, A, m, m/s), in RingSample's order.
+const std::vector<std::string> kRingColumns = {"t", "v", "i1", "i2", "z", "zdot"};
 
 // The most samples a run writes without --force (a 2.5 s ring run at 5 kHz writes 12 501).
 constexpr double kMaxPlausibleSamples = 2e6;
@@ -98,14 +102,40 @@ std::string CommandLine(const SimulateOptions& o, const std::string& run) {
   return c;
 }
 
-// Writes the measured columns with the run's description (`comments`) and the measurement's.
-void WriteMeasured(const SimulateOptions& o, const identify::MeasuredColumns& m,
-                   std::vector<std::string> comments) {
-  comments.push_back("synthetic measurement: --noise " + (o.noise.empty() ? std::string("none") : o.noise) +
-                     " --seed " + std::to_string(o.seed) + " --z-rate " + Exact(o.z_rate) +
-                     " Hz (empty cell = not sampled)");
-  WriteCsv(o.out, m.names, m.columns, comments);
-}
+// The --out file of a run, written row by row as the samples come (memory flat in the
+// duration): the simulated columns, or with --noise/--z-rate/--channels the synthetic
+// measurement made of them, with the run's description (`comments`) and the measurement's.
+class TraceOutput {
+ public:
+  // `columns`: t and the rig's simulated channels, in MeasurementStream's order.
+  TraceOutput(const SimulateOptions& o, const std::vector<std::string>& columns, std::vector<std::string> comments,
+              std::optional<identify::MeasurementStream> measurement)
+      : measurement_(std::move(measurement)) {
+    if (measurement_)
+      comments.push_back("synthetic measurement: --noise " + (o.noise.empty() ? std::string("none") : o.noise) +
+                         " --seed " + std::to_string(o.seed) + " --z-rate " + Exact(o.z_rate) +
+                         " Hz (empty cell = not sampled)");
+    writer_ = std::make_unique<CsvWriter>(o.out, measurement_ ? measurement_->names() : columns, comments);
+  }
+  TraceOutput(const TraceOutput&) = delete;  // emit_ holds `this`
+  TraceOutput& operator=(const TraceOutput&) = delete;
+  void Row(const double* row) {
+    if (measurement_)
+      measurement_->Push(row, emit_);
+    else
+      writer_->Row(row);
+  }
+  void Commit() {
+    if (measurement_) measurement_->Finish(emit_);
+    writer_->Commit();
+  }
+  size_t rows() const { return writer_->rows(); }
+
+ private:
+  std::optional<identify::MeasurementStream> measurement_;
+  std::unique_ptr<CsvWriter> writer_;
+  identify::MeasurementStream::Emit emit_ = [this](const double* row) { writer_->Row(row); };
+};
 
 // `maglev simulate` for a tuned_lc model: SimulateTunedLc sampled at --rate (an integer
 // multiple of f, at least 10 f so the carrier is resolved), columns t, e, i, x.
@@ -137,7 +167,6 @@ void RunSimulateTunedLc(const SimulateOptions& o) {
   sim.samples_per_period = static_cast<int>(spp);
   std::optional<TunedLcGains> gains;
   if (!o.uncontrolled) gains = model.gains;
-  const TunedLcTrace t = SimulateTunedLc(model.nominal, gains, sim);
   std::ostringstream what;
   what << "maglev simulate --model " << o.model << " (tuned_lc, "
        << (o.uncontrolled ? "uncontrolled" : "controller of the model file") << ", gap offset "
@@ -146,13 +175,26 @@ void RunSimulateTunedLc(const SimulateOptions& o) {
   run << " --duration " << Exact(sim.duration) << " --rate " << Exact(rate) << " --gap-offset "
       << Exact(sim.initial_gap_offset) << (o.uncontrolled ? " --uncontrolled" : "");
   const std::vector<std::string> comments = {what.str(), CommandLine(o, run.str())};
-  if (!o.out.empty() && !Measured(o)) WriteCsv(o.out, {"t", "e", "i", "x"}, {t.t, t.e, t.i, t.x}, comments);
-  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(t, measurement), comments);
+  // Streamed to the file as the samples come, as for the ring.
+  sim.keep_trace = false;
+  std::unique_ptr<TraceOutput> out;
+  if (!o.out.empty()) {
+    std::optional<identify::MeasurementStream> m;
+    if (Measured(o)) m = identify::MeasurementStream::TunedLc(measurement, TunedLcSampleCount(model.nominal, sim), rate);
+    out = std::make_unique<TraceOutput>(o, std::vector<std::string>{"t", "e", "i", "x"}, comments, std::move(m));
+  }
   double peak = 0.0;
-  for (double x : t.x) peak = std::max(peak, std::fabs(x - model.nominal.x_e));
-  std::cout << what.str() << "\n  duration " << sim.duration << " s, " << t.t.size()
+  long samples = 0;
+  SimulateTunedLc(model.nominal, gains, sim, [&](const TunedLcSample& s) {
+    peak = std::max(peak, std::fabs(s.x - model.nominal.x_e));
+    ++samples;
+    const double row[4] = {s.t, s.e, s.i, s.x};
+    if (out) out->Row(row);
+  });
+  if (out) out->Commit();
+  std::cout << what.str() << "\n  duration " << sim.duration << " s, " << samples
             << " samples; peak |x - x_e| = " << peak << " m\n";
-  if (!o.out.empty()) std::cout << "trace written to " << o.out << " (" << t.t.size() << " rows)\n";
+  if (!o.out.empty()) std::cout << "trace written to " << o.out << " (" << samples << " rows)\n";
 }
 
 // `maglev simulate` for a ball_levitator model: the model file's experiment in closed loop
@@ -224,8 +266,6 @@ void RunSimulate(const SimulateOptions& o) {
   sim.integrator = method == "dop853" ? RingIntegrator::kDop853 : RingIntegrator::kCvodes;
   sim.ode.method = method == "bdf" ? OdeMethod::kBdf : OdeMethod::kAdams;
   const identify::MeasurementOptions measurement = MeasurementFromCli(o);  // bad input before the run
-  Progress progress("simulate");
-  const RingSimulationResult r = SimulateRing(model, sim, &progress);
   const std::string what = "maglev simulate --model " + o.model + " (V_rms = " + Exact(model.supply.V_rms) +
                            " V, rtol = " + Exact(o.rtol) + ")";
   std::string run = o.supply_trace.empty() ? " --V-rms " + Exact(model.supply.V_rms)
@@ -233,15 +273,29 @@ void RunSimulate(const SimulateOptions& o) {
   run += " --duration " + Exact(sim.duration) + " --rate " + Exact(sim.rate) + " --rtol " + Exact(o.rtol) +
          " --atol " + Exact(o.atol) + " --method " + method;
   const std::vector<std::string> comments = {what, CommandLine(o, run)};
-  if (!o.out.empty() && !Measured(o)) {
-    const RingTrace& t = r.trace;
-    WriteCsv(o.out, {"t", "v", "i1", "i2", "z", "zdot"}, {t.t, t.v, t.i1, t.i2, t.z, t.zdot}, comments);
+  // The trace (or the synthetic measurement made of it) is streamed to the file as it is
+  // computed: memory flat in the duration.
+  sim.keep_trace = false;
+  std::unique_ptr<TraceOutput> out;
+  if (!o.out.empty()) {
+    std::optional<identify::MeasurementStream> m;
+    const long last = RingLastSample(sim);
+    if (Measured(o))
+      m = identify::MeasurementStream::Ring(measurement, static_cast<size_t>(last) + 1,
+                                            static_cast<double>(last) / RingSampleTime(sim, last));
+    out = std::make_unique<TraceOutput>(o, kRingColumns, comments, std::move(m));
   }
-  if (!o.out.empty() && Measured(o)) WriteMeasured(o, identify::Measure(r.trace, measurement), comments);
+  Progress progress("simulate");
+  const RingSimulationResult r =
+      SimulateRing(model, sim, &progress, out ? [&out](const RingSample& s) {
+        const double row[6] = {s.t, s.v, s.i1, s.i2, s.z, s.zdot};
+        out->Row(row);
+      } : RingSampleSink());
+  if (out) out->Commit();
   std::cout << "model " << o.model << ", V_rms = " << model.supply.V_rms << " V, f = "
             << model.supply.f << " Hz, M(z) " << MzKindName(model.mutual_inductance.kind) << "\n"
             << r.Summary();
-  if (!o.out.empty()) std::cout << "trace written to " << o.out << " (" << r.trace.t.size() << " rows)\n";
+  if (!o.out.empty()) std::cout << "trace written to " << o.out << " (" << r.samples << " rows)\n";
 }
 
 }  // namespace
@@ -307,7 +361,10 @@ void RegisterSimulate(CLI::App& app) {
                 "tuned_lc: constant supply amplitude E_e (no current feedback)");
   cmd->add_option("--out", o->out,
                   "Write the trace as CSV with columns t,v,i1,i2,z,zdot (s, V, A, A, m, m/s); for a\n"
-                  "tuned_lc model t,e,i,x (s, V, A, m), e = E(t) sin(wt) the supply voltage");
+                  "tuned_lc model t,e,i,x (s, V, A, m), e = E(t) sin(wt) the supply voltage. Rows are\n"
+                  "written as they are computed (memory does not grow with --duration) into a temporary\n"
+                  "beside the file, renamed when the run has succeeded; numbers in their shortest form\n"
+                  "that reads back exactly");
   cmd->callback([o] { RunSimulate(*o); });
 }
 

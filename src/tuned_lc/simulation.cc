@@ -21,8 +21,13 @@ std::string TunedLcSimOptions::Validate() const {
   return "";
 }
 
+size_t TunedLcSampleCount(const TunedLcParameters& p, const TunedLcSimOptions& o) {
+  const double dt = 1.0 / (p.f * o.samples_per_period);
+  return static_cast<size_t>(std::floor(o.duration / dt + 1e-9)) + 1;
+}
+
 TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<TunedLcGains>& gains,
-                             const TunedLcSimOptions& opt) {
+                             const TunedLcSimOptions& opt, const TunedLcSampleSink& sink) {
   if (const std::string why = opt.Validate(); !why.empty())
     throw InputError("tuned-LC simulation: " + why);
   const TunedLcStatic st = ComputeTunedLcStatic(p);
@@ -63,14 +68,18 @@ TunedLcTrace SimulateTunedLc(const TunedLcParameters& p, const std::optional<Tun
 
   TunedLcTrace trace;
   const double dt = 1.0 / (p.f * opt.samples_per_period);
-  const long samples = static_cast<long>(std::floor(opt.duration / dt + 1e-9));
+  const long samples = static_cast<long>(TunedLcSampleCount(p, opt)) - 1;
   auto record = [&](double t) {
     const double i = y[1] / p.inductance.L(y[2]);
-    trace.t.push_back(t);
-    trace.x.push_back(y[2]);
-    trace.i.push_back(i);
-    trace.e.push_back(supply(t, y.data(), i) * std::sin(w * t));
-    trace.H.push_back(demodulate(y.data(), i));
+    const TunedLcSample s{t, y[2], i, supply(t, y.data(), i) * std::sin(w * t), demodulate(y.data(), i)};
+    if (opt.keep_trace) {
+      trace.t.push_back(s.t);
+      trace.x.push_back(s.x);
+      trace.i.push_back(s.i);
+      trace.e.push_back(s.e);
+      trace.H.push_back(s.H);
+    }
+    if (sink) sink(s);
   };
   record(0.0);
   double t = 0.0;
